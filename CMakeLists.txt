@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(impedance_lab VERSION 0.1.0 DESCRIPTION "Interactive impedance-control simulator" LANGUAGES CXX)
+
+option(IMPLAB_BUILD_UI "Build the Qt 6 desktop program and its widgets" ON)
+option(IMPLAB_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(IMPLAB_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(box2d 2.4 REQUIRED)
+find_package(CLI11 2.0 REQUIRED)
+if(IMPLAB_BUILD_UI)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets Charts Svg)
+  qt_standard_project_setup()
+endif()
+
+# Warnings for our own targets only (never global).
+add_library(implab_warnings INTERFACE)
+target_compile_options(implab_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${IMPLAB_WARNINGS_AS_ERRORS}>:-Werror>)
+
+add_subdirectory(core)
+if(IMPLAB_BUILD_UI)
+  add_subdirectory(ui)
+endif()
+add_subdirectory(app)
+
+include(CTest)
+if(PROJECT_IS_TOP_LEVEL AND BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

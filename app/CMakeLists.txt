@@ -1,0 +1,5 @@
+add_executable(impedance-lab-cli cli_main.cpp cli.cpp)
+target_link_libraries(impedance-lab-cli PRIVATE implab_core CLI11::CLI11 implab_warnings)
+if(IMPLAB_BUILD_UI)
+  target_compile_definitions(impedance-lab-cli PRIVATE IMPLAB_WITH_UI=1)
+endif()

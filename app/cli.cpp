@@ -1,0 +1,205 @@
+#include "cli.h"
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+#include "implab/atomic_file.h"
+#include "implab/run.h"
+#include "implab/scenario_io.h"
+
+namespace implab::cli {
+
+namespace {
+
+struct RunArgs {
+  std::string scenario = "paper";
+  std::vector<std::string> sets;
+  std::string impedance, wall, plant;
+  std::optional<double> duration, step;
+  double sample = 1e-3;
+  std::string csv;
+  bool quiet = false;
+};
+
+// --scenario, then every --set in order, then the shorthand flags, which win.
+Scenario buildScenario(const RunArgs& a) {
+  Scenario sc = loadScenario(a.scenario);
+  for (const auto& s : a.sets) applyOverride(sc, s);
+  if (!a.impedance.empty()) setParameter(sc, "impedance.enabled", a.impedance);
+  if (!a.wall.empty()) setParameter(sc, "wall.enabled", a.wall);
+  if (!a.plant.empty()) setParameter(sc, "sim.plant", a.plant);
+  if (a.duration) setParameter(sc, "sim.duration", *a.duration);
+  if (a.step) setParameter(sc, "sim.step", *a.step);
+  validate(sc);
+  return sc;
+}
+
+// FILE.csv → FILE.json; a name without the .csv ending gets .json appended.
+std::string sidecarPath(const std::string& csv) {
+  std::filesystem::path p(csv);
+  if (p.extension() == ".csv") return p.replace_extension(".json").string();
+  return csv + ".json";
+}
+
+void printSummary(const Scenario& sc, const RunResult& r, double wall_s) {
+  const RunStats& s = r.stats;
+  std::fprintf(stderr, "%s on the %s plant: %ld steps of %g s, t = 0 to %.6g s%s\n",
+               sc.name.c_str(), plantKindName(sc.sim.plant), r.steps, sc.sim.step, r.t_end,
+               r.diverged ? " (DIVERGED)" : "");
+  if (s.first_contact_t >= 0.0)
+    std::fprintf(stderr, "  first contact      %.4f s\n", s.first_contact_t);
+  else
+    std::fprintf(stderr, "  first contact      none\n");
+  std::fprintf(stderr, "  peak |f|           %.4f N\n", s.peak_force);
+  std::fprintf(stderr, "  final |f|          %.4f N\n", s.final_force);
+  std::fprintf(stderr, "  peak penetration   %.4f mm\n", 1e3 * s.peak_penetration);
+  std::fprintf(stderr, "  out of reach       %.4f s\n", s.time_out_of_reach);
+  std::fprintf(stderr, "  wall clock         %.3f s (real-time factor %.1fx)\n", wall_s,
+               wall_s > 0 ? r.t_end / wall_s : 0.0);
+  if (r.diverged) std::fprintf(stderr, "%s\n", r.message.c_str());
+}
+
+int runCommand(const RunArgs& a) {
+  Scenario sc;
+  std::unique_ptr<Simulator> sim;
+  long stride = 0;
+  try {
+    sc = buildScenario(a);
+    stride = sampleStride(a.sample, sc.sim.step);
+    sim = std::make_unique<Simulator>(sc);
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
+    return kExitBadInput;
+  }
+  (void)stride;
+
+  std::unique_ptr<AtomicFile> csv_file;
+  const bool to_stdout = a.csv == "-";
+  try {
+    if (!a.csv.empty() && !to_stdout) csv_file = std::make_unique<AtomicFile>(a.csv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "impedance-lab-cli: --csv: %s\n", e.what());
+    return kExitBadInput;
+  }
+
+  std::string buf;
+  buf.reserve(1 << 17);
+  auto flush = [&] {
+    if (csv_file) csv_file->write(buf);
+    else if (to_stdout) std::fwrite(buf.data(), 1, buf.size(), stdout);
+    buf.clear();
+  };
+  const bool write_rows = csv_file || to_stdout;
+  if (write_rows) buf.append(csvHeader());
+
+  const bool show_progress = !a.quiet && ::isatty(STDERR_FILENO);
+  RunOptions opts;
+  opts.sample = a.sample;
+  if (write_rows) {
+    opts.on_row = [&](const Snapshot& s) {
+      appendCsvRow(&buf, s);
+      if (buf.size() > (1 << 16)) flush();
+    };
+  }
+  if (show_progress)
+    opts.on_progress = [](double f) { std::fprintf(stderr, "\r  running %3.0f%%", 100.0 * f); };
+
+  const auto t0 = std::chrono::steady_clock::now();
+  RunResult r;
+  try {
+    r = runToEnd(*sim, opts);
+    flush();
+    if (show_progress) std::fprintf(stderr, "\r               \r");
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (csv_file) {
+      nlohmann::ordered_json side;
+      side["scenario"] = orderedScenarioJson(sc);
+      nlohmann::ordered_json run;
+      run["status"] = r.diverged ? "diverged" : "ok";
+      if (r.diverged) run["message"] = r.message;
+      run["plant"] = plantKindName(sc.sim.plant);
+      run["steps"] = r.steps;
+      run["t_end_s"] = r.t_end;
+      run["sample_s"] = a.sample;
+      run["csv"] = std::filesystem::path(a.csv).filename().string();
+      run["summary"] = r.stats.toJson();
+      run["wall_clock_s"] = wall_s;
+      run["real_time_factor"] = wall_s > 0 ? r.t_end / wall_s : 0.0;
+      side["run"] = run;
+      // The sidecar first: a CSV never stands without the parameters that made it.
+      writeFileAtomically(sidecarPath(a.csv), side.dump(2) + "\n");
+      csv_file->commit();
+    }
+    if (!a.quiet || r.diverged) printSummary(sc, r, wall_s);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
+    return kExitBadInput;
+  }
+  return r.diverged ? kExitDiverged : kExitOk;
+}
+
+int listCommand() {
+  std::printf("Built-in scenarios (--scenario NAME):\n");
+  for (const auto& b : builtinScenarios()) {
+    const Scenario sc = builtinScenario(b.name);
+    std::printf("  %-20s %s\n", b.name, sc.description.c_str());
+  }
+  std::printf("\nKeys (--set KEY=VALUE, or in a scenario file), with the paper's defaults:\n");
+  std::printf("  %-22s %-14s %-8s %s\n", "key", "default", "unit", "allowed / meaning");
+  const Scenario def;
+  for (const auto& k : parameterKeys()) {
+    std::string value = getParameter(def, k).dump();
+    if (value.size() > 14) value = value.substr(0, 11) + "...";
+    std::printf("  %-22s %-14s %-8s %s; %s\n", k.key, value.c_str(), *k.unit ? k.unit : "-",
+                describeRange(k).c_str(), k.help);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Impedance Lab, headless: runs the paper's impedance-control experiment and others."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "impedance-lab-cli 0.1.0");
+
+  RunArgs ra;
+  CLI::App* run = app.add_subcommand("run", "Run a scenario at full speed; write CSV and a summary");
+  run->add_option("--scenario", ra.scenario,
+                  "Built-in scenario name (see `list`) or a scenario .json file")
+      ->capture_default_str();
+  run->add_option("--set", ra.sets, "Override a parameter, KEY=VALUE (repeatable), e.g. impedance.kt=50")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  run->add_option("--impedance", ra.impedance, "Impedance filter on or off")
+      ->check(CLI::IsMember({"on", "off"}));
+  run->add_option("--wall", ra.wall, "Wall on or off")->check(CLI::IsMember({"on", "off"}));
+  run->add_option("--plant", ra.plant, "Plant: analytic or box2d")
+      ->check(CLI::IsMember({"analytic", "box2d"}));
+  run->add_option("--duration", ra.duration, "Run length [s] (may outlast the trajectory)");
+  run->add_option("--step", ra.step, "Fixed step h [s]");
+  run->add_option("--sample", ra.sample, "Row interval of the CSV [s], a multiple of the step")
+      ->capture_default_str();
+  run->add_option("--csv", ra.csv, "Write rows to FILE (parameters to FILE.json beside it), or - for stdout");
+  run->add_flag("--quiet,-q", ra.quiet, "No summary (errors are still printed)");
+
+  CLI::App* list = app.add_subcommand("list", "List the built-in scenarios and every key with its default, unit and range");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  if (*run) return runCommand(ra);
+  if (*list) return listCommand();
+  return kExitBadInput;
+}
+
+}  // namespace implab::cli

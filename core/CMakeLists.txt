@@ -1,0 +1,39 @@
+# implab_core: the simulation, Qt-free by construction (it links Eigen, nlohmann-json and Box2D only).
+
+# The built-in scenarios are the JSON files under resources/scenarios, embedded as text.
+set(IMPLAB_SCENARIO_NAMES paper paper-no-impedance paper-no-wall circle waypoints-wall)
+set(IMPLAB_SCENARIO_ENTRIES "")
+set(scenario_files "")
+foreach(name IN LISTS IMPLAB_SCENARIO_NAMES)
+  set(file ${PROJECT_SOURCE_DIR}/resources/scenarios/${name}.json)
+  list(APPEND scenario_files ${file})
+  file(READ ${file} text)
+  string(APPEND IMPLAB_SCENARIO_ENTRIES "      {\"${name}\", R\"IMPLABJSON(${text})IMPLABJSON\"},\n")
+endforeach()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${scenario_files})
+configure_file(src/builtin_scenarios.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp @ONLY)
+
+add_library(implab_core STATIC
+  src/analytic_plant.cpp
+  src/arm_model.cpp
+  src/atomic_file.cpp
+  src/computed_torque.cpp
+  src/environment.cpp
+  src/impedance_filter.cpp
+  src/inverse_kinematics.cpp
+  src/plant.cpp
+  src/plant_factory.cpp
+  src/run.cpp
+  src/run_log.cpp
+  src/scenario.cpp
+  src/scenario_io.cpp
+  src/simulator.cpp
+  src/trajectory.cpp
+  src/wall.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
+target_include_directories(implab_core PUBLIC include)
+target_compile_features(implab_core PUBLIC cxx_std_20)
+target_link_libraries(implab_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE box2d::box2d implab_warnings)
+set_target_properties(implab_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

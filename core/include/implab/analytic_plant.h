@@ -1,0 +1,30 @@
+// The analytic plant: MODEL.md's equations integrated by classical RK4 in double, fixed step.
+//   θ̈ = M⁻¹ (u − Jᵀ f(X, Ẋ) − C − G),  f re-evaluated at each of the four stages.
+#pragma once
+
+#include "implab/plant.h"
+
+namespace implab {
+
+class AnalyticPlant final : public Plant {
+ public:
+  explicit AnalyticPlant(const ArmParams& arm) : arm_(arm) {}
+  PlantKind kind() const override { return PlantKind::kAnalytic; }
+  void setArm(const ArmParams& arm) override { arm_ = arm; }
+  void reset(const JointState& s) override { s_ = s; }
+  JointState state() const override { return s_; }
+  void advance(const Eigen::Vector2d& u, const Environment& env, double h) override;
+
+ protected:
+  const ArmParams& arm() const override { return arm_; }
+
+ private:
+  ArmParams arm_;
+  JointState s_;
+};
+
+// θ̈ of MODEL.md's dynamics for state s, torques u and surroundings env [rad/s²].
+Eigen::Vector2d forwardDynamics(const ArmParams& arm, const JointState& s, const Eigen::Vector2d& u,
+                                const Environment& env);
+
+}  // namespace implab

@@ -1,0 +1,64 @@
+// Planar RR arm with point masses at the link ends (../shared/MODEL.md, "Arm").
+//
+// Symbols: q = (θ1, θ2) joint angles [rad], θ1 from +X, θ2 relative to link 1, CCW positive;
+// qd = dq/dt [rad/s]; X = end-effector position in the world frame [m], Y up, base at origin.
+//
+//   X = l1 c1 + l2 c12,  Y = l1 s1 + l2 s12
+//   M(q) qdd + C(q, qd) + G(q) = u − Jᵀ(q) f
+//   M11 = (m1+m2) l1² + m2 l2² + 2 m2 l1 l2 c2,  M12 = M21 = m2 l2² + m2 l1 l2 c2,  M22 = m2 l2²
+//   h = m2 l1 l2 s2,  C1 = −h (2 qd1 qd2 + qd2²),  C2 = h qd1²
+//   G1 = (m1+m2) g l1 c1 + m2 g l2 c12,  G2 = m2 g l2 c12
+#pragma once
+
+#include <Eigen/Core>
+
+namespace implab {
+
+struct ArmParams {
+  double l1 = 0.16;  // link 1 length [m]
+  double l2 = 0.16;  // link 2 length [m]
+  double m1 = 1.0;   // point mass at the end of link 1 [kg]
+  double m2 = 1.0;   // point mass at the end of link 2 (the end effector) [kg]
+  double g = 9.81;   // gravity magnitude, acting along −Y [m/s²]
+};
+
+// Joint-space state of the arm.
+struct JointState {
+  Eigen::Vector2d q = Eigen::Vector2d::Zero();   // [rad]
+  Eigen::Vector2d qd = Eigen::Vector2d::Zero();  // [rad/s]
+};
+
+// The trigonometry of one configuration, computed once (two sincos, angle addition for θ1+θ2)
+// and shared by every quantity below, so a dynamics evaluation costs two sincos in all.
+struct ArmTrig {
+  double s1, c1, s2, c2, s12, c12;
+  static ArmTrig of(const Eigen::Vector2d& q);
+};
+
+Eigen::Vector2d forwardKinematics(const ArmParams& p, const ArmTrig& t);      // X [m]
+Eigen::Vector2d elbowPosition(const ArmParams& p, const ArmTrig& t);          // link-1 tip [m]
+Eigen::Matrix2d jacobian(const ArmParams& p, const ArmTrig& t);               // dX/dq [m/rad]
+Eigen::Matrix2d jacobianDot(const ArmParams& p, const ArmTrig& t,             // dJ/dt [m/(rad·s)]
+                            const Eigen::Vector2d& qd);
+Eigen::Matrix2d massMatrix(const ArmParams& p, const ArmTrig& t);             // M(q) [kg·m²]
+Eigen::Vector2d coriolis(const ArmParams& p, const ArmTrig& t,                // C(q, qd) [N·m]
+                         const Eigen::Vector2d& qd);
+Eigen::Vector2d gravityTorque(const ArmParams& p, const ArmTrig& t);          // G(q) [N·m]
+
+// Convenience overloads taking angles.
+Eigen::Vector2d forwardKinematics(const ArmParams& p, const Eigen::Vector2d& q);
+Eigen::Matrix2d jacobian(const ArmParams& p, const Eigen::Vector2d& q);
+Eigen::Matrix2d massMatrix(const ArmParams& p, const Eigen::Vector2d& q);
+
+// ½ qdᵀ M qd [J] and m1 g y1 + m2 g y2 [J] (zero at Y = 0).
+double kineticEnergy(const ArmParams& p, const ArmTrig& t, const Eigen::Vector2d& qd);
+double potentialEnergy(const ArmParams& p, const ArmTrig& t);
+
+// Closed-form inverse of a 2×2 matrix (M and J are 2×2; a general solver is wasted work here).
+// The caller guarantees det ≠ 0 (M is SPD; J is regular away from the reach limits).
+inline Eigen::Vector2d solve2(const Eigen::Matrix2d& A, const Eigen::Vector2d& b) {
+  const double det = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
+  return {(A(1, 1) * b(0) - A(0, 1) * b(1)) / det, (A(0, 0) * b(1) - A(1, 0) * b(0)) / det};
+}
+
+}  // namespace implab

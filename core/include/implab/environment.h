@@ -1,0 +1,39 @@
+// Everything outside the arm that pushes on its end effector: the wall and a user's perturbation.
+//
+// Forces are stated as the force f that the end effector exerts ON its surroundings [N, world
+// frame], the convention of the wall and of a wrist force sensor; the joints feel −Jᵀ f.
+// Perturbation (the GUI's Ctrl+drag, as MuJoCo's): a spring-damper from the end effector X to an
+// anchor A pulls the arm with F = k (A − X) − c Ẋ, so it contributes f = −F.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "implab/wall.h"
+
+namespace implab {
+
+struct Perturbation {
+  bool active = false;
+  Eigen::Vector2d anchor = Eigen::Vector2d::Zero();  // [m]
+  double stiffness = 200.0;                          // k [N/m]
+  double damping = 5.0;                              // c [N·s/m]
+};
+
+struct Environment {
+  WallParams wall;
+  Perturbation perturbation;
+};
+
+struct EndEffectorForces {
+  WallContact wall;                                     // includes the wall's force
+  Eigen::Vector2d perturbation = Eigen::Vector2d::Zero();  // f of the perturbation [N]
+  Eigen::Vector2d total() const { return wall.force + perturbation; }
+};
+
+Eigen::Vector2d perturbationForce(const Perturbation& p, const Eigen::Vector2d& x,
+                                  const Eigen::Vector2d& xd);
+
+EndEffectorForces endEffectorForces(const Environment& env, const Eigen::Vector2d& x,
+                                    const Eigen::Vector2d& xd);
+
+}  // namespace implab

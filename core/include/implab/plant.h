@@ -1,0 +1,40 @@
+// The plant: the arm's joint dynamics with its surroundings (../shared/MODEL.md, "Arm"):
+//   M(θ) θ̈ + C(θ, θ̇) + G(θ) = u − Jᵀ(θ) f(X, Ẋ)
+// Inputs: joint torques u [N·m], held constant over the step, and the Environment whose forces f
+// are evaluated by the plant itself, at every stage of its integrator. Output: the joint state.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "implab/arm_model.h"
+#include "implab/environment.h"
+
+namespace implab {
+
+enum class PlantKind { kAnalytic, kBox2D };
+const char* plantKindName(PlantKind k);
+bool parsePlantKind(const std::string& name, PlantKind* out);
+
+class Plant {
+ public:
+  virtual ~Plant() = default;
+  virtual PlantKind kind() const = 0;
+  // New arm parameters, taking effect from the next step; the joint state is kept.
+  virtual void setArm(const ArmParams& arm) = 0;
+  virtual void reset(const JointState& s) = 0;
+  virtual JointState state() const = 0;
+  // The surroundings changed (wall moved, toggled, perturbation); a plant that models them with
+  // bodies of its own rebuilds them here. advance() is always given the current environment too.
+  virtual void setEnvironment(const Environment& /*env*/) {}
+  // Advances over [t, t + h] with u held constant.
+  virtual void advance(const Eigen::Vector2d& u, const Environment& env, double h) = 0;
+  // The end-effector forces at the current state, as a force sensor would read them. By default
+  // the shared environment model at the current state; a plant with its own contact overrides it.
+  virtual EndEffectorForces sense(const Environment& env) const;
+
+ protected:
+  virtual const ArmParams& arm() const = 0;
+};
+
+}  // namespace implab

@@ -1,0 +1,33 @@
+// What a run leaves behind: CSV rows of snapshots, and summary statistics.
+//
+// CSV columns (SI units; f is the force of the arm on the wall, MODEL.md's sign):
+//   t,x,y,xd,yd,xr,yr,fx,fy,q1,q2,dq1,dq2,u1,u2,vx,vy,ex,ey,penetration,contact,out_of_reach,
+//   kinetic,potential
+// (xd, yd) is the desired Pd, (xr, yr) the modified Pr = Pd − e before any reach clamp, (vx, vy)
+// the end-effector velocity, (ex, ey) the impedance filter's e. Numbers are written in the shortest
+// form that reads back to the same double, with '.' whatever the locale.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+
+#include "implab/simulator.h"
+
+namespace implab {
+
+std::string_view csvHeader();  // with its newline
+void appendCsvRow(std::string* out, const Snapshot& s);
+
+// Figures a user asks of a run, accumulated one snapshot at a time.
+struct RunStats {
+  double first_contact_t = -1.0;  // [s], −1 when the arm never touched the wall
+  double peak_force = 0.0;        // max |f| [N]
+  double final_force = 0.0;       // |f| at the last snapshot [N]
+  double peak_penetration = 0.0;  // max δ [m]
+  double time_out_of_reach = 0.0; // [s]
+  void add(const Snapshot& s, double h);
+  nlohmann::ordered_json toJson() const;
+};
+
+}  // namespace implab

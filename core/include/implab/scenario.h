@@ -1,0 +1,87 @@
+// A scenario: every parameter of a run, the paper's values as defaults (../shared/MODEL.md).
+//
+// Parameters are addressed by dotted keys (arm.l1, impedance.kt, ...), the same in scenario files
+// and on the command line. The table of keys (parameterKeys()) is the one place that knows each
+// key's unit, allowed range and field; validation, JSON I/O, --set and `list` all read it.
+#pragma once
+
+#include <nlohmann/json_fwd.hpp>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "implab/arm_model.h"
+#include "implab/computed_torque.h"
+#include "implab/impedance_filter.h"
+#include "implab/plant.h"
+#include "implab/trajectory.h"
+#include "implab/wall.h"
+
+namespace implab {
+
+struct SimParams {
+  double step = 1e-4;                       // fixed step h [s]
+  double duration = 15.0;                   // run length [s]
+  PlantKind plant = PlantKind::kAnalytic;   // which plant integrates the arm
+};
+
+struct Scenario {
+  std::string name = "paper";
+  std::string description;
+  ArmParams arm;
+  ControlGains control;
+  ImpedanceParams impedance;
+  WallParams wall;
+  TrajectoryParams trajectory;
+  SimParams sim;
+};
+
+// Bad input: names the key (field), the value and what is allowed.
+class ScenarioError : public std::invalid_argument {
+ public:
+  ScenarioError(std::string field, const std::string& message)
+      : std::invalid_argument(message), field_(std::move(field)) {}
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
+};
+
+enum class KeyType {
+  kNumber,   // a finite number in [min, max]
+  kAxes,     // per-axis (X, Y): a number for both, or [x, y]; each in [min, max]
+  kBool,     // true/false (on/off accepted on the command line)
+  kChoice,   // one of `choices`, '|'-separated
+  kPoints,   // a list of [x, y] points, each coordinate in [min, max]
+};
+
+struct ParamKey {
+  const char* key;
+  KeyType type;
+  const char* unit;
+  double min, max;
+  const char* choices;
+  const char* help;
+};
+
+const std::vector<ParamKey>& parameterKeys();
+const ParamKey* findParameterKey(std::string_view key);
+
+// Reads and writes one parameter as JSON. set throws ScenarioError (wrong type, out of range,
+// unknown key) and leaves the scenario unchanged when it does.
+nlohmann::json getParameter(const Scenario& sc, const ParamKey& key);
+void setParameter(Scenario& sc, std::string_view key, const nlohmann::json& value);
+
+// "key=value" as on the command line; the value is JSON when it parses as JSON, text otherwise.
+void applyOverride(Scenario& sc, std::string_view assignment);
+
+// Every check in one place: each key's range, then what no single key can say (the trajectory's
+// shape, the sampled inner loop's stability, the initial target within reach). Throws
+// ScenarioError.
+void validate(const Scenario& sc);
+
+// The allowed-range phrase of a key, e.g. "0.001 to 1000 kg".
+std::string describeRange(const ParamKey& key);
+
+}  // namespace implab

@@ -1,0 +1,36 @@
+// Scenario files (JSON) and the built-in scenarios.
+//
+// A file is an object whose keys are sections with parameters ({"impedance": {"kt": 90}}) or
+// dotted keys ({"impedance.kt": 90}), plus optional "name" and "description". Keys that are not
+// set keep the paper's values. Unknown keys are errors. A run's JSON sidecar (with "scenario" and
+// "run") is accepted too, so a run can be reproduced from its output.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "implab/scenario.h"
+
+namespace implab {
+
+Scenario scenarioFromJson(const nlohmann::json& j);
+Scenario parseScenario(const std::string& text, const std::string& origin);
+nlohmann::json scenarioToJson(const Scenario& sc);
+nlohmann::ordered_json orderedScenarioJson(const Scenario& sc);  // keys in table order
+std::string scenarioToText(const Scenario& sc);  // pretty JSON, newline-terminated
+
+// Reads a file; throws ScenarioError with the path on I/O or parse failure.
+Scenario loadScenarioFile(const std::string& path);
+
+struct BuiltinScenario {
+  const char* name;
+  const char* json;  // the text of resources/scenarios/<name>.json, embedded at build time
+};
+const std::vector<BuiltinScenario>& builtinScenarios();
+bool isBuiltinScenario(const std::string& name);
+Scenario builtinScenario(const std::string& name);  // throws ScenarioError for unknown names
+// A built-in name, or else a file path.
+Scenario loadScenario(const std::string& name_or_path);
+
+}  // namespace implab

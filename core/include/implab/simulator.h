@@ -1,0 +1,97 @@
+// The closed loop of the paper, wired in one place, stepped at a fixed step h.
+//
+//            Pd, ṗd, p̈d                Pr, ṗr, p̈r            θd, θ̇d, θ̈d           u
+//  Trajectory ──────────► Impedance ──────────► Inverse ──────────► Computed ─────► Plant ──┐
+//                          filter  ▲            kinematics            torque  ▲    (RK4 or  │ θ, θ̇
+//                                  │ f (sensed)                               │    Box2D)   │
+//                                  └──────────── Environment (wall, ◄─────────┴─────────────┘
+//                                                perturbation) at X(θ), Ẋ
+//
+// Step k, in MODEL.md's order: sense θ, θ̇, f_k at t_k; ë_k from the filter; Pr, ṗr, p̈r; IK; u_k.
+// Then the plant advances over [t_k, t_k + h] with u_k held (the environment force evaluated at each
+// integrator stage); then the filter's semi-implicit Euler update. The snapshot always describes
+// the current state together with the control computed from it, so the last one is complete too.
+//
+// Every parameter can change between two steps (setScenario); nothing else is reset. A state that
+// turns non-finite or runaway stops the run with status kDiverged and a message saying when and why.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "implab/analytic_plant.h"
+#include "implab/scenario.h"
+
+namespace implab {
+
+struct Snapshot {
+  long step = 0;                                     // k
+  double t = 0.0;                                    // [s]
+  JointState joints;                                 // θ [rad], θ̇ [rad/s]
+  Eigen::Vector2d x = Eigen::Vector2d::Zero();       // end effector X [m]
+  Eigen::Vector2d xd = Eigen::Vector2d::Zero();      // Ẋ [m/s]
+  Eigen::Vector2d elbow = Eigen::Vector2d::Zero();   // link-1 tip [m]
+  Eigen::Vector2d pd = Eigen::Vector2d::Zero();      // desired Pd [m]
+  Eigen::Vector2d pr = Eigen::Vector2d::Zero();      // modified Pr = Pd − e, before the reach clamp [m]
+  Eigen::Vector2d e = Eigen::Vector2d::Zero();       // impedance filter e [m]
+  Eigen::Vector2d f = Eigen::Vector2d::Zero();       // sensed force of the arm on its surroundings [N]
+  Eigen::Vector2d f_wall = Eigen::Vector2d::Zero();  // the wall's part of f [N]
+  Eigen::Vector2d u = Eigen::Vector2d::Zero();       // joint torques u_k [N·m]
+  Eigen::Vector2d q_ref = Eigen::Vector2d::Zero();   // θd [rad]
+  double penetration = 0.0;                          // δ [m] (negative: distance to the face)
+  bool contact = false;
+  bool out_of_reach = false;                         // Pr was clamped onto the reach limits
+  double kinetic = 0.0, potential = 0.0;             // [J]
+};
+
+enum class SimStatus { kRunning, kDiverged };
+
+class Simulator {
+ public:
+  // Validates (throws ScenarioError) and starts at the scenario's initial state, t = 0.
+  explicit Simulator(const Scenario& sc);
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  // Live change between two steps: validates first and throws, changing nothing, if invalid.
+  // The state, time and filter state are kept (a plant change carries θ, θ̇ over).
+  void setScenario(const Scenario& sc);
+  const Scenario& scenario() const { return sc_; }
+
+  // The user's perturbation of the end effector (environment.h); takes effect at once.
+  void setPerturbation(const Perturbation& p);
+
+  // Back to t = 0: θ = IK(Pd(0)), θ̇ = 0, e = ė = 0; clears a divergence.
+  void reset();
+
+  // Advances one step; returns false (and does nothing) once the run has diverged.
+  bool step();
+
+  const Snapshot& snapshot() const { return snap_; }
+  SimStatus status() const { return status_; }
+  const std::string& statusMessage() const { return message_; }
+  PlantKind plantKind() const { return plant_->kind(); }
+
+ private:
+  void evaluate();  // sensing, filter, IK and torque for the current state, into snap_
+  void checkDivergence();
+
+  Scenario sc_;
+  Environment env_;
+  std::unique_ptr<Trajectory> trajectory_;
+  std::unique_ptr<Plant> plant_;
+  ImpedanceState filter_;
+  Eigen::Vector2d edd_ = Eigen::Vector2d::Zero();  // ë_k of the current snapshot
+  long k_ = 0;          // step count since reset
+  long k_anchor_ = 0;   // step index at which t_anchor_ holds (moved when h changes)
+  double t_anchor_ = 0.0;
+  Snapshot snap_;
+  SimStatus status_ = SimStatus::kRunning;
+  std::string message_;
+};
+
+// The initial joint state of a scenario: θ = IK(Pd(0)), θ̇ = 0.
+JointState initialState(const Scenario& sc);
+
+}  // namespace implab

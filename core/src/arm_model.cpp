@@ -1,0 +1,82 @@
+#include "implab/arm_model.h"
+
+#include <cmath>
+
+namespace implab {
+
+ArmTrig ArmTrig::of(const Eigen::Vector2d& q) {
+  ArmTrig t{};
+  t.s1 = std::sin(q(0));
+  t.c1 = std::cos(q(0));
+  t.s2 = std::sin(q(1));
+  t.c2 = std::cos(q(1));
+  // Angle addition instead of a third sincos: the step's cost is dominated by trigonometry.
+  t.s12 = t.s1 * t.c2 + t.c1 * t.s2;
+  t.c12 = t.c1 * t.c2 - t.s1 * t.s2;
+  return t;
+}
+
+Eigen::Vector2d forwardKinematics(const ArmParams& p, const ArmTrig& t) {
+  return {p.l1 * t.c1 + p.l2 * t.c12, p.l1 * t.s1 + p.l2 * t.s12};
+}
+
+Eigen::Vector2d elbowPosition(const ArmParams& p, const ArmTrig& t) {
+  return {p.l1 * t.c1, p.l1 * t.s1};
+}
+
+Eigen::Matrix2d jacobian(const ArmParams& p, const ArmTrig& t) {
+  Eigen::Matrix2d J;
+  J << -p.l1 * t.s1 - p.l2 * t.s12, -p.l2 * t.s12,  //
+      p.l1 * t.c1 + p.l2 * t.c12, p.l2 * t.c12;
+  return J;
+}
+
+Eigen::Matrix2d jacobianDot(const ArmParams& p, const ArmTrig& t, const Eigen::Vector2d& qd) {
+  const double w1 = qd(0);
+  const double w12 = qd(0) + qd(1);
+  Eigen::Matrix2d Jd;
+  Jd << -p.l1 * t.c1 * w1 - p.l2 * t.c12 * w12, -p.l2 * t.c12 * w12,  //
+      -p.l1 * t.s1 * w1 - p.l2 * t.s12 * w12, -p.l2 * t.s12 * w12;
+  return Jd;
+}
+
+Eigen::Matrix2d massMatrix(const ArmParams& p, const ArmTrig& t) {
+  const double m2l2l2 = p.m2 * p.l2 * p.l2;
+  const double m2l1l2c2 = p.m2 * p.l1 * p.l2 * t.c2;
+  Eigen::Matrix2d M;
+  M << (p.m1 + p.m2) * p.l1 * p.l1 + m2l2l2 + 2.0 * m2l1l2c2, m2l2l2 + m2l1l2c2,  //
+      m2l2l2 + m2l1l2c2, m2l2l2;
+  return M;
+}
+
+Eigen::Vector2d coriolis(const ArmParams& p, const ArmTrig& t, const Eigen::Vector2d& qd) {
+  const double h = p.m2 * p.l1 * p.l2 * t.s2;
+  return {-h * (2.0 * qd(0) * qd(1) + qd(1) * qd(1)), h * qd(0) * qd(0)};
+}
+
+Eigen::Vector2d gravityTorque(const ArmParams& p, const ArmTrig& t) {
+  const double g2 = p.m2 * p.g * p.l2 * t.c12;
+  return {(p.m1 + p.m2) * p.g * p.l1 * t.c1 + g2, g2};
+}
+
+Eigen::Vector2d forwardKinematics(const ArmParams& p, const Eigen::Vector2d& q) {
+  return forwardKinematics(p, ArmTrig::of(q));
+}
+Eigen::Matrix2d jacobian(const ArmParams& p, const Eigen::Vector2d& q) {
+  return jacobian(p, ArmTrig::of(q));
+}
+Eigen::Matrix2d massMatrix(const ArmParams& p, const Eigen::Vector2d& q) {
+  return massMatrix(p, ArmTrig::of(q));
+}
+
+double kineticEnergy(const ArmParams& p, const ArmTrig& t, const Eigen::Vector2d& qd) {
+  return 0.5 * qd.dot(massMatrix(p, t) * qd);
+}
+
+double potentialEnergy(const ArmParams& p, const ArmTrig& t) {
+  const double y1 = p.l1 * t.s1;
+  const double y2 = y1 + p.l2 * t.s12;
+  return p.m1 * p.g * y1 + p.m2 * p.g * y2;
+}
+
+}  // namespace implab

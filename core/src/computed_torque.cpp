@@ -1,0 +1,31 @@
+#include "implab/computed_torque.h"
+
+#include <cmath>
+#include <complex>
+
+namespace implab {
+
+double wrapAngle(double a) {
+  if (a > -M_PI && a <= M_PI) return a;  // the common case, exact
+  a = std::remainder(a, 2.0 * M_PI);
+  return a <= -M_PI ? a + 2.0 * M_PI : a;
+}
+
+Eigen::Vector2d computedTorque(const ArmParams& arm, const ControlGains& gains,
+                               const JointState& s, const JointReference& ref) {
+  const ArmTrig t = ArmTrig::of(s.q);
+  const Eigen::Vector2d e(wrapAngle(ref.q(0) - s.q(0)), wrapAngle(ref.q(1) - s.q(1)));
+  const Eigen::Vector2d a = ref.qdd + gains.kv * (ref.qd - s.qd) + gains.kp * e;
+  return massMatrix(arm, t) * a + coriolis(arm, t, s.qd) + gravityTorque(arm, t);
+}
+
+double innerLoopSpectralRadius(double kp, double kv, double h) {
+  const double a11 = 1.0 - 0.5 * kp * h * h, a12 = h - 0.5 * kv * h * h;
+  const double a21 = -kp * h, a22 = 1.0 - kv * h;
+  const double half_trace = 0.5 * (a11 + a22);
+  const double det = a11 * a22 - a12 * a21;
+  const std::complex<double> root = std::sqrt(std::complex<double>(half_trace * half_trace - det));
+  return std::max(std::abs(half_trace + root), std::abs(half_trace - root));
+}
+
+}  // namespace implab

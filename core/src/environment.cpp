@@ -1,0 +1,19 @@
+#include "implab/environment.h"
+
+namespace implab {
+
+Eigen::Vector2d perturbationForce(const Perturbation& p, const Eigen::Vector2d& x,
+                                  const Eigen::Vector2d& xd) {
+  if (!p.active) return Eigen::Vector2d::Zero();
+  return -(p.stiffness * (p.anchor - x) - p.damping * xd);
+}
+
+EndEffectorForces endEffectorForces(const Environment& env, const Eigen::Vector2d& x,
+                                    const Eigen::Vector2d& xd) {
+  EndEffectorForces f;
+  f.wall = wallContact(env.wall, x, xd);
+  f.perturbation = perturbationForce(env.perturbation, x, xd);
+  return f;
+}
+
+}  // namespace implab

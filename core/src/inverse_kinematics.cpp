@@ -1,0 +1,60 @@
+#include "implab/inverse_kinematics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace implab {
+
+namespace {
+// Moves p radially into the annulus of reach; returns the unit radial direction used.
+bool clampToReach(const ArmParams& arm, Eigen::Vector2d* p, Eigen::Vector2d* radial) {
+  const double r_max = arm.l1 + arm.l2 - kReachMargin;
+  const double r_min = std::abs(arm.l1 - arm.l2) + kReachMargin;
+  const double r = p->norm();
+  *radial = r < 1e-12 ? Eigen::Vector2d(1.0, 0.0) : Eigen::Vector2d(*p / r);
+  if (r > r_max) {
+    *p = r_max * *radial;
+    return true;
+  }
+  if (r < r_min) {
+    *p = r_min * *radial;
+    return true;
+  }
+  return false;
+}
+
+Eigen::Vector2d ikAngles(const ArmParams& arm, const Eigen::Vector2d& p) {
+  double D = (p.squaredNorm() - arm.l1 * arm.l1 - arm.l2 * arm.l2) / (2.0 * arm.l1 * arm.l2);
+  D = std::clamp(D, -1.0, 1.0);  // guards round-off at the clamped limits only
+  const double s2 = std::sqrt(1.0 - D * D);  // sin θ2 ≥ 0: the elbow branch; cos θ2 = D
+  const double q2 = std::atan2(s2, D);
+  const double q1 = std::atan2(p(1), p(0)) - std::atan2(arm.l2 * s2, arm.l1 + arm.l2 * D);
+  return {q1, q2};
+}
+}  // namespace
+
+Eigen::Vector2d inverseKinematicsPosition(const ArmParams& arm, const Eigen::Vector2d& p,
+                                          bool* clamped) {
+  Eigen::Vector2d target = p, radial;
+  const bool c = clampToReach(arm, &target, &radial);
+  if (clamped) *clamped = c;
+  return ikAngles(arm, target);
+}
+
+JointReference inverseKinematics(const ArmParams& arm, const CartesianSample& target) {
+  JointReference ref;
+  Eigen::Vector2d p = target.p, v = target.v, a = target.a, radial;
+  ref.out_of_reach = clampToReach(arm, &p, &radial);
+  if (ref.out_of_reach) {
+    v -= radial.dot(v) * radial;
+    a -= radial.dot(a) * radial;
+  }
+  ref.q = ikAngles(arm, p);
+  const ArmTrig trig = ArmTrig::of(ref.q);
+  const Eigen::Matrix2d J = jacobian(arm, trig);
+  ref.qd = solve2(J, v);
+  ref.qdd = solve2(J, a - jacobianDot(arm, trig, ref.qd) * ref.qd);
+  return ref;
+}
+
+}  // namespace implab

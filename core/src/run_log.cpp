@@ -1,0 +1,57 @@
+#include "implab/run_log.h"
+
+#include <algorithm>
+#include <charconv>
+
+namespace implab {
+
+namespace {
+void put(std::string* out, double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest round-trip, locale-free
+  out->append(buf, r.ptr);
+  out->push_back(',');
+}
+}  // namespace
+
+std::string_view csvHeader() {
+  return "t,x,y,xd,yd,xr,yr,fx,fy,q1,q2,dq1,dq2,u1,u2,vx,vy,ex,ey,penetration,contact,out_of_reach,"
+         "kinetic,potential\n";
+}
+
+void appendCsvRow(std::string* out, const Snapshot& s) {
+  put(out, s.t);
+  for (const Eigen::Vector2d* v : {&s.x, &s.pd, &s.pr, &s.f, &s.joints.q, &s.joints.qd, &s.u, &s.xd,
+                                   &s.e}) {
+    put(out, (*v)(0));
+    put(out, (*v)(1));
+  }
+  put(out, s.penetration);
+  out->append(s.contact ? "1," : "0,");
+  out->append(s.out_of_reach ? "1," : "0,");
+  put(out, s.kinetic);
+  put(out, s.potential);
+  out->back() = '\n';
+}
+
+void RunStats::add(const Snapshot& s, double h) {
+  const double f = s.f.norm();
+  if (s.contact && first_contact_t < 0.0) first_contact_t = s.t;
+  peak_force = std::max(peak_force, f);
+  final_force = f;
+  peak_penetration = std::max(peak_penetration, s.penetration);
+  if (s.out_of_reach) time_out_of_reach += h;
+}
+
+nlohmann::ordered_json RunStats::toJson() const {
+  nlohmann::ordered_json j;
+  j["first_contact_s"] = first_contact_t < 0.0 ? nlohmann::ordered_json(nullptr)
+                                               : nlohmann::ordered_json(first_contact_t);
+  j["peak_force_n"] = peak_force;
+  j["final_force_n"] = final_force;
+  j["peak_penetration_m"] = peak_penetration;
+  j["time_out_of_reach_s"] = time_out_of_reach;
+  return j;
+}
+
+}  // namespace implab

@@ -1,0 +1,109 @@
+#include "implab/scenario_io.h"
+
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace implab {
+
+namespace {
+
+// Flattens {"a": {"b": 1}, "c.d": 2} into {"a.b": 1, "c.d": 2}, in file order of appearance.
+void flatten(const nlohmann::json& j, const std::string& prefix,
+             std::vector<std::pair<std::string, nlohmann::json>>* out) {
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
+    if (it->is_object()) flatten(*it, key, out);
+    else out->emplace_back(key, *it);
+  }
+}
+
+std::string sectionOf(const std::string& key) { return key.substr(0, key.find('.')); }
+
+}  // namespace
+
+Scenario scenarioFromJson(const nlohmann::json& in) {
+  if (!in.is_object()) throw ScenarioError("", "a scenario must be a JSON object");
+  // A run's sidecar holds the scenario under "scenario".
+  const nlohmann::json& j = in.contains("scenario") && in.contains("run") ? in["scenario"] : in;
+  Scenario sc;
+  std::vector<std::pair<std::string, nlohmann::json>> values;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (it.key() == "name" || it.key() == "description") {
+      if (!it->is_string()) throw ScenarioError(it.key(), it.key() + " must be a string");
+      (it.key() == "name" ? sc.name : sc.description) = it->get<std::string>();
+    } else if (it->is_object()) {
+      flatten(*it, it.key(), &values);
+    } else {
+      values.emplace_back(it.key(), *it);
+    }
+  }
+  for (const auto& [key, value] : values) setParameter(sc, key, value);
+  validate(sc);
+  return sc;
+}
+
+Scenario parseScenario(const std::string& text, const std::string& origin) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw ScenarioError("", origin + ": not valid JSON: " + e.what());
+  }
+  try {
+    return scenarioFromJson(j);
+  } catch (const ScenarioError& e) {
+    throw ScenarioError(e.field(), origin + ": " + e.what());
+  }
+}
+
+// ordered_json keeps the table's order, so saved files read like the README's table.
+nlohmann::ordered_json orderedScenarioJson(const Scenario& sc) {
+  nlohmann::ordered_json out;
+  out["name"] = sc.name;
+  if (!sc.description.empty()) out["description"] = sc.description;
+  for (const auto& k : parameterKeys()) {
+    const std::string key = k.key;
+    const std::string section = sectionOf(key);
+    out[section][key.substr(section.size() + 1)] = getParameter(sc, k);
+  }
+  return out;
+}
+
+nlohmann::json scenarioToJson(const Scenario& sc) {
+  return nlohmann::json::parse(orderedScenarioJson(sc).dump());
+}
+
+std::string scenarioToText(const Scenario& sc) { return orderedScenarioJson(sc).dump(2) + "\n"; }
+
+Scenario loadScenarioFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError("", "cannot read scenario file '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parseScenario(text.str(), path);
+}
+
+bool isBuiltinScenario(const std::string& name) {
+  for (const auto& b : builtinScenarios())
+    if (name == b.name) return true;
+  return false;
+}
+
+Scenario builtinScenario(const std::string& name) {
+  for (const auto& b : builtinScenarios())
+    if (name == b.name) return parseScenario(b.json, "built-in scenario " + name);
+  std::string names;
+  for (const auto& b : builtinScenarios()) names += std::string(names.empty() ? "" : ", ") + b.name;
+  throw ScenarioError("scenario", "unknown scenario '" + name + "': built-in ones are " + names +
+                                      ", or give a .json file");
+}
+
+Scenario loadScenario(const std::string& name_or_path) {
+  if (isBuiltinScenario(name_or_path)) return builtinScenario(name_or_path);
+  if (name_or_path.find('/') == std::string::npos && name_or_path.find(".json") == std::string::npos)
+    return builtinScenario(name_or_path);  // not a path: report it as an unknown name
+  return loadScenarioFile(name_or_path);
+}
+
+}  // namespace implab
