@@ -10,3 +10,17 @@ function(implab_add_test name)
 endfunction()
 
 implab_add_test(arm_model_test core/arm_model_test.cpp)
+implab_add_test(inverse_kinematics_test core/inverse_kinematics_test.cpp)
+implab_add_test(wall_test core/wall_test.cpp)
+implab_add_test(trajectory_test core/trajectory_test.cpp)
+implab_add_test(impedance_filter_test core/impedance_filter_test.cpp)
+implab_add_test(computed_torque_test core/computed_torque_test.cpp)
+implab_add_test(scenario_test core/scenario_test.cpp)
+implab_add_test(simulator_test core/simulator_test.cpp)
+
+# The CLI, run as a user would run it.
+add_executable(cli_test app/cli_test.cpp)
+target_link_libraries(cli_test PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json implab_warnings)
+target_compile_definitions(cli_test PRIVATE IMPLAB_CLI="$<TARGET_FILE:impedance-lab-cli>")
+add_dependencies(cli_test impedance-lab-cli)
+gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)

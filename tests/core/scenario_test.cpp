@@ -1,0 +1,154 @@
+// Scenarios: the paper's values, the JSON format, and the errors for every class of bad input.
+#include "implab/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include "implab/scenario_io.h"
+
+namespace implab {
+namespace {
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+TEST(Scenario, DefaultsAreThePapersValues) {
+  const Scenario sc;
+  EXPECT_EQ(sc.arm.l1, 0.16);
+  EXPECT_EQ(sc.arm.m2, 1.0);
+  EXPECT_EQ(sc.control.kp, 4000.0);
+  EXPECT_EQ(sc.control.kv, 2000.0);
+  EXPECT_EQ(sc.impedance.mt, Eigen::Vector2d(2, 2));
+  EXPECT_EQ(sc.impedance.dt, Eigen::Vector2d(2, 2));
+  EXPECT_EQ(sc.impedance.kt, Eigen::Vector2d(90, 90));
+  EXPECT_EQ(sc.wall.ke, 2000.0);
+  EXPECT_EQ(sc.wall.be, 0.1);
+  EXPECT_EQ(sc.sim.step, 1e-4);
+  EXPECT_NO_THROW(validate(sc));
+}
+
+TEST(Scenario, PaperFileEqualsTheDefaults) {
+  Scenario file = builtinScenario("paper");
+  file.description.clear();  // the only thing a file adds to the defaults
+  EXPECT_EQ(scenarioToJson(file), scenarioToJson(Scenario{})) << scenarioToText(file);
+}
+
+TEST(Scenario, BuiltinVariantsDifferOnlyWhereNamed) {
+  EXPECT_FALSE(builtinScenario("paper-no-impedance").impedance.enabled);
+  EXPECT_TRUE(builtinScenario("paper-no-impedance").wall.enabled);
+  EXPECT_FALSE(builtinScenario("paper-no-wall").wall.enabled);
+  for (const auto& b : builtinScenarios()) EXPECT_NO_THROW(builtinScenario(b.name)) << b.name;
+}
+
+TEST(Scenario, TextRoundTripIsExact) {
+  Scenario sc;
+  sc.impedance.kt = Eigen::Vector2d(50, 75.5);
+  sc.wall.normal_deg = 170.25;
+  sc.trajectory.kind = TrajectoryKind::kWaypoints;
+  sc.trajectory.points = {{0.1, 0.1}, {0.2, 0.0}, {0.1, -0.1}};
+  sc.trajectory.speed = 0.1;
+  sc.trajectory.blend = 0.2;
+  const Scenario back = parseScenario(scenarioToText(sc), "test");
+  EXPECT_EQ(scenarioToJson(back), scenarioToJson(sc));
+}
+
+TEST(Scenario, DottedAndNestedKeysMeanTheSame) {
+  const Scenario a = parseScenario(R"({"impedance": {"kt": 50}, "wall.x": 0.22})", "a");
+  const Scenario b = parseScenario(R"({"impedance.kt": 50, "wall": {"x": 0.22}})", "b");
+  EXPECT_EQ(scenarioToJson(a), scenarioToJson(b));
+  EXPECT_EQ(a.impedance.kt, Eigen::Vector2d(50, 50));
+}
+
+TEST(Scenario, UnknownKeyIsAnErrorWithASuggestion) {
+  const std::string msg = errorOf([] { parseScenario(R"({"impedance": {"kk": 5}})", "f.json"); });
+  EXPECT_TRUE(contains(msg, "f.json")) << msg;
+  EXPECT_TRUE(contains(msg, "unknown key 'impedance.kk'")) << msg;
+  EXPECT_TRUE(contains(msg, "did you mean 'impedance.kt'")) << msg;
+}
+
+TEST(Scenario, OutOfRangeNamesFieldValueAndRange) {
+  Scenario sc;
+  const std::string msg = errorOf([&] { setParameter(sc, "impedance.mt", -1.0); });
+  EXPECT_TRUE(contains(msg, "impedance.mt = -1")) << msg;
+  EXPECT_TRUE(contains(msg, "allowed 0.001 to 10000 kg")) << msg;
+  EXPECT_EQ(sc.impedance.mt, Eigen::Vector2d(2, 2));  // unchanged
+}
+
+TEST(Scenario, WrongTypesAreRefused) {
+  Scenario sc;
+  EXPECT_TRUE(contains(errorOf([&] { setParameter(sc, "wall.ke", "stiff"); }), "not a number"));
+  EXPECT_TRUE(contains(errorOf([&] { setParameter(sc, "wall.enabled", 3); }), "not a boolean"));
+  EXPECT_TRUE(contains(errorOf([&] { setParameter(sc, "sim.plant", "mujoco"); }),
+                       "one of analytic,box2d"));
+  EXPECT_TRUE(contains(errorOf([&] { setParameter(sc, "impedance.kt", nlohmann::json::array({1, 2, 3})); }),
+                       "[x, y]"));
+  EXPECT_TRUE(contains(errorOf([&] { setParameter(sc, "trajectory.points", nlohmann::json::parse("[[1]]")); }),
+                       "[x, y]"));
+  const std::string before = scenarioToText(sc);
+  EXPECT_EQ(scenarioToText(sc), before);
+}
+
+TEST(Scenario, NonFiniteNumbersAreRefused) {
+  Scenario sc;
+  sc.wall.ke = std::nan("");
+  EXPECT_TRUE(contains(errorOf([&] { validate(sc); }), "wall.ke"));
+}
+
+TEST(Scenario, UnstableInnerLoopIsRefused) {
+  Scenario sc;
+  sc.sim.step = 1e-3;  // MODEL.md: exactly marginal with the paper's gains, so refused
+  const std::string msg = errorOf([&] { validate(sc); });
+  EXPECT_TRUE(contains(msg, "sim.step = 0.001")) << msg;
+  EXPECT_TRUE(contains(msg, "unstable")) << msg;
+  sc.sim.step = 9e-4;
+  EXPECT_NO_THROW(validate(sc));
+}
+
+TEST(Scenario, OverrideParsesJsonOrWords) {
+  Scenario sc;
+  applyOverride(sc, "impedance.kt=[10,20]");
+  EXPECT_EQ(sc.impedance.kt, Eigen::Vector2d(10, 20));
+  applyOverride(sc, "wall.enabled=off");
+  EXPECT_FALSE(sc.wall.enabled);
+  applyOverride(sc, "trajectory.type=circle");
+  EXPECT_EQ(sc.trajectory.kind, TrajectoryKind::kCircle);
+  EXPECT_TRUE(contains(errorOf([&] { applyOverride(sc, "impedance.kt"); }), "not KEY=VALUE"));
+  EXPECT_TRUE(contains(errorOf([&] { applyOverride(sc, "=5"); }), "not KEY=VALUE"));
+}
+
+TEST(Scenario, RigidWallNeedsTheBox2DPlant) {
+  Scenario sc;
+  sc.wall.rigid = true;
+  EXPECT_TRUE(contains(errorOf([&] { validate(sc); }), "wall.rigid"));
+}
+
+TEST(Scenario, MalformedJsonNamesTheOrigin) {
+  const std::string msg = errorOf([] { parseScenario("{ \"wall\": ", "broken.json"); });
+  EXPECT_TRUE(contains(msg, "broken.json: not valid JSON")) << msg;
+  EXPECT_TRUE(contains(errorOf([] { parseScenario("[1, 2]", "x"); }), "JSON object"));
+}
+
+TEST(Scenario, EveryKeyIsListedWithUnitAndRange) {
+  for (const ParamKey& k : parameterKeys()) {
+    EXPECT_FALSE(describeRange(k).empty()) << k.key;
+    EXPECT_NE(findParameterKey(k.key), nullptr);
+    EXPECT_NO_THROW(getParameter(Scenario{}, k)) << k.key;
+  }
+  for (const char* key : {"arm.l1", "arm.l2", "arm.m1", "arm.m2", "arm.g", "control.kp",
+                          "control.kv", "impedance.enabled", "impedance.mt", "impedance.dt",
+                          "impedance.kt", "wall.enabled", "wall.x", "wall.y", "wall.normal_deg",
+                          "wall.ke", "wall.be", "sim.step", "sim.duration", "sim.plant"})
+    EXPECT_NE(findParameterKey(key), nullptr) << key;
+}
+
+}  // namespace
+}  // namespace implab
