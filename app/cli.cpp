@@ -91,8 +91,10 @@ int runCommand(const RunArgs& a) {
   std::string buf;
   buf.reserve(1 << 17);
   auto flush = [&] {
-    if (csv_file) csv_file->write(buf);
-    else if (to_stdout) std::fwrite(buf.data(), 1, buf.size(), stdout);
+    if (csv_file)
+      csv_file->write(buf);
+    else if (to_stdout)
+      std::fwrite(buf.data(), 1, buf.size(), stdout);
     buf.clear();
   };
   const bool write_rows = csv_file || to_stdout;
@@ -116,7 +118,8 @@ int runCommand(const RunArgs& a) {
     r = runToEnd(*sim, opts);
     flush();
     if (show_progress) std::fprintf(stderr, "\r               \r");
-    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (csv_file) {
       nlohmann::ordered_json side;
       side["scenario"] = orderedScenarioJson(sc);
@@ -165,16 +168,19 @@ int listCommand() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Impedance Lab, headless: runs the paper's impedance-control experiment and others."};
+  CLI::App app{
+      "Impedance Lab, headless: runs the paper's impedance-control experiment and others."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "impedance-lab-cli 0.1.0");
 
   RunArgs ra;
-  CLI::App* run = app.add_subcommand("run", "Run a scenario at full speed; write CSV and a summary");
+  CLI::App* run =
+      app.add_subcommand("run", "Run a scenario at full speed; write CSV and a summary");
   run->add_option("--scenario", ra.scenario,
                   "Built-in scenario name (see `list`) or a scenario .json file")
       ->capture_default_str();
-  run->add_option("--set", ra.sets, "Override a parameter, KEY=VALUE (repeatable), e.g. impedance.kt=50")
+  run->add_option("--set", ra.sets,
+                  "Override a parameter, KEY=VALUE (repeatable), e.g. impedance.kt=50")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   run->add_option("--impedance", ra.impedance, "Impedance filter on or off")
@@ -186,10 +192,12 @@ int main(int argc, char** argv) {
   run->add_option("--step", ra.step, "Fixed step h [s]");
   run->add_option("--sample", ra.sample, "Row interval of the CSV [s], a multiple of the step")
       ->capture_default_str();
-  run->add_option("--csv", ra.csv, "Write rows to FILE (parameters to FILE.json beside it), or - for stdout");
+  run->add_option("--csv", ra.csv,
+                  "Write rows to FILE (parameters to FILE.json beside it), or - for stdout");
   run->add_flag("--quiet,-q", ra.quiet, "No summary (errors are still printed)");
 
-  CLI::App* list = app.add_subcommand("list", "List the built-in scenarios and every key with its default, unit and range");
+  CLI::App* list = app.add_subcommand(
+      "list", "List the built-in scenarios and every key with its default, unit and range");
 
   try {
     app.parse(argc, argv);

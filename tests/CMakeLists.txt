@@ -24,3 +24,7 @@ target_link_libraries(cli_test PRIVATE GTest::gtest GTest::gtest_main nlohmann_j
 target_compile_definitions(cli_test PRIVATE IMPLAB_CLI="$<TARGET_FILE:impedance-lab-cli>")
 add_dependencies(cli_test impedance-lab-cli)
 gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
+
+if(IMPLAB_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -16,6 +16,32 @@ ArmTrig ArmTrig::of(const Eigen::Vector2d& q) {
   return t;
 }
 
+ArmTrig ArmTrig::fromParts(double s1, double c1, double s2, double c2) {
+  return {s1, c1, s2, c2, s1 * c2 + c1 * s2, c1 * c2 - s1 * s2};
+}
+
+namespace {
+// sin and cos of a small angle: for |d| < 0.01 the first omitted Taylor terms are below 1e-24.
+inline void smallSinCos(double d, double* s, double* c) {
+  if (std::abs(d) < 1e-2) {
+    const double d2 = d * d;
+    *s = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+    *c = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+  } else {
+    *s = std::sin(d);
+    *c = std::cos(d);
+  }
+}
+}  // namespace
+
+ArmTrig ArmTrig::shifted(const Eigen::Vector2d& dq) const {
+  double sd1, cd1, sd2, cd2;
+  smallSinCos(dq(0), &sd1, &cd1);
+  smallSinCos(dq(1), &sd2, &cd2);
+  return fromParts(s1 * cd1 + c1 * sd1, c1 * cd1 - s1 * sd1, s2 * cd2 + c2 * sd2,
+                   c2 * cd2 - s2 * sd2);
+}
+
 Eigen::Vector2d forwardKinematics(const ArmParams& p, const ArmTrig& t) {
   return {p.l1 * t.c1 + p.l2 * t.c12, p.l1 * t.s1 + p.l2 * t.s12};
 }

@@ -11,9 +11,13 @@ double wrapAngle(double a) {
   return a <= -M_PI ? a + 2.0 * M_PI : a;
 }
 
-Eigen::Vector2d computedTorque(const ArmParams& arm, const ControlGains& gains,
-                               const JointState& s, const JointReference& ref) {
-  const ArmTrig t = ArmTrig::of(s.q);
+Eigen::Vector2d computedTorque(const ArmParams& arm, const ControlGains& gains, const JointState& s,
+                               const JointReference& ref) {
+  return computedTorque(arm, gains, s, ArmTrig::of(s.q), ref);
+}
+
+Eigen::Vector2d computedTorque(const ArmParams& arm, const ControlGains& gains, const JointState& s,
+                               const ArmTrig& t, const JointReference& ref) {
   const Eigen::Vector2d e(wrapAngle(ref.q(0) - s.q(0)), wrapAngle(ref.q(1) - s.q(1)));
   const Eigen::Vector2d a = ref.qdd + gains.kv * (ref.qd - s.qd) + gains.kp * e;
   return massMatrix(arm, t) * a + coriolis(arm, t, s.qd) + gravityTorque(arm, t);

@@ -11,7 +11,7 @@ Eigen::Vector2d perturbationForce(const Perturbation& p, const Eigen::Vector2d& 
 EndEffectorForces endEffectorForces(const Environment& env, const Eigen::Vector2d& x,
                                     const Eigen::Vector2d& xd) {
   EndEffectorForces f;
-  f.wall = wallContact(env.wall, x, xd);
+  f.wall = wallContact(env.wall, env.wall_normal, x, xd);
   f.perturbation = perturbationForce(env.perturbation, x, xd);
   return f;
 }

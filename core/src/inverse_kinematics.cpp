@@ -23,12 +23,19 @@ bool clampToReach(const ArmParams& arm, Eigen::Vector2d* p, Eigen::Vector2d* rad
   return false;
 }
 
-Eigen::Vector2d ikAngles(const ArmParams& arm, const Eigen::Vector2d& p) {
-  double D = (p.squaredNorm() - arm.l1 * arm.l1 - arm.l2 * arm.l2) / (2.0 * arm.l1 * arm.l2);
-  D = std::clamp(D, -1.0, 1.0);  // guards round-off at the clamped limits only
+// MODEL.md's formulas; the sines and cosines of the result come free from the same triangle:
+// with k1 = l1 + l2 c2, k2 = l2 s2 (k1² + k2² = |p|²), θ1 = φ − β where (cos φ, sin φ) = p/|p| and
+// (cos β, sin β) = (k1, k2)/|p|, so c1 = (px k1 + py k2)/|p|², s1 = (py k1 − px k2)/|p|².
+Eigen::Vector2d ikAngles(const ArmParams& arm, const Eigen::Vector2d& p, ArmTrig* trig = nullptr) {
+  const double r2 = p.squaredNorm();
+  double D = (r2 - arm.l1 * arm.l1 - arm.l2 * arm.l2) / (2.0 * arm.l1 * arm.l2);
+  D = std::clamp(D, -1.0, 1.0);              // guards round-off at the clamped limits only
   const double s2 = std::sqrt(1.0 - D * D);  // sin θ2 ≥ 0: the elbow branch; cos θ2 = D
+  const double k1 = arm.l1 + arm.l2 * D, k2 = arm.l2 * s2;
   const double q2 = std::atan2(s2, D);
-  const double q1 = std::atan2(p(1), p(0)) - std::atan2(arm.l2 * s2, arm.l1 + arm.l2 * D);
+  const double q1 = std::atan2(p(1), p(0)) - std::atan2(k2, k1);
+  if (trig)
+    *trig = ArmTrig::fromParts((p(1) * k1 - p(0) * k2) / r2, (p(0) * k1 + p(1) * k2) / r2, s2, D);
   return {q1, q2};
 }
 }  // namespace
@@ -49,11 +56,10 @@ JointReference inverseKinematics(const ArmParams& arm, const CartesianSample& ta
     v -= radial.dot(v) * radial;
     a -= radial.dot(a) * radial;
   }
-  ref.q = ikAngles(arm, p);
-  const ArmTrig trig = ArmTrig::of(ref.q);
-  const Eigen::Matrix2d J = jacobian(arm, trig);
+  ref.q = ikAngles(arm, p, &ref.trig);
+  const Eigen::Matrix2d J = jacobian(arm, ref.trig);
   ref.qd = solve2(J, v);
-  ref.qdd = solve2(J, a - jacobianDot(arm, trig, ref.qd) * ref.qd);
+  ref.qdd = solve2(J, a - jacobianDot(arm, ref.trig, ref.qd) * ref.qd);
   return ref;
 }
 

@@ -21,8 +21,8 @@ std::string_view csvHeader() {
 
 void appendCsvRow(std::string* out, const Snapshot& s) {
   put(out, s.t);
-  for (const Eigen::Vector2d* v : {&s.x, &s.pd, &s.pr, &s.f, &s.joints.q, &s.joints.qd, &s.u, &s.xd,
-                                   &s.e}) {
+  for (const Eigen::Vector2d* v :
+       {&s.x, &s.pd, &s.pr, &s.f, &s.joints.q, &s.joints.qd, &s.u, &s.xd, &s.e}) {
     put(out, (*v)(0));
     put(out, (*v)(1));
   }

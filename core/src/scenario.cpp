@@ -12,7 +12,8 @@ namespace implab {
 namespace {
 
 using Points = std::vector<Eigen::Vector2d>;
-using FieldRef = std::variant<double*, Eigen::Vector2d*, bool*, TrajectoryKind*, PlantKind*, Points*>;
+using FieldRef =
+    std::variant<double*, Eigen::Vector2d*, bool*, TrajectoryKind*, PlantKind*, Points*>;
 
 struct Entry {
   ParamKey info;
@@ -212,20 +213,20 @@ nlohmann::json getParameter(const Scenario& sc, const ParamKey& key) {
   const Entry* e = findEntry(key.key);
   if (!e) unknownKey(key.key);
   Scenario& s = const_cast<Scenario&>(sc);  // the accessor only reads here
-  return std::visit(
-      Overloaded{[](double* d) { return nlohmann::json(*d); },
-                 [](Eigen::Vector2d* v) {
-                   return (*v)(0) == (*v)(1) ? nlohmann::json((*v)(0)) : pointJson(*v);
-                 },
-                 [](bool* b) { return nlohmann::json(*b); },
-                 [](TrajectoryKind* k) { return nlohmann::json(choiceName(*k)); },
-                 [](PlantKind* k) { return nlohmann::json(choiceName(*k)); },
-                 [](Points* p) {
-                   nlohmann::json a = nlohmann::json::array();
-                   for (const auto& q : *p) a.push_back(pointJson(q));
-                   return a;
-                 }},
-      e->field(s));
+  return std::visit(Overloaded{[](double* d) { return nlohmann::json(*d); },
+                               [](Eigen::Vector2d* v) {
+                                 return (*v)(0) == (*v)(1) ? nlohmann::json((*v)(0))
+                                                           : pointJson(*v);
+                               },
+                               [](bool* b) { return nlohmann::json(*b); },
+                               [](TrajectoryKind* k) { return nlohmann::json(choiceName(*k)); },
+                               [](PlantKind* k) { return nlohmann::json(choiceName(*k)); },
+                               [](Points* p) {
+                                 nlohmann::json a = nlohmann::json::array();
+                                 for (const auto& q : *p) a.push_back(pointJson(q));
+                                 return a;
+                               }},
+                    e->field(s));
 }
 
 void setParameter(Scenario& sc, std::string_view key, const nlohmann::json& v) {
@@ -293,9 +294,9 @@ void validate(const Scenario& sc) {
   if (const std::string why = trajectoryProblem(sc.trajectory); !why.empty())
     throw ScenarioError("trajectory.points", why);
   if (sc.sim.duration < sc.sim.step)
-    throw ScenarioError("sim.duration", "sim.duration = " + num(sc.sim.duration) +
-                                            " s is shorter than one step (sim.step = " +
-                                            num(sc.sim.step) + " s)");
+    throw ScenarioError("sim.duration",
+                        "sim.duration = " + num(sc.sim.duration) +
+                            " s is shorter than one step (sim.step = " + num(sc.sim.step) + " s)");
   const double rho = innerLoopSpectralRadius(sc.control.kp, sc.control.kv, sc.sim.step);
   if (!(rho < 1.0 - 1e-12)) {
     std::ostringstream os;

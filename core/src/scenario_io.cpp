@@ -13,8 +13,10 @@ void flatten(const nlohmann::json& j, const std::string& prefix,
              std::vector<std::pair<std::string, nlohmann::json>>* out) {
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
-    if (it->is_object()) flatten(*it, key, out);
-    else out->emplace_back(key, *it);
+    if (it->is_object())
+      flatten(*it, key, out);
+    else
+      out->emplace_back(key, *it);
   }
 }
 
@@ -101,7 +103,8 @@ Scenario builtinScenario(const std::string& name) {
 
 Scenario loadScenario(const std::string& name_or_path) {
   if (isBuiltinScenario(name_or_path)) return builtinScenario(name_or_path);
-  if (name_or_path.find('/') == std::string::npos && name_or_path.find(".json") == std::string::npos)
+  if (name_or_path.find('/') == std::string::npos &&
+      name_or_path.find(".json") == std::string::npos)
     return builtinScenario(name_or_path);  // not a path: report it as an unknown name
   return loadScenarioFile(name_or_path);
 }

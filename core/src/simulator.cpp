@@ -9,8 +9,8 @@ namespace implab {
 
 namespace {
 // Beyond these the state is not a physical arm any more: stop before NaN spreads.
-constexpr double kMaxJointSpeed = 1e4;     // [rad/s]
-constexpr double kMaxFilterOffset = 1e3;   // |e| [m]
+constexpr double kMaxJointSpeed = 1e4;    // [rad/s]
+constexpr double kMaxFilterOffset = 1e3;  // |e| [m]
 
 std::string when(double t) {
   std::ostringstream os;
@@ -29,7 +29,7 @@ JointState initialState(const Scenario& sc) {
 
 Simulator::Simulator(const Scenario& sc) : sc_(sc) {
   validate(sc_);
-  env_.wall = sc_.wall;
+  env_.setWall(sc_.wall);
   trajectory_ = std::make_unique<Trajectory>(sc_.trajectory);
   plant_ = createPlant(sc_);
   reset();
@@ -52,7 +52,7 @@ void Simulator::setScenario(const Scenario& sc) {
   }
   if (!sc.impedance.enabled) filter_ = ImpedanceState{};  // off: Pr = Pd, restart from rest
   sc_ = sc;
-  env_.wall = sc_.wall;
+  env_.setWall(sc_.wall);
   trajectory_ = std::move(trajectory);
   if (plant) plant_ = std::move(plant);
   plant_->setArm(sc_.arm);
@@ -88,7 +88,7 @@ void Simulator::evaluate() {
   s.x = forwardKinematics(sc_.arm, trig);
   s.elbow = elbowPosition(sc_.arm, trig);
   s.xd = jacobian(sc_.arm, trig) * s.joints.qd;
-  const EndEffectorForces forces = plant_->sense(env_);
+  const EndEffectorForces forces = plant_->sense(env_, s.x, s.xd);
   s.f_wall = forces.wall.force;
   s.f = forces.total();
   s.contact = forces.wall.in_contact;
@@ -109,7 +109,7 @@ void Simulator::evaluate() {
   s.q_ref = ref.q;
   s.out_of_reach = ref.out_of_reach;
   // 5. Computed torque.
-  s.u = computedTorque(sc_.arm, sc_.control, s.joints, ref);
+  s.u = computedTorque(sc_.arm, sc_.control, s.joints, trig, ref);
   s.kinetic = kineticEnergy(sc_.arm, trig, s.joints.qd);
   s.potential = potentialEnergy(sc_.arm, trig);
 }

@@ -18,9 +18,13 @@ Eigen::Vector2d wallNormal(double normal_deg) {
 }
 
 WallContact wallContact(const WallParams& w, const Eigen::Vector2d& x, const Eigen::Vector2d& xd) {
+  return wallContact(w, wallNormal(w.normal_deg), x, xd);
+}
+
+WallContact wallContact(const WallParams& w, const Eigen::Vector2d& n, const Eigen::Vector2d& x,
+                        const Eigen::Vector2d& xd) {
   WallContact c;
   if (!w.enabled) return c;
-  const Eigen::Vector2d n = wallNormal(w.normal_deg);
   c.penetration = -n.dot(x - Eigen::Vector2d(w.x, w.y));
   c.penetration_rate = -n.dot(xd);
   if (c.penetration <= 0.0) return c;

@@ -21,7 +21,8 @@ class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("implab_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("implab_cli_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -80,9 +81,10 @@ TEST_F(Cli, CsvToStandardOutput) {
 }
 
 TEST_F(Cli, ShorthandFlagsAndSetsApply) {
-  ASSERT_EQ(run("run --impedance off --wall on --set wall.ke=1000 --duration 8 --csv " + path("o.csv"))
-                .code,
-            0);
+  ASSERT_EQ(
+      run("run --impedance off --wall on --set wall.ke=1000 --duration 8 --csv " + path("o.csv"))
+          .code,
+      0);
   const auto side = nlohmann::json::parse(read(path("o.json")));
   EXPECT_EQ(side["scenario"]["impedance"]["enabled"], false);
   EXPECT_EQ(side["scenario"]["wall"]["ke"], 1000.0);
@@ -90,8 +92,7 @@ TEST_F(Cli, ShorthandFlagsAndSetsApply) {
 }
 
 TEST_F(Cli, DurationPastTheTrajectoryHoldsItsFinalPoint) {
-  const Result r =
-      run("run --scenario paper-no-wall --duration 16 --sample 0.5 --csv - -q");
+  const Result r = run("run --scenario paper-no-wall --duration 16 --sample 0.5 --csv - -q");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string last = r.out.substr(r.out.rfind('\n', r.out.size() - 2) + 1);
   EXPECT_EQ(last.rfind("16,", 0), 0u) << last;
@@ -108,8 +109,7 @@ TEST_F(Cli, UnknownKeyIsBadInputAndWritesNothing) {
 TEST_F(Cli, OutOfRangeNamesFieldValueAndRange) {
   const Result r = run("run --set wall.ke=-5 --csv " + path("x.csv"));
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("wall.ke = -5 is out of range: allowed 0 to 1e+08 N/m"),
-            std::string::npos)
+  EXPECT_NE(r.err.find("wall.ke = -5 is out of range: allowed 0 to 1e+08 N/m"), std::string::npos)
       << r.err;
   EXPECT_TRUE(nothingWritten());
 }
@@ -176,7 +176,8 @@ TEST_F(Cli, SidecarReproducesTheRun) {
 TEST_F(Cli, ListShowsScenariosAndKeys) {
   const Result r = run("list");
   ASSERT_EQ(r.code, 0);
-  for (const char* s : {"paper-no-impedance", "paper-no-wall", "impedance.kt", "N/m", "wall.normal_deg"})
+  for (const char* s :
+       {"paper-no-impedance", "paper-no-wall", "impedance.kt", "N/m", "wall.normal_deg"})
     EXPECT_NE(r.out.find(s), std::string::npos) << s;
 }
 

@@ -76,7 +76,8 @@ TEST(ArmModel, KineticEnergyEqualsThatOfThePointMasses) {
   for (int i = 0; i < 100; ++i) {
     const Eigen::Vector2d q = rng.vec(-M_PI, M_PI), qd = rng.vec(-4, 4);
     auto at = [&](double t) { return ArmTrig::of(Eigen::Vector2d(q + qd * t)); };
-    const Eigen::Vector2d v1 = centralDiff([&](double t) { return elbowPosition(a, at(t)); }, 0, 1e-6);
+    const Eigen::Vector2d v1 =
+        centralDiff([&](double t) { return elbowPosition(a, at(t)); }, 0, 1e-6);
     const Eigen::Vector2d v2 =
         centralDiff([&](double t) { return forwardKinematics(a, at(t)); }, 0, 1e-6);
     const double expected = 0.5 * a.m1 * v1.squaredNorm() + 0.5 * a.m2 * v2.squaredNorm();

@@ -13,7 +13,8 @@ namespace {
 double stepResponse(double m, double d, double k, double F, double t) {
   const double wn = std::sqrt(k / m), zeta = d / (2 * std::sqrt(m * k));
   const double wd = wn * std::sqrt(1 - zeta * zeta);
-  return F / k * (1 - std::exp(-zeta * wn * t) * (std::cos(wd * t) + zeta * wn / wd * std::sin(wd * t)));
+  return F / k *
+         (1 - std::exp(-zeta * wn * t) * (std::cos(wd * t) + zeta * wn / wd * std::sin(wd * t)));
 }
 
 double worstStepError(double h, double t_end) {

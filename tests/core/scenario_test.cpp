@@ -87,12 +87,15 @@ TEST(Scenario, WrongTypesAreRefused) {
   Scenario sc;
   EXPECT_TRUE(contains(errorOf([&] { setParameter(sc, "wall.ke", "stiff"); }), "not a number"));
   EXPECT_TRUE(contains(errorOf([&] { setParameter(sc, "wall.enabled", 3); }), "not a boolean"));
-  EXPECT_TRUE(contains(errorOf([&] { setParameter(sc, "sim.plant", "mujoco"); }),
-                       "one of analytic,box2d"));
-  EXPECT_TRUE(contains(errorOf([&] { setParameter(sc, "impedance.kt", nlohmann::json::array({1, 2, 3})); }),
+  EXPECT_TRUE(
+      contains(errorOf([&] { setParameter(sc, "sim.plant", "mujoco"); }), "one of analytic,box2d"));
+  EXPECT_TRUE(contains(errorOf([&] {
+                         setParameter(sc, "impedance.kt", nlohmann::json::array({1, 2, 3}));
+                       }),
                        "[x, y]"));
-  EXPECT_TRUE(contains(errorOf([&] { setParameter(sc, "trajectory.points", nlohmann::json::parse("[[1]]")); }),
-                       "[x, y]"));
+  EXPECT_TRUE(contains(
+      errorOf([&] { setParameter(sc, "trajectory.points", nlohmann::json::parse("[[1]]")); }),
+      "[x, y]"));
   const std::string before = scenarioToText(sc);
   EXPECT_EQ(scenarioToText(sc), before);
 }
@@ -143,10 +146,11 @@ TEST(Scenario, EveryKeyIsListedWithUnitAndRange) {
     EXPECT_NE(findParameterKey(k.key), nullptr);
     EXPECT_NO_THROW(getParameter(Scenario{}, k)) << k.key;
   }
-  for (const char* key : {"arm.l1", "arm.l2", "arm.m1", "arm.m2", "arm.g", "control.kp",
-                          "control.kv", "impedance.enabled", "impedance.mt", "impedance.dt",
-                          "impedance.kt", "wall.enabled", "wall.x", "wall.y", "wall.normal_deg",
-                          "wall.ke", "wall.be", "sim.step", "sim.duration", "sim.plant"})
+  for (const char* key : {"arm.l1",       "arm.l2",       "arm.m1",          "arm.m2",
+                          "arm.g",        "control.kp",   "control.kv",      "impedance.enabled",
+                          "impedance.mt", "impedance.dt", "impedance.kt",    "wall.enabled",
+                          "wall.x",       "wall.y",       "wall.normal_deg", "wall.ke",
+                          "wall.be",      "sim.step",     "sim.duration",    "sim.plant"})
     EXPECT_NE(findParameterKey(key), nullptr) << key;
 }
 

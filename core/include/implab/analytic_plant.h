@@ -15,9 +15,6 @@ class AnalyticPlant final : public Plant {
   JointState state() const override { return s_; }
   void advance(const Eigen::Vector2d& u, const Environment& env, double h) override;
 
- protected:
-  const ArmParams& arm() const override { return arm_; }
-
  private:
   ArmParams arm_;
   JointState s_;
@@ -26,5 +23,8 @@ class AnalyticPlant final : public Plant {
 // θ̈ of MODEL.md's dynamics for state s, torques u and surroundings env [rad/s²].
 Eigen::Vector2d forwardDynamics(const ArmParams& arm, const JointState& s, const Eigen::Vector2d& u,
                                 const Environment& env);
+// The same with the trigonometry of s.q already at hand.
+Eigen::Vector2d forwardDynamics(const ArmParams& arm, const ArmTrig& t, const Eigen::Vector2d& qd,
+                                const Eigen::Vector2d& u, const Environment& env);
 
 }  // namespace implab

@@ -33,17 +33,23 @@ struct JointState {
 struct ArmTrig {
   double s1, c1, s2, c2, s12, c12;
   static ArmTrig of(const Eigen::Vector2d& q);
+  // From the sines and cosines of θ1 and θ2 (e.g. found algebraically by the IK).
+  static ArmTrig fromParts(double s1, double c1, double s2, double c2);
+  // The trigonometry of q + dq, by angle addition from this one: for the small increments of an
+  // integrator stage (|dq| < 0.01 rad) sin and cos of dq come from their Taylor series, exact to
+  // round-off, so a stage costs no sincos at all; larger increments fall back to sincos.
+  ArmTrig shifted(const Eigen::Vector2d& dq) const;
 };
 
-Eigen::Vector2d forwardKinematics(const ArmParams& p, const ArmTrig& t);      // X [m]
-Eigen::Vector2d elbowPosition(const ArmParams& p, const ArmTrig& t);          // link-1 tip [m]
-Eigen::Matrix2d jacobian(const ArmParams& p, const ArmTrig& t);               // dX/dq [m/rad]
-Eigen::Matrix2d jacobianDot(const ArmParams& p, const ArmTrig& t,             // dJ/dt [m/(rad·s)]
+Eigen::Vector2d forwardKinematics(const ArmParams& p, const ArmTrig& t);  // X [m]
+Eigen::Vector2d elbowPosition(const ArmParams& p, const ArmTrig& t);      // link-1 tip [m]
+Eigen::Matrix2d jacobian(const ArmParams& p, const ArmTrig& t);           // dX/dq [m/rad]
+Eigen::Matrix2d jacobianDot(const ArmParams& p, const ArmTrig& t,         // dJ/dt [m/(rad·s)]
                             const Eigen::Vector2d& qd);
-Eigen::Matrix2d massMatrix(const ArmParams& p, const ArmTrig& t);             // M(q) [kg·m²]
-Eigen::Vector2d coriolis(const ArmParams& p, const ArmTrig& t,                // C(q, qd) [N·m]
+Eigen::Matrix2d massMatrix(const ArmParams& p, const ArmTrig& t);  // M(q) [kg·m²]
+Eigen::Vector2d coriolis(const ArmParams& p, const ArmTrig& t,     // C(q, qd) [N·m]
                          const Eigen::Vector2d& qd);
-Eigen::Vector2d gravityTorque(const ArmParams& p, const ArmTrig& t);          // G(q) [N·m]
+Eigen::Vector2d gravityTorque(const ArmParams& p, const ArmTrig& t);  // G(q) [N·m]
 
 // Convenience overloads taking angles.
 Eigen::Vector2d forwardKinematics(const ArmParams& p, const Eigen::Vector2d& q);
@@ -57,8 +63,8 @@ double potentialEnergy(const ArmParams& p, const ArmTrig& t);
 // Closed-form inverse of a 2×2 matrix (M and J are 2×2; a general solver is wasted work here).
 // The caller guarantees det ≠ 0 (M is SPD; J is regular away from the reach limits).
 inline Eigen::Vector2d solve2(const Eigen::Matrix2d& A, const Eigen::Vector2d& b) {
-  const double det = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
-  return {(A(1, 1) * b(0) - A(0, 1) * b(1)) / det, (A(0, 0) * b(1) - A(1, 0) * b(0)) / det};
+  const double inv_det = 1.0 / (A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0));  // one division, not two
+  return {(A(1, 1) * b(0) - A(0, 1) * b(1)) * inv_det, (A(0, 0) * b(1) - A(1, 0) * b(0)) * inv_det};
 }
 
 }  // namespace implab

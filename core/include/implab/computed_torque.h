@@ -16,8 +16,11 @@ struct ControlGains {
   double kv = 2000.0;  // velocity gain Kv [1/s]
 };
 
-Eigen::Vector2d computedTorque(const ArmParams& arm, const ControlGains& gains,
-                               const JointState& s, const JointReference& ref);
+Eigen::Vector2d computedTorque(const ArmParams& arm, const ControlGains& gains, const JointState& s,
+                               const JointReference& ref);
+// The same with the trigonometry of s.q already at hand.
+Eigen::Vector2d computedTorque(const ArmParams& arm, const ControlGains& gains, const JointState& s,
+                               const ArmTrig& t, const JointReference& ref);
 
 // Spectral radius of the sampled inner loop's error map with a = −Kp e − Kv ė held over a step h:
 //   A = [[1 − Kp h²/2, h − Kv h²/2], [−Kp h, 1 − Kv h]]   (stable iff < 1).

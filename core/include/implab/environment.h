@@ -21,11 +21,16 @@ struct Perturbation {
 
 struct Environment {
   WallParams wall;
+  Eigen::Vector2d wall_normal{-1.0, 0.0};  // wallNormal(wall.normal_deg), kept in step by setWall
   Perturbation perturbation;
+  void setWall(const WallParams& w) {
+    wall = w;
+    wall_normal = wallNormal(w.normal_deg);
+  }
 };
 
 struct EndEffectorForces {
-  WallContact wall;                                     // includes the wall's force
+  WallContact wall;                                        // includes the wall's force
   Eigen::Vector2d perturbation = Eigen::Vector2d::Zero();  // f of the perturbation [N]
   Eigen::Vector2d total() const { return wall.force + perturbation; }
 };

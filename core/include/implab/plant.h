@@ -29,12 +29,13 @@ class Plant {
   virtual void setEnvironment(const Environment& /*env*/) {}
   // Advances over [t, t + h] with u held constant.
   virtual void advance(const Eigen::Vector2d& u, const Environment& env, double h) = 0;
-  // The end-effector forces at the current state, as a force sensor would read them. By default
-  // the shared environment model at the current state; a plant with its own contact overrides it.
-  virtual EndEffectorForces sense(const Environment& env) const;
-
- protected:
-  virtual const ArmParams& arm() const = 0;
+  // The end-effector forces at the current state (end effector at x moving at xd), as a force
+  // sensor would read them. By default the shared environment model; a plant with a contact of
+  // its own overrides it.
+  virtual EndEffectorForces sense(const Environment& env, const Eigen::Vector2d& x,
+                                  const Eigen::Vector2d& xd) const {
+    return endEffectorForces(env, x, xd);
+  }
 };
 
 }  // namespace implab

@@ -11,16 +11,16 @@
 namespace implab {
 
 struct RunOptions {
-  double sample = 1e-3;                             // row interval [s], a multiple of sim.step
-  std::function<void(const Snapshot&)> on_row;      // each emitted row
-  std::function<void(double fraction)> on_progress; // now and then, 0..1
+  double sample = 1e-3;                              // row interval [s], a multiple of sim.step
+  std::function<void(const Snapshot&)> on_row;       // each emitted row
+  std::function<void(double fraction)> on_progress;  // now and then, 0..1
 };
 
 struct RunResult {
   bool diverged = false;
   std::string message;  // the divergence, when there is one
   long steps = 0;
-  double t_end = 0.0;   // [s]
+  double t_end = 0.0;  // [s]
   RunStats stats;
 };
 

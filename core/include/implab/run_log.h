@@ -21,11 +21,11 @@ void appendCsvRow(std::string* out, const Snapshot& s);
 
 // Figures a user asks of a run, accumulated one snapshot at a time.
 struct RunStats {
-  double first_contact_t = -1.0;  // [s], −1 when the arm never touched the wall
-  double peak_force = 0.0;        // max |f| [N]
-  double final_force = 0.0;       // |f| at the last snapshot [N]
-  double peak_penetration = 0.0;  // max δ [m]
-  double time_out_of_reach = 0.0; // [s]
+  double first_contact_t = -1.0;   // [s], −1 when the arm never touched the wall
+  double peak_force = 0.0;         // max |f| [N]
+  double final_force = 0.0;        // |f| at the last snapshot [N]
+  double peak_penetration = 0.0;   // max δ [m]
+  double time_out_of_reach = 0.0;  // [s]
   void add(const Snapshot& s, double h);
   nlohmann::ordered_json toJson() const;
 };

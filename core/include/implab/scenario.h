@@ -21,9 +21,9 @@
 namespace implab {
 
 struct SimParams {
-  double step = 1e-4;                       // fixed step h [s]
-  double duration = 15.0;                   // run length [s]
-  PlantKind plant = PlantKind::kAnalytic;   // which plant integrates the arm
+  double step = 1e-4;                      // fixed step h [s]
+  double duration = 15.0;                  // run length [s]
+  PlantKind plant = PlantKind::kAnalytic;  // which plant integrates the arm
 };
 
 struct Scenario {
@@ -49,11 +49,11 @@ class ScenarioError : public std::invalid_argument {
 };
 
 enum class KeyType {
-  kNumber,   // a finite number in [min, max]
-  kAxes,     // per-axis (X, Y): a number for both, or [x, y]; each in [min, max]
-  kBool,     // true/false (on/off accepted on the command line)
-  kChoice,   // one of `choices`, '|'-separated
-  kPoints,   // a list of [x, y] points, each coordinate in [min, max]
+  kNumber,  // a finite number in [min, max]
+  kAxes,    // per-axis (X, Y): a number for both, or [x, y]; each in [min, max]
+  kBool,    // true/false (on/off accepted on the command line)
+  kChoice,  // one of `choices`, '|'-separated
+  kPoints,  // a list of [x, y] points, each coordinate in [min, max]
 };
 
 struct ParamKey {

@@ -18,7 +18,7 @@ Scenario scenarioFromJson(const nlohmann::json& j);
 Scenario parseScenario(const std::string& text, const std::string& origin);
 nlohmann::json scenarioToJson(const Scenario& sc);
 nlohmann::ordered_json orderedScenarioJson(const Scenario& sc);  // keys in table order
-std::string scenarioToText(const Scenario& sc);  // pretty JSON, newline-terminated
+std::string scenarioToText(const Scenario& sc);                  // pretty JSON, newline-terminated
 
 // Reads a file; throws ScenarioError with the path on I/O or parse failure.
 Scenario loadScenarioFile(const std::string& path);

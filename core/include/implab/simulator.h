@@ -8,12 +8,14 @@
 //                                                perturbation) at X(θ), Ẋ
 //
 // Step k, in MODEL.md's order: sense θ, θ̇, f_k at t_k; ë_k from the filter; Pr, ṗr, p̈r; IK; u_k.
-// Then the plant advances over [t_k, t_k + h] with u_k held (the environment force evaluated at each
-// integrator stage); then the filter's semi-implicit Euler update. The snapshot always describes
-// the current state together with the control computed from it, so the last one is complete too.
+// Then the plant advances over [t_k, t_k + h] with u_k held (the environment force evaluated at
+// each integrator stage); then the filter's semi-implicit Euler update. The snapshot always
+// describes the current state together with the control computed from it, so the last one is
+// complete too.
 //
 // Every parameter can change between two steps (setScenario); nothing else is reset. A state that
-// turns non-finite or runaway stops the run with status kDiverged and a message saying when and why.
+// turns non-finite or runaway stops the run with status kDiverged and a message saying when and
+// why.
 #pragma once
 
 #include <memory>
@@ -25,23 +27,23 @@
 namespace implab {
 
 struct Snapshot {
-  long step = 0;                                     // k
-  double t = 0.0;                                    // [s]
-  JointState joints;                                 // θ [rad], θ̇ [rad/s]
-  Eigen::Vector2d x = Eigen::Vector2d::Zero();       // end effector X [m]
-  Eigen::Vector2d xd = Eigen::Vector2d::Zero();      // Ẋ [m/s]
-  Eigen::Vector2d elbow = Eigen::Vector2d::Zero();   // link-1 tip [m]
-  Eigen::Vector2d pd = Eigen::Vector2d::Zero();      // desired Pd [m]
-  Eigen::Vector2d pr = Eigen::Vector2d::Zero();      // modified Pr = Pd − e, before the reach clamp [m]
-  Eigen::Vector2d e = Eigen::Vector2d::Zero();       // impedance filter e [m]
-  Eigen::Vector2d f = Eigen::Vector2d::Zero();       // sensed force of the arm on its surroundings [N]
+  long step = 0;                                    // k
+  double t = 0.0;                                   // [s]
+  JointState joints;                                // θ [rad], θ̇ [rad/s]
+  Eigen::Vector2d x = Eigen::Vector2d::Zero();      // end effector X [m]
+  Eigen::Vector2d xd = Eigen::Vector2d::Zero();     // Ẋ [m/s]
+  Eigen::Vector2d elbow = Eigen::Vector2d::Zero();  // link-1 tip [m]
+  Eigen::Vector2d pd = Eigen::Vector2d::Zero();     // desired Pd [m]
+  Eigen::Vector2d pr = Eigen::Vector2d::Zero();  // modified Pr = Pd − e, before the reach clamp [m]
+  Eigen::Vector2d e = Eigen::Vector2d::Zero();  // impedance filter e [m]
+  Eigen::Vector2d f = Eigen::Vector2d::Zero();  // sensed force of the arm on its surroundings [N]
   Eigen::Vector2d f_wall = Eigen::Vector2d::Zero();  // the wall's part of f [N]
   Eigen::Vector2d u = Eigen::Vector2d::Zero();       // joint torques u_k [N·m]
   Eigen::Vector2d q_ref = Eigen::Vector2d::Zero();   // θd [rad]
   double penetration = 0.0;                          // δ [m] (negative: distance to the face)
   bool contact = false;
-  bool out_of_reach = false;                         // Pr was clamped onto the reach limits
-  double kinetic = 0.0, potential = 0.0;             // [J]
+  bool out_of_reach = false;              // Pr was clamped onto the reach limits
+  double kinetic = 0.0, potential = 0.0;  // [J]
 };
 
 enum class SimStatus { kRunning, kDiverged };
@@ -83,8 +85,8 @@ class Simulator {
   std::unique_ptr<Plant> plant_;
   ImpedanceState filter_;
   Eigen::Vector2d edd_ = Eigen::Vector2d::Zero();  // ë_k of the current snapshot
-  long k_ = 0;          // step count since reset
-  long k_anchor_ = 0;   // step index at which t_anchor_ holds (moved when h changes)
+  long k_ = 0;                                     // step count since reset
+  long k_anchor_ = 0;  // step index at which t_anchor_ holds (moved when h changes)
   double t_anchor_ = 0.0;
   Snapshot snap_;
   SimStatus status_ = SimStatus::kRunning;

@@ -23,16 +23,16 @@ bool parseTrajectoryKind(const std::string& name, TrajectoryKind* out);
 
 struct TrajectoryParams {
   TrajectoryKind kind = TrajectoryKind::kRamp;
-  double x0 = 0.1, y0 = 0.0;    // start (ramp, hold, segment) [m]
-  double x1 = 0.4, y1 = -0.2;   // end (ramp, segment) [m]
-  double t_end = 15.0;          // ramp duration [s]
-  double speed = 0.02;          // segment and waypoint speed [m/s]
-  double cx = 0.16, cy = 0.0;   // circle centre [m]
-  double radius = 0.05;         // circle radius [m]
-  double period = 4.0;          // circle period [s]
-  double phase_deg = 0.0;       // circle phase at t = 0 [deg]
+  double x0 = 0.1, y0 = 0.0;            // start (ramp, hold, segment) [m]
+  double x1 = 0.4, y1 = -0.2;           // end (ramp, segment) [m]
+  double t_end = 15.0;                  // ramp duration [s]
+  double speed = 0.02;                  // segment and waypoint speed [m/s]
+  double cx = 0.16, cy = 0.0;           // circle centre [m]
+  double radius = 0.05;                 // circle radius [m]
+  double period = 4.0;                  // circle period [s]
+  double phase_deg = 0.0;               // circle phase at t = 0 [deg]
   std::vector<Eigen::Vector2d> points;  // waypoints [m]
-  double blend = 0.5;           // waypoint blend duration [s]
+  double blend = 0.5;                   // waypoint blend duration [s]
 };
 
 // A sample of the desired trajectory [m, m/s, m/s²].
@@ -54,8 +54,8 @@ class Trajectory {
   CartesianSample sampleWaypoints(double t) const;
 
   TrajectoryParams p_;
-  std::vector<double> times_;          // waypoint times T_i [s]
-  std::vector<Eigen::Vector2d> vel_;   // segment velocities, with zero before and after [m/s]
+  std::vector<double> times_;         // waypoint times T_i [s]
+  std::vector<Eigen::Vector2d> vel_;  // segment velocities, with zero before and after [m/s]
 };
 
 // Problems with the trajectory that a single key's range cannot express; empty when valid.

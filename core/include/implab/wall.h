@@ -28,12 +28,15 @@ Eigen::Vector2d wallNormal(double normal_deg);
 
 struct WallContact {
   bool in_contact = false;
-  double penetration = 0.0;               // δ [m], may be negative (distance to the face)
-  double penetration_rate = 0.0;          // δ̇ [m/s]
+  double penetration = 0.0;       // δ [m], may be negative (distance to the face)
+  double penetration_rate = 0.0;  // δ̇ [m/s]
   Eigen::Vector2d force = Eigen::Vector2d::Zero();  // f, force of the arm on the wall [N]
 };
 
 // The wall's state and force for an end effector at x moving at xd; no contact when disabled.
 WallContact wallContact(const WallParams& w, const Eigen::Vector2d& x, const Eigen::Vector2d& xd);
+// The same with the unit normal n = wallNormal(w.normal_deg) already at hand.
+WallContact wallContact(const WallParams& w, const Eigen::Vector2d& n, const Eigen::Vector2d& x,
+                        const Eigen::Vector2d& xd);
 
 }  // namespace implab
