@@ -1,0 +1,1 @@
+# The Qt 6 widgets (implab_ui) are added with the desktop program.
