@@ -17,6 +17,7 @@ add_library(implab_core STATIC
   src/analytic_plant.cpp
   src/arm_model.cpp
   src/atomic_file.cpp
+  src/box2d_plant.cpp
   src/computed_torque.cpp
   src/environment.cpp
   src/impedance_filter.cpp

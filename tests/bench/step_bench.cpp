@@ -24,6 +24,8 @@ void stepInContact(benchmark::State& state, const char* plant) {
 
 void BM_StepAnalytic(benchmark::State& state) { stepInContact(state, "analytic"); }
 BENCHMARK(BM_StepAnalytic);
+void BM_StepBox2D(benchmark::State& state) { stepInContact(state, "box2d"); }
+BENCHMARK(BM_StepBox2D);
 
 // The whole 15 s paper run (150 000 steps), no output.
 void paperRun(benchmark::State& state, const char* plant) {
@@ -38,6 +40,8 @@ void paperRun(benchmark::State& state, const char* plant) {
 }
 void BM_PaperRun15s(benchmark::State& state) { paperRun(state, "analytic"); }
 BENCHMARK(BM_PaperRun15s)->Unit(benchmark::kMillisecond);
+void BM_PaperRun15sBox2D(benchmark::State& state) { paperRun(state, "box2d"); }
+BENCHMARK(BM_PaperRun15sBox2D)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace implab
