@@ -50,7 +50,7 @@ std::string sidecarPath(const std::string& csv) {
 void printSummary(const Scenario& sc, const RunResult& r, double wall_s) {
   const RunStats& s = r.stats;
   std::fprintf(stderr, "%s on the %s plant: %ld steps of %g s, t = 0 to %.6g s%s\n",
-               sc.name.c_str(), plantKindName(sc.sim.plant), r.steps, sc.sim.step, r.t_end,
+               sc.name.c_str(), plantDescription(sc).c_str(), r.steps, sc.sim.step, r.t_end,
                r.diverged ? " (DIVERGED)" : "");
   if (s.first_contact_t >= 0.0)
     std::fprintf(stderr, "  first contact      %.4f s\n", s.first_contact_t);
@@ -126,7 +126,7 @@ int runCommand(const RunArgs& a) {
       nlohmann::ordered_json run;
       run["status"] = r.diverged ? "diverged" : "ok";
       if (r.diverged) run["message"] = r.message;
-      run["plant"] = plantKindName(sc.sim.plant);
+      run["plant"] = plantDescription(sc);
       run["steps"] = r.steps;
       run["t_end_s"] = r.t_end;
       run["sample_s"] = a.sample;

@@ -28,13 +28,16 @@ add_library(implab_core STATIC
   src/run_log.cpp
   src/scenario.cpp
   src/scenario_io.cpp
+  src/sim_runner.cpp
   src/simulator.cpp
+  src/stability.cpp
   src/trajectory.cpp
   src/wall.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
 target_include_directories(implab_core PUBLIC include)
 target_compile_features(implab_core PUBLIC cxx_std_20)
+find_package(Threads REQUIRED)
 target_link_libraries(implab_core
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE box2d::box2d implab_warnings)
 set_target_properties(implab_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

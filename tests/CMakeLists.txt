@@ -18,6 +18,8 @@ implab_add_test(computed_torque_test core/computed_torque_test.cpp)
 implab_add_test(scenario_test core/scenario_test.cpp)
 implab_add_test(simulator_test core/simulator_test.cpp)
 implab_add_test(box2d_plant_test core/box2d_plant_test.cpp)
+implab_add_test(sim_runner_test core/sim_runner_test.cpp)
+implab_add_test(stability_test core/stability_test.cpp)
 
 # The CLI, run as a user would run it.
 add_executable(cli_test app/cli_test.cpp)

@@ -179,6 +179,12 @@ Overloaded(F...) -> Overloaded<F...>;
 
 }  // namespace
 
+std::string plantDescription(const Scenario& sc) {
+  std::string d = plantKindName(sc.sim.plant);
+  if (sc.wall.rigid) d += " (rigid wall)";
+  return d;
+}
+
 std::string describeRange(const ParamKey& k) {
   switch (k.type) {
     case KeyType::kBool: return "true or false";

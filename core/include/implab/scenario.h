@@ -81,6 +81,9 @@ void applyOverride(Scenario& sc, std::string_view assignment);
 // ScenarioError.
 void validate(const Scenario& sc);
 
+// Which plant runs, for status lines: "analytic", "box2d" or "box2d (rigid wall)".
+std::string plantDescription(const Scenario& sc);
+
 // The allowed-range phrase of a key, e.g. "0.001 to 1000 kg".
 std::string describeRange(const ParamKey& key);
 

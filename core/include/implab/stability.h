@@ -1,0 +1,42 @@
+// Stability figures of a scenario, from its current values (the GUI's stability panel).
+//
+// Along the wall's normal n (the axis that meets the wall; X for the paper), with Mt, Dt, Kt taken
+// along n (nᵀ diag(·) n):
+//   free space   ωn = √(Kt/Mt),          ζ = Dt / (2 √(Mt Kt))
+//   in contact   ωn = √((Kt+Ke)/Mt),     ζ = (Dt+Be) / (2 √(Mt (Kt+Ke)))
+//   inner loop   the roots of s² + Kv s + Kp
+//   discrete     Kv·h against 2 (the inner loop's limit for small Kp), ωn·h of the in-contact mode
+//                against 2 (semi-implicit Euler's limit for an oscillator), and the spectral
+//                radius of the sampled inner loop (computed_torque.h).
+#pragma once
+
+#include <complex>
+#include <string>
+
+#include "implab/scenario.h"
+
+namespace implab {
+
+struct Mode {
+  double wn = 0.0;    // natural frequency [rad/s]
+  double zeta = 0.0;  // damping ratio [-]
+};
+
+enum class Verdict { kGreen, kAmber, kRed };
+
+struct StabilityReport {
+  Mode free_space;
+  Mode contact;
+  std::complex<double> inner_poles[2];  // [1/s]
+  double kv_h = 0.0;                    // Kv·h [-], limit 2
+  double contact_wn_h = 0.0;            // ωn·h of the in-contact mode [-], limit 2
+  double inner_radius = 0.0;            // spectral radius of the sampled inner loop, limit 1
+  Verdict verdict = Verdict::kGreen;
+  std::string reason;  // one line
+};
+
+StabilityReport analyzeStability(const Scenario& sc);
+
+const char* verdictName(Verdict v);  // "green", "amber", "red"
+
+}  // namespace implab

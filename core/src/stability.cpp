@@ -1,0 +1,84 @@
+#include "implab/stability.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace implab {
+
+namespace {
+constexpr double kLightDamping = 0.1;  // below this ζ a mode rings for many periods
+
+double along(const Eigen::Vector2d& per_axis, const Eigen::Vector2d& n) {
+  return per_axis(0) * n(0) * n(0) + per_axis(1) * n(1) * n(1);
+}
+
+Mode mode(double m, double d, double k) {
+  Mode md;
+  if (m <= 0.0 || k <= 0.0) return md;
+  md.wn = std::sqrt(k / m);
+  md.zeta = d / (2.0 * std::sqrt(m * k));
+  return md;
+}
+
+std::string fmt(double v, int precision = 3) {
+  std::ostringstream os;
+  os.precision(precision);
+  os << v;
+  return os.str();
+}
+}  // namespace
+
+const char* verdictName(Verdict v) {
+  switch (v) {
+    case Verdict::kGreen: return "green";
+    case Verdict::kAmber: return "amber";
+    case Verdict::kRed: return "red";
+  }
+  return "?";
+}
+
+StabilityReport analyzeStability(const Scenario& sc) {
+  StabilityReport r;
+  const Eigen::Vector2d n = wallNormal(sc.wall.normal_deg);
+  const double mt = along(sc.impedance.mt, n), dt = along(sc.impedance.dt, n);
+  const double kt = along(sc.impedance.kt, n);
+  const double ke = sc.wall.ke, be = sc.wall.be, h = sc.sim.step;
+  r.free_space = mode(mt, dt, kt);
+  r.contact = mode(mt, dt + be, kt + ke);
+  const double kp = sc.control.kp, kv = sc.control.kv;
+  const std::complex<double> disc = std::sqrt(std::complex<double>(kv * kv - 4.0 * kp));
+  r.inner_poles[0] = 0.5 * (-kv + disc);
+  r.inner_poles[1] = 0.5 * (-kv - disc);
+  r.kv_h = kv * h;
+  r.contact_wn_h = r.contact.wn * h;
+  r.inner_radius = innerLoopSpectralRadius(kp, kv, h);
+
+  // The worst finding decides; the reason names it.
+  if (r.inner_radius >= 1.0) {
+    r.verdict = Verdict::kRed;
+    r.reason = "sampled inner loop unstable (spectral radius " + fmt(r.inner_radius, 4) +
+               " >= 1): lower Kv, Kp or the step";
+  } else if (sc.impedance.enabled && r.contact_wn_h >= 2.0) {
+    r.verdict = Verdict::kRed;
+    r.reason = "in-contact mode too fast for the step (wn*h = " + fmt(r.contact_wn_h) +
+               " >= 2): the filter will diverge on contact";
+  } else if (sc.impedance.enabled && sc.wall.enabled && r.contact.zeta < kLightDamping) {
+    r.verdict = Verdict::kAmber;
+    r.reason = "in-contact mode very lightly damped (zeta = " + fmt(r.contact.zeta, 2) +
+               "): the force rings after impact; raise Dt";
+  } else if (sc.impedance.enabled && r.free_space.zeta < kLightDamping) {
+    r.verdict = Verdict::kAmber;
+    r.reason = "free-space mode very lightly damped (zeta = " + fmt(r.free_space.zeta, 2) +
+               "): the reference oscillates after release; raise Dt";
+  } else if (r.kv_h > 1.0 || (sc.impedance.enabled && r.contact_wn_h > 0.5)) {
+    r.verdict = Verdict::kAmber;
+    r.reason = "close to the discrete limits (Kv*h = " + fmt(r.kv_h) +
+               ", wn*h = " + fmt(r.contact_wn_h) + "): a smaller step is safer";
+  } else {
+    r.verdict = Verdict::kGreen;
+    r.reason = "all modes damped and well inside the discrete limits";
+  }
+  return r;
+}
+
+}  // namespace implab
