@@ -10,6 +10,11 @@
 #include <optional>
 
 #include "implab/atomic_file.h"
+#ifdef IMPLAB_WITH_UI
+#include <QApplication>
+
+#include "figure.h"
+#endif
 #include "implab/run.h"
 #include "implab/scenario_io.h"
 
@@ -24,8 +29,25 @@ struct RunArgs {
   std::optional<double> duration, step;
   double sample = 1e-3;
   std::string csv;
+  std::string plot;
   bool quiet = false;
 };
+
+#ifdef IMPLAB_WITH_UI
+// Charts need a QApplication; headless, on the offscreen platform unless one is chosen.
+std::unique_ptr<QApplication> headlessApp() {
+  static int argc = 1;
+  static char name[] = "impedance-lab-cli";
+  static char* argv[] = {name, nullptr};
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  return std::make_unique<QApplication>(argc, argv);
+}
+#endif
+
+bool figurePathOk(const std::string& path) {
+  const auto ext = std::filesystem::path(path).extension();
+  return ext == ".png" || ext == ".svg";
+}
 
 // --scenario, then every --set in order, then the shorthand flags, which win.
 Scenario buildScenario(const RunArgs& a) {
@@ -72,6 +94,12 @@ int runCommand(const RunArgs& a) {
   try {
     sc = buildScenario(a);
     stride = sampleStride(a.sample, sc.sim.step);
+    if (!a.plot.empty() && !figurePathOk(a.plot))
+      throw ScenarioError("plot", "--plot = '" + a.plot + "' must end in .png or .svg");
+#ifndef IMPLAB_WITH_UI
+    if (!a.plot.empty())
+      throw ScenarioError("plot", "--plot needs the Qt build (this one was built without Qt)");
+#endif
     sim = std::make_unique<Simulator>(sc);
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
@@ -98,13 +126,16 @@ int runCommand(const RunArgs& a) {
     buf.clear();
   };
   const bool write_rows = csv_file || to_stdout;
+  std::vector<Snapshot> plot_rows;
   if (write_rows) buf.append(csvHeader());
 
   const bool show_progress = !a.quiet && ::isatty(STDERR_FILENO);
   RunOptions opts;
   opts.sample = a.sample;
-  if (write_rows) {
+  if (write_rows || !a.plot.empty()) {
     opts.on_row = [&](const Snapshot& s) {
+      if (!a.plot.empty()) plot_rows.push_back(s);
+      if (!write_rows) return;
       appendCsvRow(&buf, s);
       if (buf.size() > (1 << 16)) flush();
     };
@@ -121,30 +152,53 @@ int runCommand(const RunArgs& a) {
     const double wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (csv_file) {
-      nlohmann::ordered_json side;
-      side["scenario"] = orderedScenarioJson(sc);
-      nlohmann::ordered_json run;
-      run["status"] = r.diverged ? "diverged" : "ok";
-      if (r.diverged) run["message"] = r.message;
-      run["plant"] = plantDescription(sc);
-      run["steps"] = r.steps;
-      run["t_end_s"] = r.t_end;
-      run["sample_s"] = a.sample;
-      run["csv"] = std::filesystem::path(a.csv).filename().string();
-      run["summary"] = r.stats.toJson();
-      run["wall_clock_s"] = wall_s;
-      run["real_time_factor"] = wall_s > 0 ? r.t_end / wall_s : 0.0;
-      side["run"] = run;
+      nlohmann::ordered_json side =
+          runRecord(sc, r.diverged, r.message, r.steps, r.t_end, a.sample,
+                    std::filesystem::path(a.csv).filename().string(), r.stats);
+      side["run"]["wall_clock_s"] = wall_s;
+      side["run"]["real_time_factor"] = wall_s > 0 ? r.t_end / wall_s : 0.0;
       // The sidecar first: a CSV never stands without the parameters that made it.
       writeFileAtomically(sidecarPath(a.csv), side.dump(2) + "\n");
       csv_file->commit();
     }
+#ifdef IMPLAB_WITH_UI
+    if (!a.plot.empty()) {
+      auto qapp = headlessApp();
+      ui::writeRunFigure(QString::fromStdString(a.plot), sc, plot_rows);
+    }
+#endif
     if (!a.quiet || r.diverged) printSummary(sc, r, wall_s);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
     return kExitBadInput;
   }
   return r.diverged ? kExitDiverged : kExitOk;
+}
+
+int figureCommand(const std::string& which, const std::string& out) {
+  if (which != "paper") {
+    std::fprintf(stderr, "impedance-lab-cli: figure '%s' is unknown: the one figure is 'paper'\n",
+                 which.c_str());
+    return kExitBadInput;
+  }
+  if (!figurePathOk(out)) {
+    std::fprintf(stderr, "impedance-lab-cli: --out = '%s' must end in .png or .svg\n", out.c_str());
+    return kExitBadInput;
+  }
+#ifdef IMPLAB_WITH_UI
+  try {
+    auto qapp = headlessApp();
+    ui::writePaperFigure(QString::fromStdString(out));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
+    return kExitBadInput;
+  }
+  return kExitOk;
+#else
+  std::fprintf(stderr,
+               "impedance-lab-cli: figure needs the Qt build (this one was built without Qt)\n");
+  return kExitBadInput;
+#endif
 }
 
 int listCommand() {
@@ -194,7 +248,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   run->add_option("--csv", ra.csv,
                   "Write rows to FILE (parameters to FILE.json beside it), or - for stdout");
+  run->add_option("--plot", ra.plot, "Draw X, Y and force of the run to FILE.png or FILE.svg");
   run->add_flag("--quiet,-q", ra.quiet, "No summary (errors are still printed)");
+
+  std::string figure_name, figure_out;
+  CLI::App* figure = app.add_subcommand("figure", "Draw a figure of the paper (PNG or SVG)");
+  figure->add_option("name", figure_name, "Which figure: paper (with and without the filter)")
+      ->required();
+  figure->add_option("--out", figure_out, "Output FILE.png or FILE.svg")->required();
 
   CLI::App* list = app.add_subcommand(
       "list", "List the built-in scenarios and every key with its default, unit and range");
@@ -207,6 +268,7 @@ int main(int argc, char** argv) {
   }
   if (*run) return runCommand(ra);
   if (*list) return listCommand();
+  if (*figure) return figureCommand(figure_name, figure_out);
   return kExitBadInput;
 }
 

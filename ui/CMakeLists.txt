@@ -1,1 +1,18 @@
-# The Qt 6 widgets (implab_ui) are added with the desktop program.
+# implab_ui: the Qt 6 widgets of the desktop program; links the Qt-free core.
+qt_add_library(implab_ui STATIC
+  app_settings.cpp app_settings.h
+  arm_view.cpp arm_view.h
+  chart_style.cpp chart_style.h
+  export.cpp export.h
+  figure.cpp figure.h
+  help_overlay.cpp help_overlay.h
+  labeled_slider.cpp labeled_slider.h
+  main_window.cpp main_window.h
+  parameter_panel.cpp parameter_panel.h
+  plot_panel.cpp plot_panel.h
+  stability_panel.cpp stability_panel.h
+  view_transform.h)
+target_include_directories(implab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(implab_ui PUBLIC implab_core Qt6::Widgets Qt6::Charts Qt6::Svg
+  PRIVATE implab_warnings)
+set_target_properties(implab_ui PROPERTIES AUTOMOC ON)

@@ -54,4 +54,22 @@ nlohmann::ordered_json RunStats::toJson() const {
   return j;
 }
 
+nlohmann::ordered_json runRecord(const Scenario& sc, bool diverged, const std::string& message,
+                                 long steps, double t_end, double sample,
+                                 const std::string& csv_name, const RunStats& stats) {
+  nlohmann::ordered_json side;
+  side["scenario"] = orderedScenarioJson(sc);
+  nlohmann::ordered_json run;
+  run["status"] = diverged ? "diverged" : "ok";
+  if (diverged) run["message"] = message;
+  run["plant"] = plantDescription(sc);
+  run["steps"] = steps;
+  run["t_end_s"] = t_end;
+  run["sample_s"] = sample;
+  run["csv"] = csv_name;
+  run["summary"] = stats.toJson();
+  side["run"] = run;
+  return side;
+}
+
 }  // namespace implab

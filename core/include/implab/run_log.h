@@ -12,6 +12,7 @@
 #include <string>
 #include <string_view>
 
+#include "implab/scenario_io.h"
 #include "implab/simulator.h"
 
 namespace implab {
@@ -29,5 +30,11 @@ struct RunStats {
   void add(const Snapshot& s, double h);
   nlohmann::ordered_json toJson() const;
 };
+
+// The JSON record written beside a run's CSV: the full scenario (loadable as a scenario file)
+// and the run's status, plant, steps, sample interval and summary.
+nlohmann::ordered_json runRecord(const Scenario& sc, bool diverged, const std::string& message,
+                                 long steps, double t_end, double sample,
+                                 const std::string& csv_name, const RunStats& stats);
 
 }  // namespace implab

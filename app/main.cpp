@@ -1,0 +1,147 @@
+// impedance-lab: the interactive desktop simulator.
+//   impedance-lab [--scenario NAME|FILE] [--paused]
+//   impedance-lab --profile SECONDS --stats FILE.json    measure speed on the paper scenario
+//   impedance-lab --screenshot FILE.png [--after SECONDS] a picture of the window, then quit
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QElapsedTimer>
+#include <QFile>
+#include <QMessageBox>
+#include <QTimer>
+#include <algorithm>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "implab/atomic_file.h"
+#include "implab/scenario_io.h"
+#include "main_window.h"
+
+namespace {
+
+double rssMegabytes(const char* field) {  // VmHWM (peak) or VmRSS (now) from /proc
+  QFile f("/proc/self/status");
+  if (!f.open(QIODevice::ReadOnly)) return 0.0;
+  for (const QByteArray& line : f.readAll().split('\n'))
+    if (line.startsWith(field))
+      return line.mid(int(qstrlen(field))).trimmed().split(' ')[0].toDouble() / 1024.0;
+  return 0.0;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, size_t(p * double(v.size() - 1) + 0.5))];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  QApplication app(argc, argv);
+  QApplication::setApplicationName("impedance-lab");
+  QApplication::setOrganizationName("ImpedanceLab");
+  QCommandLineParser cl;
+  cl.setApplicationDescription("Impedance Lab: an interactive simulator of impedance control");
+  cl.addHelpOption();
+  cl.addOption({"scenario", "Built-in scenario name or a scenario .json file.", "NAME|FILE"});
+  cl.addOption({"paused", "Start paused."});
+  cl.addOption(
+      {"profile", "Run the paper scenario for SECONDS, then write --stats and quit.", "SECONDS"});
+  cl.addOption({"stats", "Where --profile writes its figures (JSON).", "FILE"});
+  cl.addOption({"screenshot", "Save a picture of the window to FILE (PNG) and quit.", "FILE"});
+  cl.addOption(
+      {"after", "With --screenshot: simulated seconds to run first (default 6).", "SECONDS", "6"});
+  cl.process(app);
+
+  implab::ui::MainWindow::Options opts;
+  const bool profiling = cl.isSet("profile"), shooting = cl.isSet("screenshot");
+  opts.use_settings = !profiling && !shooting;
+  if (profiling || shooting) opts.scenario = implab::builtinScenario("paper");
+  if (cl.isSet("scenario")) {
+    try {
+      opts.scenario = implab::loadScenario(cl.value("scenario").toStdString());
+    } catch (const implab::ScenarioError& e) {
+      std::fprintf(stderr, "impedance-lab: %s\n", e.what());
+      return 2;
+    }
+  }
+  opts.start_paused = cl.isSet("paused");
+  if (profiling && !cl.isSet("stats")) {
+    std::fprintf(stderr, "impedance-lab: --profile needs --stats FILE.json\n");
+    return 2;
+  }
+
+  implab::ui::MainWindow w(opts);
+  w.resize(1600, 1000);
+  w.show();
+
+  if (profiling) {
+    bool ok = false;
+    const double seconds = cl.value("profile").toDouble(&ok);
+    if (!ok || seconds <= 0 || seconds > 86400) {
+      std::fprintf(stderr,
+                   "impedance-lab: --profile = %s must be a number of seconds in (0, 86400]\n",
+                   qPrintable(cl.value("profile")));
+      return 2;
+    }
+    const QString stats = cl.value("stats");
+    const double rss_start = rssMegabytes("VmRSS:");
+    // Measured over the profile window itself: sim time gained per wall second.
+    static QElapsedTimer wall;
+    static double sim_start = 0.0;
+    static size_t frames_start = 0;
+    QTimer::singleShot(0, &app, [&] {
+      wall.start();
+      sim_start = w.runner().status().t;
+      frames_start = w.frameMilliseconds().size();
+    });
+    QTimer::singleShot(int(seconds * 1000), &app, [&] {
+      const implab::RunnerStatus st = w.runner().status();
+      const double elapsed = wall.nsecsElapsed() * 1e-9;
+      const std::vector<double> frames(w.frameMilliseconds().begin() + long(frames_start),
+                                       w.frameMilliseconds().end());
+      nlohmann::ordered_json j;
+      j["seconds"] = elapsed;
+      j["sim_time_s"] = st.t - sim_start;
+      j["rtf"] = (st.t - sim_start) / elapsed;
+      j["fps"] = double(frames.size()) / elapsed;
+      j["frames"] = frames.size();
+      j["frame_ms_p50"] = percentile(frames, 0.50);
+      j["frame_ms_p99"] = percentile(frames, 0.99);
+      j["frame_ms_max"] = percentile(frames, 1.0);
+      j["rss_start_mb"] = rss_start;
+      j["rss_end_mb"] = rssMegabytes("VmRSS:");
+      j["peak_rss_mb"] = rssMegabytes("VmHWM:");
+      j["plant"] = st.plant;
+      j["slow_motion"] = st.slow_motion;
+      try {
+        implab::writeFileAtomically(stats.toStdString(), j.dump(2) + "\n");
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "impedance-lab: %s\n", e.what());
+        QApplication::exit(2);
+        return;
+      }
+      std::printf("%s\n", j.dump(2).c_str());
+      QApplication::quit();
+    });
+  }
+  if (shooting) {
+    const double after = std::clamp(cl.value("after").toDouble(), 0.0, 600.0);
+    w.runner().setSpeed(10.0);  // get there quickly, then show it running at real time
+    QTimer* poll = new QTimer(&w);
+    QObject::connect(poll, &QTimer::timeout, &w, [&, poll, after] {
+      if (w.runner().status().t < after) return;
+      poll->stop();
+      w.runner().setPaused(true);
+      QTimer::singleShot(300, &w, [&] {
+        try {
+          w.saveScreenshot(cl.value("screenshot"));
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "impedance-lab: %s\n", e.what());
+        }
+        QApplication::quit();
+      });
+    });
+    poll->start(20);
+  }
+  return app.exec();
+}

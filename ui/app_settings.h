@@ -1,0 +1,29 @@
+// Everything remembered between runs, in one place (QSettings behind it): window layout, the
+// last scenario, speed, theme, plot window.
+#pragma once
+
+#include <QByteArray>
+#include <QString>
+#include <optional>
+
+#include "implab/scenario.h"
+
+namespace implab::ui {
+
+class AppSettings {
+ public:
+  AppSettings();  // organisation "ImpedanceLab", application "impedance-lab"
+  QByteArray geometry() const;
+  QByteArray windowState() const;
+  std::optional<Scenario> lastScenario() const;  // absent, or no longer valid: nothing
+  double speed() const;
+  bool dark() const;
+  double plotWindow() const;
+  QString lastFolder() const;
+
+  void save(const QByteArray& geometry, const QByteArray& state, const Scenario& sc, double speed,
+            bool dark, double plot_window);
+  void setLastFolder(const QString& folder);
+};
+
+}  // namespace implab::ui

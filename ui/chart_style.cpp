@@ -1,0 +1,59 @@
+#include "chart_style.h"
+
+#include <QGraphicsLayout>
+#include <QtCharts/QChart>
+#include <QtCharts/QLegend>
+#include <QtCharts/QLineSeries>
+#include <QtCharts/QValueAxis>
+
+namespace implab::ui {
+
+QChart* makeChart(const QString& title) {
+  auto* c = new QChart;
+  c->setTitle(title);
+  QFont f = c->titleFont();
+  f.setBold(true);
+  c->setTitleFont(f);
+  c->legend()->setAlignment(Qt::AlignTop);  // on top: every chart keeps the same plot width
+  c->setMargins(QMargins(4, 2, 4, 2));
+  c->layout()->setContentsMargins(0, 0, 0, 0);
+  c->setBackgroundRoundness(0);
+  c->setAnimationOptions(QChart::NoAnimation);  // animation would lag the data
+  return c;
+}
+
+QValueAxis* makeAxis(const QString& title) {
+  auto* a = new QValueAxis;
+  a->setTitleText(title);
+  a->setLabelFormat("%.4g");
+  a->setTickCount(6);
+  a->setMinorTickCount(1);
+  return a;
+}
+
+QLineSeries* makeSeries(const QString& name, QColor colour, Qt::PenStyle style, double width) {
+  auto* s = new QLineSeries;
+  s->setName(name);
+  QPen pen(colour, width, style);
+  pen.setCosmetic(true);
+  s->setPen(pen);
+  return s;
+}
+
+void applyChartTheme(QChart* chart, bool dark) {
+  const QColor bg = dark ? QColor("#1e2227") : QColor("#ffffff");
+  const QColor fg = dark ? QColor("#d5d8dc") : QColor("#2d3436");
+  const QColor grid = dark ? QColor("#353b43") : QColor("#e4e4e0");
+  chart->setBackgroundBrush(bg);
+  chart->setTitleBrush(fg);
+  chart->legend()->setLabelColor(fg);
+  for (QAbstractAxis* a : chart->axes()) {
+    a->setLabelsColor(fg);
+    a->setTitleBrush(fg);
+    a->setGridLineColor(grid);
+    a->setMinorGridLineColor(grid.lighter(dark ? 80 : 103));
+    a->setLinePenColor(fg);
+  }
+}
+
+}  // namespace implab::ui

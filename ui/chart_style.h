@@ -1,0 +1,26 @@
+// The look of every chart (live plots, exported figures): one place for fonts, colours, pens.
+#pragma once
+
+#include <QColor>
+#include <QString>
+#include <Qt>
+
+class QChart;
+class QLineSeries;
+class QValueAxis;
+
+namespace implab::ui {
+
+QChart* makeChart(const QString& title);
+QValueAxis* makeAxis(const QString& title);
+QLineSeries* makeSeries(const QString& name, QColor colour, Qt::PenStyle style = Qt::SolidLine,
+                        double width = 1.8);
+void applyChartTheme(QChart* chart, bool dark);
+
+// Series colours, shared with the arm view's markers.
+namespace colours {
+inline const QColor kActual{"#2c3e50"}, kDesired{"#2471a3"}, kModified{"#d35400"},
+    kForceX{"#c0392b"}, kForceY{"#16a085"}, kPredicted{"#17202a"}, kGhost{"#e59866"};
+}
+
+}  // namespace implab::ui

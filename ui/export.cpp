@@ -1,0 +1,100 @@
+#include "export.h"
+
+#include <QBuffer>
+#include <QFileInfo>
+#include <QImage>
+#include <QPainter>
+#include <QSaveFile>
+#include <QSvgGenerator>
+#include <stdexcept>
+
+#include "implab/run_log.h"
+
+namespace implab::ui {
+
+namespace {
+void commit(QSaveFile& f, const QByteArray& bytes) {
+  if (f.write(bytes) != bytes.size() || !f.commit())
+    throw std::runtime_error("cannot write '" + f.fileName().toStdString() +
+                             "': " + f.errorString().toStdString());
+}
+
+void open(QSaveFile& f) {
+  if (!f.open(QIODevice::WriteOnly))
+    throw std::runtime_error("cannot write '" + f.fileName().toStdString() +
+                             "': " + f.errorString().toStdString());
+}
+}  // namespace
+
+QString sidecarPathFor(const QString& csv_path) {
+  const QFileInfo fi(csv_path);
+  if (fi.suffix() == "csv") return fi.path() + "/" + fi.completeBaseName() + ".json";
+  return csv_path + ".json";
+}
+
+void savePng(const QString& path, QSize size, const PaintFn& paint) {
+  QImage img(size, QImage::Format_ARGB32_Premultiplied);
+  img.fill(Qt::white);
+  {
+    QPainter p(&img);
+    p.setRenderHint(QPainter::Antialiasing);
+    paint(&p, QRectF(QPointF(0, 0), QSizeF(size)));
+  }
+  QByteArray bytes;
+  QBuffer buf(&bytes);
+  buf.open(QIODevice::WriteOnly);
+  if (!img.save(&buf, "PNG"))
+    throw std::runtime_error("cannot encode PNG for '" + path.toStdString() + "'");
+  QSaveFile f(path);
+  open(f);
+  commit(f, bytes);
+}
+
+void saveSvg(const QString& path, QSize size, const QString& title, const PaintFn& paint) {
+  QByteArray bytes;
+  QBuffer buf(&bytes);
+  buf.open(QIODevice::WriteOnly);
+  {
+    QSvgGenerator gen;
+    gen.setOutputDevice(&buf);
+    gen.setSize(size);
+    gen.setViewBox(QRect(QPoint(0, 0), size));
+    gen.setTitle(title);
+    gen.setDescription(QStringLiteral("Impedance Lab"));
+    QPainter p(&gen);
+    paint(&p, QRectF(QPointF(0, 0), QSizeF(size)));
+  }
+  QSaveFile f(path);
+  open(f);
+  commit(f, bytes);
+}
+
+void saveFigure(const QString& path, QSize size, const QString& title, const PaintFn& paint) {
+  const QString suffix = QFileInfo(path).suffix().toLower();
+  if (suffix == "png") return savePng(path, size, paint);
+  if (suffix == "svg") return saveSvg(path, size, title, paint);
+  throw std::runtime_error("'" + path.toStdString() +
+                           "': the figure's file must end in .png or .svg");
+}
+
+void saveRunData(const QString& csv_path, const Scenario& sc, const std::vector<Snapshot>& rows,
+                 double sample) {
+  std::string csv(csvHeader());
+  RunStats stats;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    appendCsvRow(&csv, rows[i]);
+    stats.add(rows[i], i == 0 ? 0.0 : rows[i].t - rows[i - 1].t);
+  }
+  const Snapshot last = rows.empty() ? Snapshot{} : rows.back();
+  const auto record = runRecord(sc, false, "", last.step, last.t, sample,
+                                QFileInfo(csv_path).fileName().toStdString(), stats);
+  // The record first: a CSV never stands without the parameters that made it.
+  QSaveFile side(sidecarPathFor(csv_path));
+  open(side);
+  commit(side, QByteArray::fromStdString(record.dump(2) + "\n"));
+  QSaveFile data(csv_path);
+  open(data);
+  commit(data, QByteArray::fromStdString(csv));
+}
+
+}  // namespace implab::ui

@@ -1,0 +1,32 @@
+// Exports: figures as PNG or SVG, data as the CLI's CSV with its JSON record. Every file is
+// written through QSaveFile (a temporary file renamed on success), so it is complete or absent;
+// a failure throws std::runtime_error naming the file and the reason.
+#pragma once
+
+#include <QRectF>
+#include <QSize>
+#include <QString>
+#include <functional>
+#include <vector>
+
+#include "implab/scenario.h"
+#include "implab/simulator.h"
+
+class QPainter;
+
+namespace implab::ui {
+
+using PaintFn = std::function<void(QPainter* painter, const QRectF& target)>;
+
+// By the file's ending: .png (size in pixels) or .svg (size in points).
+void saveFigure(const QString& path, QSize size, const QString& title, const PaintFn& paint);
+void savePng(const QString& path, QSize size, const PaintFn& paint);
+void saveSvg(const QString& path, QSize size, const QString& title, const PaintFn& paint);
+
+// rows → path (CSV, the CLI's columns) and its record beside it (path with .json).
+void saveRunData(const QString& csv_path, const Scenario& sc, const std::vector<Snapshot>& rows,
+                 double sample);
+
+QString sidecarPathFor(const QString& csv_path);
+
+}  // namespace implab::ui

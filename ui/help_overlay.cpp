@@ -1,0 +1,70 @@
+#include "help_overlay.h"
+
+#include <QPainter>
+
+namespace implab::ui {
+
+namespace {
+const char* const kLines[][2] = {
+    {"Space", "run / pause"},
+    {"Right", "one step (while paused)"},
+    {"Backspace", "reset to t = 0"},
+    {"-  /  =", "slower / faster (0.1x to 10x real time)"},
+    {"Ctrl+O / Ctrl+S", "open / save a scenario (JSON)"},
+    {"Ctrl+E", "export plots (PNG, SVG) and data (CSV + JSON)"},
+    {"Ctrl+P", "screenshot of the window (PNG)"},
+    {"F1", "this help"},
+    {"", ""},
+    {"drag the wall", "move it along its normal"},
+    {"drag the round handle", "turn the wall"},
+    {"double-click the wall", "remove / restore it"},
+    {"Ctrl+drag", "pull the end effector with a spring (the filter feels it)"},
+    {"wheel / drag background", "zoom / pan the scene"},
+    {"plots, while paused", "drag a box to zoom, wheel, right-click to reset"},
+};
+}  // namespace
+
+HelpOverlay::HelpOverlay(QWidget* parent) : QWidget(parent) {
+  hide();
+  setFocusPolicy(Qt::StrongFocus);
+}
+
+void HelpOverlay::toggle() {
+  if (isVisible()) {
+    hide();
+    return;
+  }
+  setGeometry(parentWidget()->rect());
+  raise();
+  show();
+  setFocus();
+}
+
+void HelpOverlay::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.setRenderHint(QPainter::Antialiasing);
+  p.fillRect(rect(), QColor(20, 24, 28, 200));
+  const int n = int(std::size(kLines));
+  const QRectF card(width() / 2.0 - 330, height() / 2.0 - 30 - n * 13, 660, n * 26 + 70);
+  p.setPen(Qt::NoPen);
+  p.setBrush(QColor("#fbfbf8"));
+  p.drawRoundedRect(card, 10, 10);
+  QFont f = font();
+  f.setPointSizeF(f.pointSizeF() * 1.25);
+  f.setBold(true);
+  p.setFont(f);
+  p.setPen(QColor("#2d3436"));
+  p.drawText(card.adjusted(24, 14, 0, 0), Qt::AlignLeft | Qt::AlignTop, tr("Keys and mouse"));
+  f.setPointSizeF(f.pointSizeF() / 1.25);
+  for (int i = 0; i < n; ++i) {
+    const double y = card.top() + 56 + i * 26;
+    f.setBold(true);
+    p.setFont(f);
+    p.drawText(QPointF(card.left() + 24, y), QString::fromUtf8(kLines[i][0]));
+    f.setBold(false);
+    p.setFont(f);
+    p.drawText(QPointF(card.left() + 250, y), QString::fromUtf8(kLines[i][1]));
+  }
+}
+
+}  // namespace implab::ui

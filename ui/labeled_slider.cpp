@@ -1,0 +1,107 @@
+#include "labeled_slider.h"
+
+#include <QDoubleSpinBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QSignalBlocker>
+#include <QSlider>
+#include <cmath>
+
+namespace implab::ui {
+
+namespace {
+constexpr int kSteps = 1000;
+}
+
+LabeledSlider::LabeledSlider(const QString& name, const QString& unit, double min, double max,
+                             bool log_scale, int decimals, QWidget* parent)
+    : QWidget(parent),
+      name_(new QLabel(name, this)),
+      slider_(new QSlider(Qt::Horizontal, this)),
+      field_(new QDoubleSpinBox(this)),
+      unit_(new QLabel(unit, this)),
+      min_(min),
+      max_(max),
+      log_(log_scale) {
+  auto* row = new QHBoxLayout(this);
+  row->setContentsMargins(0, 1, 0, 1);
+  name_->setMinimumWidth(72);
+  unit_->setMinimumWidth(44);
+  slider_->setRange(0, kSteps);
+  field_->setKeyboardTracking(false);  // a typed number applies on Enter or focus-out
+  field_->setMinimumWidth(92);
+  field_->setAlignment(Qt::AlignRight);
+  row->addWidget(name_);
+  row->addWidget(slider_, 1);
+  row->addWidget(field_);
+  row->addWidget(unit_);
+  reconfigure(name, unit, min, max, log_scale, decimals);
+  connect(slider_, &QSlider::valueChanged, this, [this](int pos) {
+    const double v = fromSlider(pos);
+    const QSignalBlocker block(field_);
+    field_->setValue(v);
+    emit valueChanged(field_->value());
+  });
+  // QDoubleSpinBox silently refuses out-of-range input; say so, naming the range.
+  connect(field_->findChild<QLineEdit*>(), &QLineEdit::textEdited, this, [this](const QString& t) {
+    bool ok = false;
+    const double v = QLocale().toDouble(t.trimmed(), &ok);
+    if (ok && (v < min_ || v > max_))
+      emit refused(QStringLiteral("%1 = %2 %3 is refused: allowed %4 to %5 %3")
+                       .arg(name_->text(), t.trimmed(), unit_->text())
+                       .arg(min_)
+                       .arg(max_));
+  });
+  connect(field_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
+    const QSignalBlocker block(slider_);
+    slider_->setValue(toSlider(v));
+    emit valueChanged(v);
+  });
+}
+
+void LabeledSlider::reconfigure(const QString& name, const QString& unit, double min, double max,
+                                bool log_scale, int decimals) {
+  const QSignalBlocker b1(slider_), b2(field_);
+  name_->setText(name);
+  unit_->setText(unit);
+  min_ = min;
+  max_ = max;
+  log_ = log_scale && min > 0.0;
+  field_->setDecimals(decimals);
+  field_->setRange(min, max);
+  field_->setSingleStep(log_ ? std::pow(10.0, std::floor(std::log10(std::max(min, 1e-12)))) * 1.0
+                             : (max - min) / 100.0);
+  field_->setToolTip(QStringLiteral("%1 to %2 %3").arg(min).arg(max).arg(unit));
+  slider_->setToolTip(field_->toolTip());
+}
+
+void LabeledSlider::setExtraWidget(QWidget* w) {
+  static_cast<QHBoxLayout*>(layout())->addWidget(w);
+}
+
+double LabeledSlider::value() const { return field_->value(); }
+
+void LabeledSlider::setValue(double v) {
+  const QSignalBlocker b1(slider_), b2(field_);
+  field_->setValue(v);
+  slider_->setValue(toSlider(v));
+}
+
+int LabeledSlider::toSlider(double v) const {
+  double f = 0.0;
+  if (log_) {
+    f = (std::log(std::max(v, min_)) - std::log(min_)) / (std::log(max_) - std::log(min_));
+  } else {
+    f = (v - min_) / (max_ - min_);
+  }
+  return static_cast<int>(std::lround(std::clamp(f, 0.0, 1.0) * kSteps));
+}
+
+double LabeledSlider::fromSlider(int pos) const {
+  const double f = double(pos) / kSteps;
+  if (log_) return std::exp(std::log(min_) + f * (std::log(max_) - std::log(min_)));
+  return min_ + f * (max_ - min_);
+}
+
+}  // namespace implab::ui

@@ -1,0 +1,45 @@
+// One parameter row: name, slider, numeric field and unit. A logarithmic slider for quantities
+// that span decades (stiffness, damping, speed). valueChanged is emitted for user edits only;
+// setValue() from code is silent, so a panel can mirror the simulation without echoes.
+#pragma once
+
+#include <QWidget>
+
+class QDoubleSpinBox;
+class QLabel;
+class QSlider;
+
+namespace implab::ui {
+
+class LabeledSlider : public QWidget {
+  Q_OBJECT
+ public:
+  LabeledSlider(const QString& name, const QString& unit, double min, double max, bool log_scale,
+                int decimals, QWidget* parent = nullptr);
+  double value() const;
+  void setValue(double v);  // silent
+  // Changes what the row shows (e.g. damping as D or as ζ); silent.
+  void reconfigure(const QString& name, const QString& unit, double min, double max, bool log_scale,
+                   int decimals);
+  QSlider* slider() const { return slider_; }
+  QDoubleSpinBox* field() const { return field_; }
+  void setExtraWidget(QWidget* w);  // e.g. a 'critical' button after the unit
+
+ signals:
+  void valueChanged(double value);
+  // A typed value outside the row's range was refused; the text says why.
+  void refused(const QString& reason);
+
+ private:
+  int toSlider(double v) const;
+  double fromSlider(int pos) const;
+
+  QLabel* name_;
+  QSlider* slider_;
+  QDoubleSpinBox* field_;
+  QLabel* unit_;
+  double min_, max_;
+  bool log_;
+};
+
+}  // namespace implab::ui

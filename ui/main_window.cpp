@@ -1,0 +1,512 @@
+#include "main_window.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QCheckBox>
+#include <QCloseEvent>
+#include <QDateTime>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QPainter>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QSpinBox>
+#include <QSplitter>
+#include <QStatusBar>
+#include <QStyle>
+#include <QTimer>
+#include <QToolBar>
+#include <QVBoxLayout>
+#include <QtCharts/QChartView>
+#include <cmath>
+
+#include "app_settings.h"
+#include "arm_view.h"
+#include "export.h"
+#include "help_overlay.h"
+#include "implab/atomic_file.h"
+#include "implab/scenario_io.h"
+#include "parameter_panel.h"
+#include "plot_panel.h"
+#include "stability_panel.h"
+
+namespace implab::ui {
+
+namespace {
+constexpr int kFrameMs = 16;
+constexpr double kSpeeds[] = {0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0};
+constexpr long kTrailEverySteps = 50;  // 5 ms of sim time at h = 1e-4
+
+Scenario initialScenario(const MainWindow::Options& o) {
+  if (o.scenario) return *o.scenario;
+  if (o.use_settings)
+    if (auto sc = AppSettings().lastScenario()) return *sc;
+  return builtinScenario("paper");
+}
+}  // namespace
+
+MainWindow::MainWindow(const Options& opts) : opts_(opts) {
+  setWindowTitle(tr("Impedance Lab"));
+  const Scenario sc = initialScenario(opts);
+  runner_ = std::make_unique<SimRunner>(sc, opts.start_paused);
+  buildLayout();
+  buildActions();
+  if (opts_.use_settings) {
+    AppSettings s;
+    restoreGeometry(s.geometry());
+    restoreState(s.windowState());
+    setSpeed(s.speed());
+    dark_ = s.dark();
+    plots_->setWindowSeconds(s.plotWindow());
+  } else {
+    setSpeed(1.0);
+  }
+  dark_action_->setChecked(dark_);
+  showScenario(sc);
+  plots_->setPaused(opts.start_paused);
+  frame_timer_ = new QTimer(this);
+  frame_timer_->setTimerType(Qt::PreciseTimer);
+  connect(frame_timer_, &QTimer::timeout, this, &MainWindow::tick);
+  frame_timer_->start(kFrameMs);
+  fps_clock_.start();
+}
+
+MainWindow::~MainWindow() = default;
+
+// ---------------------------------------------------------------------------------------------
+// Layout
+
+void MainWindow::buildLayout() {
+  view_ = new ArmView(this);
+  plots_ = new PlotPanel(this);
+  banner_ = new QWidget(this);
+  banner_->setStyleSheet("background: #c0392b; color: white;");
+  auto* bl = new QHBoxLayout(banner_);
+  banner_text_ = new QLabel(banner_);
+  banner_text_->setWordWrap(true);
+  banner_text_->setStyleSheet("font-weight: bold;");
+  auto* reset = new QPushButton(tr("Reset"), banner_);
+  bl->addWidget(banner_text_, 1);
+  bl->addWidget(reset);
+  banner_->hide();
+  connect(reset, &QPushButton::clicked, this, [this] { runner_->reset(); });
+
+  auto* split = new QSplitter(Qt::Horizontal, this);
+  split->addWidget(view_);
+  split->addWidget(plots_);
+  split->setStretchFactor(0, 5);
+  split->setStretchFactor(1, 6);
+  auto* central = new QWidget(this);
+  auto* cl = new QVBoxLayout(central);
+  cl->setContentsMargins(0, 0, 0, 0);
+  cl->setSpacing(0);
+  cl->addWidget(banner_);
+  cl->addWidget(split, 1);
+  setCentralWidget(central);
+
+  params_ = new ParameterPanel(this);
+  stability_ = new StabilityPanel(this);
+  auto* side = new QWidget(this);
+  auto* sl = new QVBoxLayout(side);
+  sl->setContentsMargins(0, 0, 0, 0);
+  sl->addWidget(params_);
+  sl->addWidget(stability_);
+  sl->addStretch(1);
+  auto* scroll = new QScrollArea(this);
+  scroll->setWidget(side);
+  scroll->setWidgetResizable(true);
+  scroll->setMinimumWidth(400);
+  auto* dock = new QDockWidget(tr("Parameters"), this);
+  dock->setObjectName("parameters");
+  dock->setWidget(scroll);
+  dock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
+  addDockWidget(Qt::LeftDockWidgetArea, dock);
+
+  st_time_ = new QLabel(this);
+  st_rtf_ = new QLabel(this);
+  st_fps_ = new QLabel(this);
+  st_plant_ = new QLabel(this);
+  st_contact_ = new QLabel(this);
+  st_force_ = new QLabel(this);
+  for (QLabel* l : {st_time_, st_rtf_, st_fps_, st_plant_, st_contact_, st_force_}) {
+    l->setMinimumWidth(110);
+    statusBar()->addPermanentWidget(l);
+  }
+  help_ = new HelpOverlay(this);
+
+  connect(params_, &ParameterPanel::edited, this, &MainWindow::apply);
+  connect(params_, &ParameterPanel::speedChanged, this, &MainWindow::setSpeed);
+  connect(params_, &ParameterPanel::ghostToggled, this, [this](bool on) { runner_->setGhost(on); });
+  connect(params_, &ParameterPanel::paperValuesRequested, this, [this] {
+    Scenario sc = builtinScenario("paper");
+    apply(sc);
+  });
+  connect(view_, &ArmView::wallMoved, this, [this](double x, double y) {
+    Scenario sc = runner_->scenario();
+    sc.wall.x = x;
+    sc.wall.y = y;
+    apply(sc);
+  });
+  connect(view_, &ArmView::wallRotated, this, [this](double deg) {
+    Scenario sc = runner_->scenario();
+    sc.wall.normal_deg = deg;
+    apply(sc);
+  });
+  connect(view_, &ArmView::wallToggled, this, [this] {
+    Scenario sc = runner_->scenario();
+    sc.wall.enabled = !sc.wall.enabled;
+    apply(sc);
+  });
+  connect(view_, &ArmView::perturbationChanged, this,
+          [this](const Perturbation& p) { runner_->setPerturbation(p); });
+}
+
+void MainWindow::buildActions() {
+  auto* st = style();
+  auto act = [this](const QString& text, QKeySequence key, auto fn, QIcon icon = {}) {
+    auto* a = new QAction(icon, text, this);
+    a->setShortcut(key);
+    a->setShortcutContext(Qt::WindowShortcut);
+    connect(a, &QAction::triggered, this, fn);
+    addAction(a);
+    return a;
+  };
+  run_action_ = act(
+      tr("Run / Pause"), Qt::Key_Space, [this] { runner_->togglePause(); },
+      st->standardIcon(QStyle::SP_MediaPlay));
+  auto* step = act(
+      tr("Step"), Qt::Key_Right, [this] { runner_->stepOnce(); },
+      st->standardIcon(QStyle::SP_MediaSeekForward));
+  auto* reset = act(
+      tr("Reset"), Qt::Key_Backspace, [this] { runner_->reset(); },
+      st->standardIcon(QStyle::SP_MediaSkipBackward));
+  auto* slower = act(tr("Slower"), Qt::Key_Minus, [this] { changeSpeed(-1); });
+  auto* faster = act(tr("Faster"), Qt::Key_Equal, [this] { changeSpeed(+1); });
+  auto* open = act(
+      tr("Open scenario…"), QKeySequence::Open, [this] { openScenario(); },
+      st->standardIcon(QStyle::SP_DialogOpenButton));
+  auto* save = act(
+      tr("Save scenario…"), QKeySequence::Save, [this] { saveScenario(); },
+      st->standardIcon(QStyle::SP_DialogSaveButton));
+  auto* exp = act(tr("Export plots and data…"), QKeySequence(Qt::CTRL | Qt::Key_E),
+                  [this] { exportDialog(); });
+  auto* shot =
+      act(tr("Screenshot…"), QKeySequence(Qt::CTRL | Qt::Key_P), [this] { screenshotDialog(); });
+  auto* help = act(tr("Keys (F1)"), Qt::Key_F1, [this] { help_->toggle(); });
+  auto* quit = act(tr("Quit"), QKeySequence::Quit, [this] { close(); });
+  auto* fit =
+      act(tr("Fit scene"), QKeySequence(Qt::CTRL | Qt::Key_0), [this] { view_->fitWorkspace(); });
+  dark_action_ = act(tr("Dark theme"), QKeySequence(), [this] {
+    dark_ = dark_action_->isChecked();
+    view_->setDark(dark_);
+    plots_->setDark(dark_);
+  });
+  dark_action_->setCheckable(true);
+
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  for (QAction* a : {open, save, exp, shot}) file->addAction(a);
+  file->addSeparator();
+  file->addAction(quit);
+  QMenu* run = menuBar()->addMenu(tr("&Run"));
+  for (QAction* a : {run_action_, step, reset, slower, faster}) run->addAction(a);
+  QMenu* presets = menuBar()->addMenu(tr("&Presets"));
+  for (const auto& b : builtinScenarios()) {
+    const std::string name = b.name;
+    presets->addAction(QString::fromStdString(name), this, [this, name] {
+      QString err;
+      if (!loadScenario(builtinScenario(name), &err)) QMessageBox::warning(this, tr("Preset"), err);
+    });
+  }
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  view->addAction(fit);
+  view->addAction(dark_action_);
+  QMenu* helpm = menuBar()->addMenu(tr("&Help"));
+  helpm->addAction(help);
+
+  QToolBar* bar = addToolBar(tr("Run"));
+  bar->setObjectName("toolbar");
+  bar->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  for (QAction* a : {run_action_, step, reset}) bar->addAction(a);
+  bar->addSeparator();
+  bar->addAction(slower);
+  bar->addAction(faster);
+  bar->addSeparator();
+  for (QAction* a : {open, save, exp, shot}) bar->addAction(a);
+  bar->addSeparator();
+  bar->addAction(help);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scenario changes
+
+void MainWindow::showScenario(const Scenario& sc) {
+  params_->setScenario(sc);
+  view_->setScenario(sc);
+  plots_->setScenario(sc);
+  stability_->setScenario(sc);
+}
+
+bool MainWindow::apply(const Scenario& sc) {
+  try {
+    runner_->setScenario(sc);
+  } catch (const ScenarioError& e) {
+    const Scenario running = runner_->scenario();
+    showScenario(running);
+    params_->showError(QString::fromStdString(e.what()));
+    return false;
+  }
+  showScenario(sc);
+  return true;
+}
+
+bool MainWindow::loadScenario(const Scenario& sc, QString* error) {
+  try {
+    runner_->setScenario(sc);
+  } catch (const ScenarioError& e) {
+    if (error) *error = QString::fromStdString(e.what());
+    return false;
+  }
+  runner_->reset();
+  record_.clear();
+  plots_->clear();
+  view_->clearTrails();
+  showScenario(sc);
+  return true;
+}
+
+void MainWindow::setSpeed(double speed) {
+  speed_ = std::clamp(speed, kSpeeds[0], kSpeeds[std::size(kSpeeds) - 1]);
+  runner_->setSpeed(speed_);
+  params_->setSpeed(speed_);
+}
+
+void MainWindow::changeSpeed(int direction) {
+  // The next step of 0.1, 0.2, 0.5, 1, 2, 5, 10 from the current speed.
+  if (direction > 0) {
+    for (double s : kSpeeds)
+      if (s > speed_ * 1.0001) return setSpeed(s);
+  } else {
+    for (auto it = std::rbegin(kSpeeds); it != std::rend(kSpeeds); ++it)
+      if (*it < speed_ * 0.9999) return setSpeed(*it);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The frame
+
+void MainWindow::tick() {
+  QElapsedTimer frame;
+  frame.start();
+  const std::vector<RunnerSample> samples = runner_->drainSamples();
+  for (const RunnerSample& r : samples) {
+    if (!record_.empty() && r.main.step <= record_.back().step) {  // a reset happened
+      record_.clear();
+      plots_->clear();
+      view_->clearTrails();
+      last_trail_step_ = -1000000;
+    }
+    record_.push_back(r.main);
+    if (r.main.step - last_trail_step_ >= kTrailEverySteps) {
+      view_->addTrail(r.main.pd, r.main.pr);
+      last_trail_step_ = r.main.step;
+    }
+  }
+  while (record_.size() > kMaxRecordedRows) record_.pop_front();
+  plots_->append(samples);
+
+  const Snapshot s = runner_->latest();
+  const RunnerStatus st = runner_->status();
+  view_->setFrame(s, runner_->latestGhost());
+  plots_->setPaused(st.paused);
+  QChartView* refreshed = plots_->refreshNext();
+  if (st.diverged) {
+    banner_text_->setText(tr("The simulation stopped: %1").arg(QString::fromStdString(st.message)));
+    banner_->show();
+  } else {
+    banner_->hide();
+  }
+  run_action_->setIcon(
+      style()->standardIcon(st.paused ? QStyle::SP_MediaPlay : QStyle::SP_MediaPause));
+  run_action_->setText(st.paused ? tr("Run") : tr("Pause"));
+  updateStatus(st, s);
+  // Paint now, so the frame time includes the drawing.
+  view_->repaint();
+  if (refreshed) refreshed->viewport()->repaint();
+  frame_ms_.push_back(frame.nsecsElapsed() * 1e-6);
+  if (frame_ms_.size() > 100000) frame_ms_.erase(frame_ms_.begin(), frame_ms_.begin() + 50000);
+  ++fps_frames_;
+  if (fps_clock_.elapsed() >= 1000) {
+    fps_ = fps_frames_ * 1000.0 / fps_clock_.restart();
+    fps_frames_ = 0;
+  }
+}
+
+void MainWindow::updateStatus(const RunnerStatus& st, const Snapshot& s) {
+  st_time_->setText(tr("t = %1 s").arg(st.t, 0, 'f', 3));
+  QString rtf = tr("%1× (set %2×)").arg(st.measured_rtf, 0, 'f', 2).arg(st.speed, 0, 'g', 3);
+  if (st.paused) rtf = tr("paused");
+  if (st.slow_motion) rtf += tr(" — slow motion: machine too slow");
+  st_rtf_->setText(rtf);
+  st_rtf_->setStyleSheet(st.slow_motion ? "color: #b9770e; font-weight: bold;" : "");
+  st_fps_->setText(tr("%1 fps").arg(fps_, 0, 'f', 0));
+  st_plant_->setText(tr("plant: %1").arg(QString::fromStdString(st.plant)));
+  st_contact_->setText(s.contact ? tr("in contact") : tr("free"));
+  st_force_->setText(tr("|f| = %1 N").arg(s.f.norm(), 0, 'f', 3));
+}
+
+bool MainWindow::bannerVisible() const { return !banner_->isHidden(); }
+
+// ---------------------------------------------------------------------------------------------
+// Files
+
+void MainWindow::openScenario() {
+  AppSettings settings;
+  const QString path = QFileDialog::getOpenFileName(
+      this, tr("Open scenario"), settings.lastFolder(), tr("Scenarios (*.json)"));
+  if (path.isEmpty()) return;
+  settings.setLastFolder(QFileInfo(path).path());
+  try {
+    const Scenario sc = loadScenarioFile(path.toStdString());
+    QString err;
+    if (!loadScenario(sc, &err)) throw ScenarioError("", err.toStdString());
+  } catch (const ScenarioError& e) {
+    QMessageBox::warning(this, tr("Cannot open scenario"), QString::fromStdString(e.what()));
+  }
+}
+
+void MainWindow::saveScenario() {
+  AppSettings settings;
+  const QString path = QFileDialog::getSaveFileName(this, tr("Save scenario"),
+                                                    settings.lastFolder() + "/scenario.json",
+                                                    tr("Scenarios (*.json)"));
+  if (path.isEmpty()) return;
+  try {
+    writeFileAtomically(path.toStdString(), scenarioToText(runner_->scenario()));
+  } catch (const std::exception& e) {
+    QMessageBox::warning(this, tr("Cannot save scenario"), QString::fromStdString(e.what()));
+  }
+}
+
+QStringList MainWindow::exportRun(const ExportRequest& req) {
+  if (req.name.isEmpty()) throw std::runtime_error("the run name is empty");
+  const QString base = req.folder + "/" + req.name;
+  QStringList written;
+  const int w = req.png_width;
+  const QSize all_size(w, int(w * 0.9));
+  auto paintAll = [this](QPainter* p, const QRectF& r) { plots_->renderTo(p, r); };
+  if (req.plots_png) {
+    savePng(base + "-plots.png", all_size, paintAll);
+    written << base + "-plots.png";
+  }
+  if (req.plots_svg) {
+    saveSvg(base + "-plots.svg", QSize(1200, 1080), req.name, paintAll);
+    written << base + "-plots.svg";
+  }
+  if (req.each_plot) {
+    const char* names[] = {"x", "y", "force"};
+    const auto views = plots_->views();
+    for (int i = 0; i < views.size() && i < 3; ++i) {
+      QChartView* v = views[i];
+      auto paint = [v](QPainter* p, const QRectF& r) { v->render(p, r, v->viewport()->rect()); };
+      const QString stem = base + "-" + names[i];
+      savePng(stem + ".png", QSize(w, w / 3), paint);
+      saveSvg(stem + ".svg", QSize(1200, 400), req.name, paint);
+      written << stem + ".png" << stem + ".svg";
+    }
+  }
+  if (req.data) {
+    const std::vector<Snapshot> rows(record_.begin(), record_.end());
+    saveRunData(base + ".csv", runner_->scenario(), rows, 1e-3);
+    written << base + ".csv" << base + ".json";
+  }
+  return written;
+}
+
+void MainWindow::exportDialog() {
+  AppSettings settings;
+  QDialog dlg(this);
+  dlg.setWindowTitle(tr("Export"));
+  auto* form = new QFormLayout(&dlg);
+  auto* folder = new QLineEdit(settings.lastFolder(), &dlg);
+  auto* browse = new QPushButton(tr("…"), &dlg);
+  auto* frow = new QHBoxLayout;
+  frow->addWidget(folder, 1);
+  frow->addWidget(browse);
+  form->addRow(tr("Folder"), frow);
+  auto* name = new QLineEdit(
+      QStringLiteral("run-%1").arg(QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss")), &dlg);
+  form->addRow(tr("Run name"), name);
+  auto* width = new QSpinBox(&dlg);
+  width->setRange(400, 8000);
+  width->setValue(1600);
+  width->setSuffix(" px");
+  form->addRow(tr("PNG width"), width);
+  auto* png = new QCheckBox(tr("all plots as one PNG"), &dlg);
+  auto* svg = new QCheckBox(tr("all plots as one SVG"), &dlg);
+  auto* each = new QCheckBox(tr("each plot (PNG and SVG)"), &dlg);
+  auto* data = new QCheckBox(tr("data: CSV (the CLI's columns) and JSON parameters"), &dlg);
+  for (QCheckBox* c : {png, svg, data}) c->setChecked(true);
+  for (QCheckBox* c : {png, svg, each, data}) form->addRow(c);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Save | QDialogButtonBox::Cancel, &dlg);
+  form->addRow(buttons);
+  connect(browse, &QPushButton::clicked, &dlg, [&] {
+    const QString d = QFileDialog::getExistingDirectory(&dlg, tr("Folder"), folder->text());
+    if (!d.isEmpty()) folder->setText(d);
+  });
+  connect(buttons, &QDialogButtonBox::accepted, &dlg, &QDialog::accept);
+  connect(buttons, &QDialogButtonBox::rejected, &dlg, &QDialog::reject);
+  if (dlg.exec() != QDialog::Accepted) return;
+  ExportRequest req{folder->text(),   name->text().trimmed(), width->value(),   png->isChecked(),
+                    svg->isChecked(), each->isChecked(),      data->isChecked()};
+  settings.setLastFolder(req.folder);
+  try {
+    const QStringList files = exportRun(req);
+    statusBar()->showMessage(tr("Exported %1 files to %2").arg(files.size()).arg(req.folder), 6000);
+  } catch (const std::exception& e) {
+    QMessageBox::warning(this, tr("Export failed"), QString::fromStdString(e.what()));
+  }
+}
+
+void MainWindow::saveScreenshot(const QString& path) {
+  const QPixmap shot = grab();
+  savePng(path, shot.size(),
+          [&](QPainter* p, const QRectF& r) { p->drawPixmap(r, shot, shot.rect()); });
+}
+
+void MainWindow::screenshotDialog() {
+  AppSettings settings;
+  const QString path = QFileDialog::getSaveFileName(
+      this, tr("Screenshot"),
+      settings.lastFolder() + QStringLiteral("/impedance-lab-%1.png")
+                                  .arg(QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss")),
+      tr("PNG images (*.png)"));
+  if (path.isEmpty()) return;
+  try {
+    saveScreenshot(path);
+    statusBar()->showMessage(tr("Saved %1").arg(path), 5000);
+  } catch (const std::exception& e) {
+    QMessageBox::warning(this, tr("Screenshot failed"), QString::fromStdString(e.what()));
+  }
+}
+
+void MainWindow::resizeEvent(QResizeEvent* e) {
+  QMainWindow::resizeEvent(e);
+  if (help_->isVisible()) help_->setGeometry(rect());
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+  if (opts_.use_settings)
+    AppSettings().save(saveGeometry(), saveState(), runner_->scenario(), speed_, dark_,
+                       plots_->windowSeconds());
+  e->accept();
+}
+
+}  // namespace implab::ui

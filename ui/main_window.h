@@ -1,0 +1,102 @@
+// The main window: lays out the scene, the parameter and stability panels and the plots, and
+// connects them to the SimRunner. It owns no physics: the runner's thread steps the simulation;
+// a frame timer (16 ms) pulls copies (latest snapshot, new samples) and redraws.
+#pragma once
+
+#include <QElapsedTimer>
+#include <QMainWindow>
+#include <deque>
+#include <memory>
+#include <optional>
+
+#include "implab/sim_runner.h"
+
+class QAction;
+class QLabel;
+class QTimer;
+
+namespace implab::ui {
+
+class ArmView;
+class HelpOverlay;
+class ParameterPanel;
+class PlotPanel;
+class StabilityPanel;
+
+struct ExportRequest {
+  QString folder, name;  // files are <folder>/<name>.csv, <name>.json, <name>-plots.png, ...
+  int png_width = 1600;  // [px]; the height follows the plots' aspect
+  bool plots_png = true, plots_svg = true, each_plot = false, data = true;
+};
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  struct Options {
+    std::optional<Scenario> scenario;  // else the remembered one, else the paper
+    bool use_settings = true;          // read and write QSettings (off in tests and profiling)
+    bool start_paused = false;
+  };
+  static constexpr size_t kMaxRecordedRows = 180000;  // 3 min at one row per ms, for export
+
+  explicit MainWindow(const Options& opts);
+  ~MainWindow() override;
+
+  // A frame: pull from the runner, update every view. The frame timer calls it.
+  void tick();
+  // Replaces the scenario and resets (presets, Open). Returns false, changing nothing, if invalid.
+  bool loadScenario(const Scenario& sc, QString* error = nullptr);
+  // Applies a live change; on refusal shows the reason and keeps the running values.
+  bool apply(const Scenario& sc);
+  // Writes the requested files; throws std::runtime_error. Returns the paths written.
+  QStringList exportRun(const ExportRequest& req);
+  void saveScreenshot(const QString& path);
+
+  SimRunner& runner() { return *runner_; }
+  ArmView* armView() const { return view_; }
+  ParameterPanel* parameters() const { return params_; }
+  PlotPanel* plots() const { return plots_; }
+  StabilityPanel* stability() const { return stability_; }
+  const std::deque<Snapshot>& recorded() const { return record_; }
+  const std::vector<double>& frameMilliseconds() const { return frame_ms_; }
+  bool bannerVisible() const;
+
+ protected:
+  void closeEvent(QCloseEvent*) override;
+  void resizeEvent(QResizeEvent*) override;
+
+ private:
+  void buildActions();
+  void buildLayout();
+  void changeSpeed(int direction);
+  void setSpeed(double speed);
+  void openScenario();
+  void saveScenario();
+  void exportDialog();
+  void screenshotDialog();
+  void showScenario(const Scenario& sc);  // mirrors sc in every panel
+  void updateStatus(const RunnerStatus& st, const Snapshot& s);
+
+  Options opts_;
+  std::unique_ptr<SimRunner> runner_;
+  ArmView* view_ = nullptr;
+  ParameterPanel* params_ = nullptr;
+  StabilityPanel* stability_ = nullptr;
+  PlotPanel* plots_ = nullptr;
+  HelpOverlay* help_ = nullptr;
+  QWidget* banner_ = nullptr;
+  QLabel* banner_text_ = nullptr;
+  QLabel *st_time_, *st_rtf_, *st_fps_, *st_plant_, *st_contact_, *st_force_;
+  QAction *run_action_ = nullptr, *dark_action_ = nullptr;
+  QTimer* frame_timer_ = nullptr;
+  std::deque<Snapshot> record_;
+  double speed_ = 1.0;
+  bool dark_ = false;
+  long last_trail_step_ = -1000000;
+  QElapsedTimer fps_clock_;
+  int fps_frames_ = 0;
+  double fps_ = 0.0;
+  std::vector<double> frame_ms_;
+};
+
+}  // namespace implab::ui

@@ -1,0 +1,184 @@
+#include "parameter_panel.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QLabel>
+#include <QPushButton>
+#include <QSignalBlocker>
+#include <QVBoxLayout>
+#include <cmath>
+
+#include "labeled_slider.h"
+
+namespace implab::ui {
+
+namespace {
+// ζ = D / (2 √(M K)) for Dt (with Mt, Kt), and Kv / (2 √Kp) for the inner loop (unit mass).
+double ratioOf(double d, double m, double k) {
+  return m > 0 && k > 0 ? d / (2 * std::sqrt(m * k)) : 0;
+}
+double dampingOf(double zeta, double m, double k) { return zeta * 2 * std::sqrt(m * k); }
+}  // namespace
+
+ParameterPanel::ParameterPanel(QWidget* parent) : QWidget(parent) { build(); }
+
+void ParameterPanel::build() {
+  auto* root = new QVBoxLayout(this);
+  root->setContentsMargins(6, 6, 6, 6);
+
+  auto* filter = new QGroupBox(tr("Impedance filter  Mt ë + Dt ė + Kt e = f"), this);
+  auto* fl = new QVBoxLayout(filter);
+  impedance_on_ = new QCheckBox(tr("Impedance filter on"), filter);
+  fl->addWidget(impedance_on_);
+  mt_ = new LabeledSlider("Mt", "kg", 0.01, 100, true, 3, filter);
+  dt_ = new LabeledSlider("Dt", "N·s/m", 0.01, 1e4, true, 3, filter);
+  kt_ = new LabeledSlider("Kt", "N/m", 0.1, 1e5, true, 2, filter);
+  for (auto* w : {mt_, dt_, kt_}) fl->addWidget(w);
+  auto* critical_dt = new QPushButton(tr("critical"), filter);
+  critical_dt->setToolTip(tr("Dt = 2 √(Mt Kt): critical damping in free space"));
+  dt_->setExtraWidget(critical_dt);
+  root->addWidget(filter);
+
+  auto* wall = new QGroupBox(tr("Wall (one-sided spring-damper)"), this);
+  auto* wl = new QVBoxLayout(wall);
+  wall_on_ = new QCheckBox(tr("Wall present"), wall);
+  wl->addWidget(wall_on_);
+  ke_ = new LabeledSlider("Ke", "N/m", 1, 1e7, true, 1, wall);
+  be_ = new LabeledSlider("Be", "N·s/m", 0.001, 1e4, true, 3, wall);
+  wall_x_ = new LabeledSlider(tr("position X"), "m", -0.4, 0.4, false, 4, wall);
+  wall_angle_ = new LabeledSlider(tr("normal"), "deg", -180, 180, false, 1, wall);
+  wall_angle_->setToolTip(tr("Direction of the wall's outward normal from +X; 180 = facing −X"));
+  for (auto* w : {ke_, be_, wall_x_, wall_angle_}) wl->addWidget(w);
+  root->addWidget(wall);
+
+  auto* inner = new QGroupBox(tr("Inner loop (computed torque)"), this);
+  auto* il = new QVBoxLayout(inner);
+  kp_ = new LabeledSlider("Kp", "1/s²", 1, 1e6, true, 1, inner);
+  kv_ = new LabeledSlider("Kv", "1/s", 0.1, 1e4, true, 2, inner);
+  auto* critical_kv = new QPushButton(tr("critical"), inner);
+  critical_kv->setToolTip(tr("Kv = 2 √Kp: critically damped joint error"));
+  kv_->setExtraWidget(critical_kv);
+  il->addWidget(kp_);
+  il->addWidget(kv_);
+  ratio_mode_ = new QCheckBox(tr("Show damping as ratio ζ = D / (2 √(M K))"), inner);
+  il->addWidget(ratio_mode_);
+  root->addWidget(inner);
+
+  auto* run = new QGroupBox(tr("Simulation"), this);
+  auto* rl = new QVBoxLayout(run);
+  auto* plant_row = new QHBoxLayout;
+  plant_row->addWidget(new QLabel(tr("Plant"), run));
+  plant_ = new QComboBox(run);
+  plant_->addItem(tr("analytic (RK4, double)"));
+  plant_->addItem(tr("Box2D (compliant wall)"));
+  plant_->addItem(tr("Box2D (rigid wall)"));
+  plant_row->addWidget(plant_, 1);
+  rl->addLayout(plant_row);
+  speed_ = new LabeledSlider(tr("speed"), "× real", 0.1, 10, true, 2, run);
+  rl->addWidget(speed_);
+  ghost_ = new QCheckBox(tr("Ghost: the same run without the filter"), run);
+  rl->addWidget(ghost_);
+  auto* paper = new QPushButton(tr("Paper values"), run);
+  paper->setToolTip(tr("Restore every parameter to the paper's values"));
+  rl->addWidget(paper);
+  root->addWidget(run);
+
+  error_ = new QLabel(this);
+  error_->setWordWrap(true);
+  error_->setStyleSheet("color: #c0392b; font-weight: bold;");
+  error_->hide();
+  root->addWidget(error_);
+  root->addStretch(1);
+
+  for (auto* s : {mt_, dt_, kt_, ke_, be_, kp_, kv_, wall_x_, wall_angle_}) {
+    connect(s, &LabeledSlider::valueChanged, this, &ParameterPanel::commit);
+    connect(s, &LabeledSlider::refused, this, &ParameterPanel::showError);
+  }
+  connect(speed_, &LabeledSlider::refused, this, &ParameterPanel::showError);
+  connect(speed_, &LabeledSlider::valueChanged, this, &ParameterPanel::speedChanged);
+  for (auto* c : {impedance_on_, wall_on_})
+    connect(c, &QCheckBox::toggled, this, &ParameterPanel::commit);
+  connect(plant_, &QComboBox::currentIndexChanged, this, &ParameterPanel::commit);
+  connect(ghost_, &QCheckBox::toggled, this, &ParameterPanel::ghostToggled);
+  connect(ratio_mode_, &QCheckBox::toggled, this, &ParameterPanel::showDampingAsRatio);
+  connect(paper, &QPushButton::clicked, this, &ParameterPanel::paperValuesRequested);
+  connect(critical_dt, &QPushButton::clicked, this, [this] {
+    dt_->setValue(damping_as_ratio_ ? 1.0 : dampingOf(1.0, mt_->value(), kt_->value()));
+    commit();
+  });
+  connect(critical_kv, &QPushButton::clicked, this, [this] {
+    kv_->setValue(damping_as_ratio_ ? 1.0 : dampingOf(1.0, 1.0, kp_->value()));
+    commit();
+  });
+  setScenario(sc_);
+}
+
+void ParameterPanel::showDampingAsRatio(bool ratio) {
+  damping_as_ratio_ = ratio;
+  if (ratio) {
+    dt_->reconfigure("ζ (Dt)", "", 1e-3, 10, true, 4);
+    kv_->reconfigure("ζ (Kv)", "", 1e-3, 100, true, 4);
+  } else {
+    dt_->reconfigure("Dt", "N·s/m", 0.01, 1e4, true, 3);
+    kv_->reconfigure("Kv", "1/s", 0.1, 1e4, true, 2);
+  }
+  refreshDamping();
+}
+
+void ParameterPanel::refreshDamping() {
+  const double mt = sc_.impedance.mt(0), kt = sc_.impedance.kt(0), dt = sc_.impedance.dt(0);
+  dt_->setValue(damping_as_ratio_ ? ratioOf(dt, mt, kt) : dt);
+  kv_->setValue(damping_as_ratio_ ? ratioOf(sc_.control.kv, 1.0, sc_.control.kp) : sc_.control.kv);
+}
+
+void ParameterPanel::setScenario(const Scenario& sc) {
+  sc_ = sc;
+  mt_->setValue(sc.impedance.mt(0));
+  kt_->setValue(sc.impedance.kt(0));
+  ke_->setValue(sc.wall.ke);
+  be_->setValue(sc.wall.be);
+  kp_->setValue(sc.control.kp);
+  wall_x_->setValue(sc.wall.x);
+  wall_angle_->setValue(std::remainder(sc.wall.normal_deg, 360.0));
+  refreshDamping();
+  const QSignalBlocker b1(impedance_on_), b2(wall_on_), b3(plant_);
+  impedance_on_->setChecked(sc.impedance.enabled);
+  wall_on_->setChecked(sc.wall.enabled);
+  plant_->setCurrentIndex(sc.sim.plant == PlantKind::kAnalytic ? 0 : (sc.wall.rigid ? 2 : 1));
+}
+
+void ParameterPanel::setSpeed(double speed) { speed_->setValue(speed); }
+
+void ParameterPanel::setGhost(bool on) {
+  const QSignalBlocker b(ghost_);
+  ghost_->setChecked(on);
+}
+
+void ParameterPanel::showError(const QString& message) {
+  error_->setText(message);
+  error_->setVisible(!message.isEmpty());
+}
+
+void ParameterPanel::commit() {
+  Scenario sc = sc_;
+  sc.impedance.enabled = impedance_on_->isChecked();
+  sc.impedance.mt.setConstant(mt_->value());
+  sc.impedance.kt.setConstant(kt_->value());
+  sc.impedance.dt.setConstant(
+      damping_as_ratio_ ? dampingOf(dt_->value(), mt_->value(), kt_->value()) : dt_->value());
+  sc.control.kp = kp_->value();
+  sc.control.kv = damping_as_ratio_ ? dampingOf(kv_->value(), 1.0, kp_->value()) : kv_->value();
+  sc.wall.enabled = wall_on_->isChecked();
+  sc.wall.ke = ke_->value();
+  sc.wall.be = be_->value();
+  sc.wall.x = wall_x_->value();
+  sc.wall.normal_deg = wall_angle_->value();
+  sc.sim.plant = plant_->currentIndex() == 0 ? PlantKind::kAnalytic : PlantKind::kBox2D;
+  sc.wall.rigid = plant_->currentIndex() == 2;
+  showError({});
+  emit edited(sc);
+}
+
+}  // namespace implab::ui

@@ -1,0 +1,55 @@
+// The parameter panel: a row per gain (Mt, Dt, Kt, Ke, Be, Kp, Kv), the wall's position and angle,
+// the speed, and the toggles (impedance filter, wall, plant, ghost). It edits a copy of the
+// scenario and emits it whole (edited); the main window hands it to the simulation, which
+// validates, and calls showError() when a value is refused.
+#pragma once
+
+#include <QWidget>
+
+#include "implab/scenario.h"
+
+class QCheckBox;
+class QComboBox;
+class QLabel;
+class QPushButton;
+
+namespace implab::ui {
+
+class LabeledSlider;
+
+class ParameterPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit ParameterPanel(QWidget* parent = nullptr);
+  void setScenario(const Scenario& sc);  // mirrors the values, silently
+  const Scenario& scenario() const { return sc_; }
+  void setSpeed(double speed);
+  void setGhost(bool on);
+  void showError(const QString& message);  // empty clears
+
+  // For tests and the keyboard shortcuts.
+  LabeledSlider* kt() const { return kt_; }
+  LabeledSlider* speed() const { return speed_; }
+  QCheckBox* wallToggle() const { return wall_on_; }
+
+ signals:
+  void edited(const implab::Scenario& sc);
+  void speedChanged(double speed);
+  void ghostToggled(bool on);
+  void paperValuesRequested();
+
+ private:
+  void build();
+  void showDampingAsRatio(bool ratio);
+  void refreshDamping();
+  void commit();  // reads every control into sc_ and emits edited
+
+  Scenario sc_;
+  bool damping_as_ratio_ = false;
+  LabeledSlider *mt_, *dt_, *kt_, *ke_, *be_, *kp_, *kv_, *wall_x_, *wall_angle_, *speed_;
+  QCheckBox *impedance_on_, *wall_on_, *ratio_mode_, *ghost_;
+  QComboBox* plant_;
+  QLabel* error_;
+};
+
+}  // namespace implab::ui

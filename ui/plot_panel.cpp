@@ -1,0 +1,316 @@
+#include "plot_panel.h"
+
+#include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QPainter>
+#include <QVBoxLayout>
+#include <QWheelEvent>
+#include <QtCharts/QChart>
+#include <QtCharts/QChartView>
+#include <QtCharts/QLegend>
+#include <QtCharts/QLineSeries>
+#include <QtCharts/QValueAxis>
+#include <algorithm>
+#include <cmath>
+
+#include "chart_style.h"
+#include "implab/stability.h"
+
+namespace implab::ui {
+
+namespace {
+// Buckets per series and frame, each giving its min and max: about two points per pixel column
+// of a chart, which is all a screen can show; Qt Charts' cost grows with the points it strokes.
+constexpr int kBuckets = 300;
+
+// Ticks at round values (1, 2, 5 × 10^k) anchored at 0, about five per axis.
+void setNiceRange(QValueAxis* axis, double lo, double hi) {
+  const double raw = (hi - lo) / 5.0;
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = 10 * p;
+  for (double m : {1.0, 2.0, 5.0})
+    if (m * p >= raw) {
+      step = m * p;
+      break;
+    }
+  axis->setRange(lo, hi);
+  axis->setTickType(QValueAxis::TicksDynamic);
+  axis->setTickAnchor(0.0);
+  axis->setTickInterval(step);
+}
+
+// Zoom and pan only while paused (while running the window follows the data).
+class ChartView : public QChartView {
+ public:
+  explicit ChartView(QChart* c, QWidget* parent) : QChartView(c, parent) {
+    setRenderHint(QPainter::Antialiasing, qEnvironmentVariableIsEmpty("IMPLAB_NO_AA"));
+    setMinimumHeight(150);
+  }
+  void setInteractive(bool on) {
+    interactive_ = on;
+    setRubberBand(on ? QChartView::RectangleRubberBand : QChartView::NoRubberBand);
+    if (!on) chart()->zoomReset();
+  }
+  bool interactive_ = false;
+
+ protected:
+  void wheelEvent(QWheelEvent* e) override {
+    if (!interactive_) return;
+    chart()->zoom(e->angleDelta().y() > 0 ? 1.25 : 0.8);
+  }
+  void mouseReleaseEvent(QMouseEvent* e) override {
+    if (interactive_ && e->button() == Qt::RightButton) {
+      chart()->zoomReset();
+      return;
+    }
+    QChartView::mouseReleaseEvent(e);
+  }
+};
+}  // namespace
+
+PlotPanel::PlotPanel(const Options& opts, QWidget* parent) : QWidget(parent), opts_(opts) {
+  auto* root = new QVBoxLayout(this);
+  root->setContentsMargins(0, 0, 0, 0);
+  root->setSpacing(2);
+  if (opts_.controls) {
+    auto* bar = new QHBoxLayout;
+    bar->addWidget(new QLabel(tr("Window"), this));
+    window_box_ = new QDoubleSpinBox(this);
+    window_box_->setRange(1, kRecentSeconds);
+    window_box_->setValue(window_s_);
+    window_box_->setSuffix(" s");
+    window_box_->setDecimals(0);
+    bar->addWidget(window_box_);
+    whole_box_ = new QCheckBox(tr("whole run"), this);
+    bar->addWidget(whole_box_);
+    auto* hint = new QLabel(tr("paused: drag to zoom, wheel, right-click to reset"), this);
+    hint->setEnabled(false);
+    bar->addWidget(hint);
+    bar->addStretch(1);
+    root->addLayout(bar);
+    connect(window_box_, &QDoubleSpinBox::valueChanged, this, &PlotPanel::setWindowSeconds);
+    connect(whole_box_, &QCheckBox::toggled, this, &PlotPanel::setWholeRun);
+  }
+  using namespace colours;
+  x_ = makeSeries("X", kActual, Qt::SolidLine, 2.0);
+  // Desired lines solid and thin: dashed strokes of many points are slow in the raster engine.
+  xd_ = makeSeries("Xd", kDesired, Qt::SolidLine, 1.4);
+  xr_ = makeSeries("Xr", kModified);
+  y_ = makeSeries("Y", kActual, Qt::SolidLine, 2.0);
+  yd_ = makeSeries("Yd", kDesired, Qt::SolidLine, 1.4);
+  yr_ = makeSeries("Yr", kModified);
+  fx_ = makeSeries("fx", kForceX, Qt::SolidLine, 2.0);
+  fy_ = makeSeries("fy", kForceY);
+  fpred_ = makeSeries("predicted", kPredicted, Qt::DashLine);
+  fpred_->setName(QString::fromUtf8("Kt·Ke/(Kt+Ke)·δref"));
+  gfx_ = makeSeries("ghost fx", kGhost, Qt::DashLine, 1.6);
+  const QString s = opts_.title_suffix;
+  if (opts_.x) {
+    addChart(tr("End-effector X") + s, tr("X [m]"), {x_, xd_, xr_});
+    chart_kind_.append(0);
+  }
+  if (opts_.y) {
+    addChart(tr("End-effector Y") + s, tr("Y [m]"), {y_, yd_, yr_});
+    chart_kind_.append(1);
+  }
+  if (opts_.force) {
+    addChart(tr("Contact force (arm on wall)") + s, tr("f [N]"), {fx_, fy_, fpred_, gfx_});
+    chart_kind_.append(2);
+  }
+  for (QChartView* v : views_) root->addWidget(v, 1);
+  setDark(false);
+}
+
+QChartView* PlotPanel::addChart(const QString& title, const QString& y_title,
+                                std::initializer_list<QLineSeries*> series) {
+  QChart* c = makeChart(title);
+  QValueAxis* ax = makeAxis(tr("t [s]"));
+  QValueAxis* ay = makeAxis(y_title);
+  c->addAxis(ax, Qt::AlignBottom);
+  c->addAxis(ay, Qt::AlignLeft);
+  for (QLineSeries* s : series) {
+    c->addSeries(s);
+    s->attachAxis(ax);
+    s->attachAxis(ay);
+  }
+  auto* v = new ChartView(c, this);
+  charts_.append(c);
+  views_.append(v);
+  return v;
+}
+
+void PlotPanel::setScenario(const Scenario& sc) { sc_ = sc; }
+
+void PlotPanel::append(const std::vector<RunnerSample>& samples) {
+  const Eigen::Vector2d n = wallNormal(sc_.wall.normal_deg);
+  for (const RunnerSample& r : samples) {
+    const Snapshot& s = r.main;
+    if (!recent_.empty() && s.t < recent_.back().t) clear();  // a reset: start over
+    const double delta_ref = -n.dot(s.pd - Eigen::Vector2d(sc_.wall.x, sc_.wall.y));
+    Point p{s.t,
+            float(s.x(0)),
+            float(s.x(1)),
+            float(s.pd(0)),
+            float(s.pd(1)),
+            float(s.pr(0)),
+            float(s.pr(1)),
+            float(s.f(0)),
+            float(s.f(1)),
+            float(r.has_ghost ? r.ghost.f(0) : 0.0),
+            float(r.has_ghost ? r.ghost.f(1) : 0.0),
+            float(delta_ref),
+            r.has_ghost};
+    recent_.push_back(p);
+    if (whole_.empty() || p.t >= whole_.back().t + whole_period_ - 1e-9) whole_.push_back(p);
+  }
+  while (!recent_.empty() && recent_.back().t - recent_.front().t > kRecentSeconds)
+    recent_.pop_front();
+  if (whole_.size() > kMaxWholeRunPoints) {  // keep every other point, and sample half as often
+    std::deque<Point> thin;
+    for (size_t i = 0; i < whole_.size(); i += 2) thin.push_back(whole_[i]);
+    whole_.swap(thin);
+    whole_period_ *= 2;
+  }
+}
+
+void PlotPanel::clear() {
+  recent_.clear();
+  whole_.clear();
+  whole_period_ = 0.01;
+}
+
+void PlotPanel::setPaused(bool paused) {
+  paused_ = paused;
+  for (QChartView* v : views_) static_cast<ChartView*>(v)->setInteractive(paused);
+}
+
+void PlotPanel::setWholeRun(bool whole) {
+  whole_run_ = whole;
+  if (whole_box_ && whole_box_->isChecked() != whole) whole_box_->setChecked(whole);
+  refresh();
+}
+
+void PlotPanel::setWindowSeconds(double s) {
+  window_s_ = std::clamp(s, 1.0, kRecentSeconds);
+  if (window_box_ && window_box_->value() != window_s_) window_box_->setValue(window_s_);
+  refresh();
+}
+
+void PlotPanel::setDark(bool dark) {
+  dark_ = dark;
+  for (QChart* c : charts_) applyChartTheme(c, dark);
+}
+
+void PlotPanel::refresh() { refreshCharts(-1); }
+
+QChartView* PlotPanel::refreshNext() {
+  if (views_.isEmpty()) return nullptr;
+  const int i = next_chart_++ % views_.size();
+  refreshCharts(i);
+  return views_[i];
+}
+
+void PlotPanel::refreshCharts(int only) {
+  // While paused the user may have zoomed: leave the axes alone then.
+  if (paused_ && !views_.isEmpty() && charts_.front()->isZoomed()) return;
+  const std::deque<Point>& pts = (whole_run_ && !whole_.empty()) ? whole_ : recent_;
+  if (pts.empty()) return;
+  const double t1 = pts.back().t;
+  const double t0 = whole_run_ ? pts.front().t : std::max(pts.front().t, t1 - window_s_);
+  fill(pts, t0, std::max(t1, t0 + 1e-3), only);
+}
+
+void PlotPanel::fill(const std::deque<Point>& pts, double t0, double t1, int only) {
+  const int kind_only = only < 0 ? -1 : chart_kind_[only];
+  // The first point at or after t0, then buckets of equal time; each bucket contributes its
+  // minimum and maximum in time order, so spikes (impacts) are never decimated away.
+  const auto first = std::lower_bound(pts.begin(), pts.end(), t0,
+                                      [](const Point& p, double t) { return p.t < t; });
+  const Eigen::Vector2d n = wallNormal(sc_.wall.normal_deg);
+  const double kt = sc_.impedance.kt(0) * n(0) * n(0) + sc_.impedance.kt(1) * n(1) * n(1);
+  const double ke = sc_.wall.ke;
+  const double k_series = sc_.wall.enabled && kt + ke > 0 ? kt * ke / (kt + ke) : 0.0;
+  const bool predict = sc_.wall.enabled && sc_.impedance.enabled;
+
+  struct Track {
+    QLineSeries* series;
+    float Point::*field;
+    QList<QPointF> out;
+    double ymin = 1e300, ymax = -1e300;
+  };
+  Track tracks[] = {{x_, &Point::x, {}},   {xd_, &Point::xd, {}}, {xr_, &Point::xr, {}},
+                    {y_, &Point::y, {}},   {yd_, &Point::yd, {}}, {yr_, &Point::yr, {}},
+                    {fx_, &Point::fx, {}}, {fy_, &Point::fy, {}}, {gfx_, &Point::gfx, {}}};
+  QList<QPointF> pred;
+  const double bucket = (t1 - t0) / kBuckets;
+  bool any_ghost = false;
+  auto it = first;
+  while (it != pts.end()) {
+    const double end = t0 + (std::floor((it->t - t0) / bucket) + 1) * bucket;
+    auto stop = std::next(it);  // at least one point per bucket, whatever the round-off at its edge
+    while (stop != pts.end() && stop->t < end) ++stop;
+    for (Track& tr : tracks) {
+      auto lo = it, hi = it;
+      for (auto p = it; p != stop; ++p) {
+        if ((*p).*tr.field < (*lo).*tr.field) lo = p;
+        if ((*p).*tr.field > (*hi).*tr.field) hi = p;
+      }
+      const auto& a = lo->t <= hi->t ? *lo : *hi;
+      const auto& b = lo->t <= hi->t ? *hi : *lo;
+      tr.out.append({a.t, a.*tr.field});
+      if (&a != &b) tr.out.append({b.t, b.*tr.field});
+      tr.ymin = std::min(tr.ymin, double((*lo).*tr.field));
+      tr.ymax = std::max(tr.ymax, double((*hi).*tr.field));
+    }
+    if (predict) pred.append({it->t, k_series * std::max(0.0f, it->delta_ref)});
+    any_ghost = any_ghost || it->ghost;
+    it = stop;
+  }
+  for (int i = 0; i < 9; ++i)
+    if (kind_only < 0 || kind_only == i / 3) tracks[i].series->replace(tracks[i].out);
+  if (kind_only < 0 || kind_only == 2) {
+    if (!any_ghost) gfx_->clear();
+    gfx_->setVisible(any_ghost);
+    fpred_->replace(pred);
+    fpred_->setVisible(predict);
+  }
+
+  // Axes: time window; Y from what is shown, with a margin and a minimum span.
+  auto range = [&](std::initializer_list<int> which, double min_span) {
+    double lo = 1e300, hi = -1e300;
+    for (int i : which) {
+      if (tracks[i].series == gfx_ && !any_ghost) continue;
+      lo = std::min(lo, tracks[i].ymin);
+      hi = std::max(hi, tracks[i].ymax);
+    }
+    if (lo > hi) lo = hi = 0;
+    const double span = std::max(hi - lo, min_span);
+    const double mid = 0.5 * (lo + hi);
+    return std::pair<double, double>(mid - 0.55 * span, mid + 0.55 * span);
+  };
+  for (int c = 0; c < charts_.size(); ++c) {
+    const int kind = chart_kind_[c];
+    if (kind_only >= 0 && kind != kind_only) continue;
+    auto y = kind == 0   ? range({0, 1, 2}, 0.01)
+             : kind == 1 ? range({3, 4, 5}, 0.01)
+                         : range({6, 7, 8}, 1.0);
+    if (kind == 2)
+      for (const QPointF& q : pred) y.second = std::max(y.second, q.y() * 1.05);
+    setNiceRange(static_cast<QValueAxis*>(charts_[c]->axes(Qt::Horizontal).front()), t0, t1);
+    setNiceRange(static_cast<QValueAxis*>(charts_[c]->axes(Qt::Vertical).front()), y.first,
+                 y.second);
+  }
+}
+
+void PlotPanel::renderTo(QPainter* painter, const QRectF& target) {
+  const int n = views_.size();
+  const double h = target.height() / std::max(1, n);
+  for (int i = 0; i < n; ++i) {
+    const QRectF r(target.x(), target.y() + i * h, target.width(), h);
+    views_[i]->render(painter, r, views_[i]->viewport()->rect());
+  }
+}
+
+}  // namespace implab::ui

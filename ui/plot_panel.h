@@ -1,0 +1,85 @@
+// Live plots (Qt Charts): X and Y of the end effector, desired and modified; the contact force
+// fx, fy, with the predicted steady-state force Kt·Ke/(Kt+Ke)·δref dashed (δref: how far Pd is
+// inside the wall) and the ghost's force dashed. A scrolling window of the last N seconds or the
+// whole run. While paused, drag a rectangle to zoom, wheel to zoom, right-click to reset.
+//
+// Points arrive in batches (append) and the charts are redrawn once per frame (refresh) with one
+// replace() per series over a min/max-decimated window, so peaks survive and no signal is sent
+// per physics step. Buffers are bounded: the last kRecentSeconds at full rate, the whole run at a
+// coarser rate (halved again whenever full).
+#pragma once
+
+#include <QWidget>
+#include <deque>
+#include <vector>
+
+#include "implab/scenario.h"
+#include "implab/sim_runner.h"
+
+class QChart;
+class QChartView;
+class QCheckBox;
+class QDoubleSpinBox;
+class QLineSeries;
+class QValueAxis;
+
+namespace implab::ui {
+
+class PlotPanel : public QWidget {
+  Q_OBJECT
+ public:
+  struct Options {
+    bool x = true, y = true, force = true;
+    bool controls = true;  // the window controls (off for exported figures)
+    QString title_suffix;  // e.g. " (with impedance filter)"
+  };
+  static constexpr double kRecentSeconds = 120.0;
+  static constexpr size_t kMaxWholeRunPoints = 200000;
+
+  explicit PlotPanel(QWidget* parent = nullptr) : PlotPanel(Options{}, parent) {}
+  explicit PlotPanel(const Options& opts, QWidget* parent = nullptr);
+
+  void setScenario(const Scenario& sc);  // for the predicted force
+  void append(const std::vector<RunnerSample>& samples);
+  void clear();
+  void refresh();  // every chart, from the buffers
+  // One chart per call, in turn: the main window's frame refreshes the charts round-robin, so each
+  // updates at a third of the frame rate and a frame stays cheap. Returns the chart's view.
+  QChartView* refreshNext();
+  void setPaused(bool paused);
+  void setWholeRun(bool whole);
+  void setWindowSeconds(double s);
+  double windowSeconds() const { return window_s_; }
+  void setDark(bool dark);
+  // The charts drawn into a painter over a rectangle, stacked (PNG or SVG export).
+  void renderTo(QPainter* painter, const QRectF& target);
+  QList<QChartView*> views() const { return views_; }
+  size_t bufferedPoints() const { return recent_.size() + whole_.size(); }
+
+ private:
+  struct Point {
+    double t;
+    float x, y, xd, yd, xr, yr, fx, fy, gfx, gfy, delta_ref;
+    bool ghost;
+  };
+  QChartView* addChart(const QString& title, const QString& y_title,
+                       std::initializer_list<QLineSeries*> series);
+  void refreshCharts(int only);  // −1: all
+  void fill(const std::deque<Point>& pts, double t0, double t1, int only);
+
+  Options opts_;
+  Scenario sc_;
+  std::deque<Point> recent_, whole_;
+  double whole_period_ = 0.01;  // [s] between whole-run points
+  double window_s_ = 10.0;
+  bool whole_run_ = false, paused_ = false, dark_ = false;
+  QList<QChartView*> views_;
+  QList<QChart*> charts_;
+  QList<int> chart_kind_;  // 0 = X, 1 = Y, 2 = force, per chart
+  int next_chart_ = 0;
+  QLineSeries *x_, *xd_, *xr_, *y_, *yd_, *yr_, *fx_, *fy_, *fpred_, *gfx_;
+  QCheckBox* whole_box_ = nullptr;
+  QDoubleSpinBox* window_box_ = nullptr;
+};
+
+}  // namespace implab::ui
