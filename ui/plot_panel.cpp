@@ -27,6 +27,7 @@ constexpr int kBuckets = 300;
 
 // Ticks at round values (1, 2, 5 × 10^k) anchored at 0, about five per axis.
 void setNiceRange(QValueAxis* axis, double lo, double hi) {
+  if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo)) return;
   const double raw = (hi - lo) / 5.0;
   const double p = std::pow(10.0, std::floor(std::log10(raw)));
   double step = 10 * p;
@@ -35,10 +36,17 @@ void setNiceRange(QValueAxis* axis, double lo, double hi) {
       step = m * p;
       break;
     }
-  axis->setRange(lo, hi);
+  // The interval before the range: a wide range with the old, fine interval would make Qt Charts
+  // build one item per tick (billions, when a force runs away before divergence is declared).
   axis->setTickType(QValueAxis::TicksDynamic);
   axis->setTickAnchor(0.0);
-  axis->setTickInterval(step);
+  if (step > axis->tickInterval()) {
+    axis->setTickInterval(step);
+    axis->setRange(lo, hi);
+  } else {
+    axis->setRange(lo, hi);
+    axis->setTickInterval(step);
+  }
 }
 
 // Zoom and pan only while paused (while running the window follows the data).

@@ -1,0 +1,203 @@
+// The main window as a user drives it: it runs, the sliders and the mouse change the simulation,
+// the wall toggle removes contact, exports are valid files, the stability panel shows the
+// formulas' numbers, bad input changes nothing, divergence shows its banner.
+#include "main_window.h"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <QApplication>
+#include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QElapsedTimer>
+#include <QFile>
+#include <QImage>
+#include <QSlider>
+#include <QSvgRenderer>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QThread>
+#include <cmath>
+#include <functional>
+
+#include "arm_view.h"
+#include "implab/scenario_io.h"
+#include "labeled_slider.h"
+#include "parameter_panel.h"
+#include "stability_panel.h"
+
+namespace implab::ui {
+namespace {
+
+// Runs the event loop until pred holds or the timeout passes.
+bool waitUntil(const std::function<bool()>& pred, int timeout_ms = 20000) {
+  QElapsedTimer t;
+  t.start();
+  while (!pred()) {
+    if (t.elapsed() > timeout_ms) return false;
+    QApplication::processEvents(QEventLoop::AllEvents, 5);
+    QThread::msleep(1);
+  }
+  return true;
+}
+
+std::unique_ptr<MainWindow> makeWindow(bool paused = false) {
+  MainWindow::Options o;
+  o.scenario = builtinScenario("paper");
+  o.use_settings = false;
+  o.start_paused = paused;
+  auto w = std::make_unique<MainWindow>(o);
+  w->resize(1600, 1000);
+  w->show();
+  QApplication::processEvents();
+  return w;
+}
+
+// Settles the queue: every command posted so far is applied and its result published.
+void settle(MainWindow& w) {
+  w.runner().sync();
+  w.runner().sync();
+  w.tick();
+}
+
+TEST(MainWindow, BuildsAndRunsOneSecond) {
+  auto w = makeWindow();
+  ASSERT_TRUE(waitUntil([&] { return w->runner().status().t >= 1.0; }));
+  w->tick();
+  EXPECT_FALSE(w->runner().status().diverged);
+  EXPECT_GE(w->recorded().size(), 900u);  // one row per millisecond, drained by the frames
+  EXPECT_GT(w->frameMilliseconds().size(), 10u);
+}
+
+TEST(MainWindow, KtSliderChangesTheSimulationWithinOneTick) {
+  auto w = makeWindow();
+  LabeledSlider* kt = w->parameters()->kt();
+  kt->slider()->setValue(kt->slider()->value() + 100);  // as a user's drag does
+  const double shown = kt->value();
+  ASSERT_NE(shown, 90.0);
+  QTest::qWait(16);  // one frame
+  EXPECT_EQ(w->runner().appliedScenario().impedance.kt(0), shown);
+  EXPECT_EQ(w->runner().appliedScenario().impedance.kt(1), shown);
+}
+
+TEST(MainWindow, DraggingTheWallMovesItByTheDraggedDistance) {
+  auto w = makeWindow(true);
+  ArmView* view = w->armView();
+  const QPoint start = view->wallFaceOnScreen().toPoint() + QPoint(0, 40);  // on the face
+  const double scale = view->transform().scale;                             // [px/m]
+  const double x0 = w->runner().scenario().wall.x;
+  QTest::mousePress(view, Qt::LeftButton, Qt::NoModifier, start);
+  QTest::mouseMove(view, start + QPoint(-25, 7));
+  QTest::mouseMove(view, start + QPoint(-50, 12));  // the Y part must not move the wall
+  QTest::mouseRelease(view, Qt::LeftButton, Qt::NoModifier, start + QPoint(-50, 12));
+  settle(*w);
+  const Scenario sc = w->runner().appliedScenario();
+  EXPECT_NEAR(sc.wall.x, x0 - 50.0 / scale, 1e-9);
+  EXPECT_EQ(sc.wall.y, 0.0);
+  EXPECT_EQ(sc.wall.normal_deg, 180.0);
+}
+
+TEST(MainWindow, TogglingTheWallRemovesTheContact) {
+  auto w = makeWindow(true);
+  for (int i = 0; i < 60000; ++i) w->runner().stepOnce();  // t = 6 s: pressing on the wall
+  settle(*w);
+  ASSERT_TRUE(w->runner().latest().contact);
+  w->parameters()->wallToggle()->click();
+  for (int i = 0; i < 10; ++i) w->runner().stepOnce();
+  settle(*w);
+  EXPECT_FALSE(w->runner().appliedScenario().wall.enabled);
+  EXPECT_FALSE(w->runner().latest().contact);
+  EXPECT_EQ(w->runner().latest().f.norm(), 0.0);
+}
+
+TEST(MainWindow, ExportWritesValidPngSvgAndTheCliCsv) {
+  auto w = makeWindow(true);
+  for (int i = 0; i < 10000; ++i) w->runner().stepOnce();  // exactly 1 s
+  settle(*w);
+  QTemporaryDir dir;
+  ExportRequest req{dir.path(), "run", 1200, true, true, true, true};
+  const QStringList files = w->exportRun(req);
+  EXPECT_EQ(files.size(), 10);
+  QImage png(dir.path() + "/run-plots.png");
+  EXPECT_FALSE(png.isNull());
+  EXPECT_EQ(png.width(), 1200);
+  EXPECT_TRUE(QSvgRenderer(dir.path() + "/run-plots.svg").isValid());
+  EXPECT_FALSE(QImage(dir.path() + "/run-force.png").isNull());
+  // The same run from the command line gives the same bytes.
+  const QString cli_csv = dir.path() + "/cli.csv";
+  const std::string cmd = std::string(IMPLAB_CLI) + " run --scenario paper --duration 1 -q --csv " +
+                          cli_csv.toStdString();
+  ASSERT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0);
+  QFile a(dir.path() + "/run.csv"), b(cli_csv);
+  ASSERT_TRUE(a.open(QIODevice::ReadOnly) && b.open(QIODevice::ReadOnly));
+  const QByteArray gui = a.readAll(), cli = b.readAll();
+  EXPECT_GT(gui.count('\n'), 1000);
+  EXPECT_TRUE(gui == cli) << "GUI " << gui.size() << " bytes, CLI " << cli.size() << " bytes";
+  EXPECT_TRUE(QFile::exists(dir.path() + "/run.json"));
+}
+
+TEST(MainWindow, ExportToAnUnwritableFolderFailsCleanly) {
+  auto w = makeWindow(true);
+  ExportRequest req{"/nonexistent-folder", "run", 800, true, false, false, false};
+  EXPECT_THROW(w->exportRun(req), std::runtime_error);
+}
+
+TEST(MainWindow, StabilityPanelShowsTheFormulas) {
+  auto w = makeWindow(true);
+  StabilityPanel* sp = w->stability();
+  auto number = [&](const char* row) {
+    return sp->text(QString::fromUtf8(row)).split(' ')[0].toDouble();
+  };
+  // The panel shows four significant digits: allow half a unit of the last one.
+  auto near = [](double shown, double want) {
+    return std::abs(shown - want) <= 5e-4 * std::abs(want);
+  };
+  const double mt = 2, dt = 2, kt = 90, ke = 2000, be = 0.1;
+  EXPECT_TRUE(near(number("free space ωn"), std::sqrt(kt / mt)));
+  EXPECT_TRUE(near(number("free space ζ"), dt / (2 * std::sqrt(mt * kt))));
+  EXPECT_TRUE(near(number("contact ωn"), std::sqrt((kt + ke) / mt)));
+  EXPECT_TRUE(near(number("contact ζ"), (dt + be) / (2 * std::sqrt(mt * (kt + ke)))));
+  EXPECT_TRUE(near(number("Kv·h (< 2)"), 2000 * 1e-4));
+  EXPECT_EQ(sp->report().verdict, Verdict::kAmber);
+  // A live change updates it: Kt = 400 gives ωn = √(400/2).
+  Scenario sc = w->runner().scenario();
+  sc.impedance.kt.setConstant(400);
+  ASSERT_TRUE(w->apply(sc));
+  EXPECT_TRUE(near(number("free space ωn"), std::sqrt(200.0))) << number("free space ωn");
+}
+
+TEST(MainWindow, RefusedValuesChangeNothingAndSayWhy) {
+  auto w = makeWindow(true);
+  Scenario bad = w->runner().scenario();
+  bad.sim.step = 1e-3;  // unstable inner loop
+  EXPECT_FALSE(w->apply(bad));
+  settle(*w);
+  EXPECT_EQ(w->runner().appliedScenario().sim.step, 1e-4);
+  QString err;
+  Scenario worse = builtinScenario("paper");
+  worse.wall.ke = -1;
+  EXPECT_FALSE(w->loadScenario(worse, &err));
+  EXPECT_TRUE(err.contains("wall.ke")) << err.toStdString();
+}
+
+TEST(MainWindow, DivergenceShowsTheBanner) {
+  auto w = makeWindow(true);
+  Scenario sc = w->runner().scenario();
+  sc.impedance.mt.setConstant(1e-3);
+  sc.wall.ke = 1e8;
+  ASSERT_TRUE(w->apply(sc));
+  w->runner().setUnpaced(true);
+  w->runner().setPaused(false);
+  ASSERT_TRUE(waitUntil([&] {
+    w->tick();
+    return w->bannerVisible();
+  }));
+  EXPECT_TRUE(w->runner().status().paused);
+  w->runner().reset();
+  settle(*w);
+  w->tick();
+  EXPECT_FALSE(w->bannerVisible());
+}
+
+}  // namespace
+}  // namespace implab::ui
