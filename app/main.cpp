@@ -44,6 +44,8 @@ int main(int argc, char** argv) {
   cl.addHelpOption();
   cl.addOption({"scenario", "Built-in scenario name or a scenario .json file.", "NAME|FILE"});
   cl.addOption({"paused", "Start paused."});
+  cl.addOption({"dark", "Dark theme."});
+  cl.addOption({"ghost", "Run the ghost (the same run without the filter) alongside."});
   cl.addOption(
       {"profile", "Run the paper scenario for SECONDS, then write --stats and quit.", "SECONDS"});
   cl.addOption({"stats", "Where --profile writes its figures (JSON).", "FILE"});
@@ -72,6 +74,8 @@ int main(int argc, char** argv) {
 
   implab::ui::MainWindow w(opts);
   w.resize(1600, 1000);
+  if (cl.isSet("dark")) w.setDark(true);
+  if (cl.isSet("ghost")) w.setGhost(true);
   w.show();
 
   if (profiling) {

@@ -26,17 +26,17 @@ double niceStep(double raw) {  // 1, 2, 5 × 10^k at or above raw
 }  // namespace
 
 ViewPalette ViewPalette::light() {
-  return {QColor("#fbfbf8"), QColor("#e6e6e0"),       QColor("#cfcfc6"), QColor("#3a3a3a"),
-          QColor("#34495e"), QColor("#f4f4f0"),       QColor("#2c3e50"), QColor("#2471a3"),
-          QColor("#d35400"), QColor("#7f8c8d"),       QColor("#2d3436"), QColor("#95a5a6"),
-          QColor("#c0392b"), QColor(192, 57, 43, 90), QColor("#8e44ad")};
+  return {QColor("#fbfbf8"), QColor("#e6e6e0"),         QColor("#cfcfc6"), QColor("#3a3a3a"),
+          QColor("#34495e"), QColor("#f4f4f0"),         QColor("#2c3e50"), QColor("#2471a3"),
+          QColor("#d35400"), QColor("#7f8c8d"),         QColor("#2d3436"), QColor("#95a5a6"),
+          QColor("#c0392b"), QColor(96, 125, 139, 130), QColor("#8e44ad")};
 }
 
 ViewPalette ViewPalette::dark() {
-  return {QColor("#1e2227"), QColor("#2a2f36"),        QColor("#3a414a"), QColor("#d5d8dc"),
-          QColor("#aeb6bf"), QColor("#1e2227"),        QColor("#ecf0f1"), QColor("#5dade2"),
-          QColor("#f0b27a"), QColor("#7f8c8d"),        QColor("#d5d8dc"), QColor("#5d6d7e"),
-          QColor("#ec7063"), QColor(236, 112, 99, 90), QColor("#bb8fce")};
+  return {QColor("#1e2227"), QColor("#2a2f36"),          QColor("#3a414a"), QColor("#d5d8dc"),
+          QColor("#aeb6bf"), QColor("#1e2227"),          QColor("#ecf0f1"), QColor("#5dade2"),
+          QColor("#f0b27a"), QColor("#7f8c8d"),          QColor("#d5d8dc"), QColor("#5d6d7e"),
+          QColor("#ec7063"), QColor(176, 190, 197, 110), QColor("#bb8fce")};
 }
 
 ArmView::ArmView(QWidget* parent) : QWidget(parent) {
@@ -272,8 +272,9 @@ void ArmView::drawArm(QPainter& p, const Snapshot& s, double alpha, bool ghost) 
   p.setBrush(ghost ? pal_.ghost : pal_.effector);
   p.drawEllipse(ee, jr * 0.9, jr * 0.9);
   if (ghost) {
-    p.setPen(pal_.ghost.darker(150));
-    p.drawText(ee + QPointF(10, 16), QStringLiteral("ghost (no filter)"));
+    p.setPen(pal_.text);
+    p.drawText(ee + QPointF(12, 34),
+               QStringLiteral("ghost: no filter, |f| = %1 N").arg(s.f.norm(), 0, 'f', 1));
   }
 }
 
@@ -320,8 +321,8 @@ void ArmView::drawForce(QPainter& p) {
 }
 
 void ArmView::drawLegend(QPainter& p) {
-  const double x = width() - 190, y = 14;
-  QRectF box(x - 8, y - 6, 184, 92);
+  const double x = width() - 226, y = 14;
+  QRectF box(x - 8, y - 6, 220, 92);
   QColor bg = pal_.background;
   bg.setAlpha(220);
   p.setPen(QPen(pal_.grid_major, 1));

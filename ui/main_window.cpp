@@ -69,7 +69,7 @@ MainWindow::MainWindow(const Options& opts) : opts_(opts) {
   } else {
     setSpeed(1.0);
   }
-  dark_action_->setChecked(dark_);
+  setDark(dark_);
   showScenario(sc);
   plots_->setPaused(opts.start_paused);
   frame_timer_ = new QTimer(this);
@@ -204,11 +204,8 @@ void MainWindow::buildActions() {
   auto* quit = act(tr("Quit"), QKeySequence::Quit, [this] { close(); });
   auto* fit =
       act(tr("Fit scene"), QKeySequence(Qt::CTRL | Qt::Key_0), [this] { view_->fitWorkspace(); });
-  dark_action_ = act(tr("Dark theme"), QKeySequence(), [this] {
-    dark_ = dark_action_->isChecked();
-    view_->setDark(dark_);
-    plots_->setDark(dark_);
-  });
+  dark_action_ =
+      act(tr("Dark theme"), QKeySequence(), [this] { setDark(dark_action_->isChecked()); });
   dark_action_->setCheckable(true);
 
   QMenu* file = menuBar()->addMenu(tr("&File"));
@@ -343,7 +340,7 @@ void MainWindow::tick() {
   frame_ms_.push_back(frame.nsecsElapsed() * 1e-6);
   if (frame_ms_.size() > 100000) frame_ms_.erase(frame_ms_.begin(), frame_ms_.begin() + 50000);
   ++fps_frames_;
-  if (fps_clock_.elapsed() >= 1000) {
+  if (fps_clock_.elapsed() >= 250) {
     fps_ = fps_frames_ * 1000.0 / fps_clock_.restart();
     fps_frames_ = 0;
   }
@@ -363,6 +360,32 @@ void MainWindow::updateStatus(const RunnerStatus& st, const Snapshot& s) {
 }
 
 bool MainWindow::bannerVisible() const { return !banner_->isHidden(); }
+
+void MainWindow::setDark(bool dark) {
+  dark_ = dark;
+  dark_action_->setChecked(dark);
+  view_->setDark(dark);
+  plots_->setDark(dark);
+  // The window's own palette follows, so panels and charts match.
+  QPalette pal;
+  if (dark) {
+    pal.setColor(QPalette::Window, QColor("#2b3036"));
+    pal.setColor(QPalette::WindowText, QColor("#e0e3e6"));
+    pal.setColor(QPalette::Base, QColor("#1e2227"));
+    pal.setColor(QPalette::AlternateBase, QColor("#2b3036"));
+    pal.setColor(QPalette::Text, QColor("#e0e3e6"));
+    pal.setColor(QPalette::Button, QColor("#353b43"));
+    pal.setColor(QPalette::ButtonText, QColor("#e0e3e6"));
+    pal.setColor(QPalette::Highlight, QColor("#2e86c1"));
+    pal.setColor(QPalette::HighlightedText, Qt::white);
+  }
+  setPalette(dark ? pal : QApplication::style()->standardPalette());
+}
+
+void MainWindow::setGhost(bool on) {
+  params_->setGhost(on);
+  runner_->setGhost(on);
+}
 
 // ---------------------------------------------------------------------------------------------
 // Files

@@ -51,6 +51,8 @@ class MainWindow : public QMainWindow {
   // Writes the requested files; throws std::runtime_error. Returns the paths written.
   QStringList exportRun(const ExportRequest& req);
   void saveScreenshot(const QString& path);
+  void setDark(bool dark);
+  void setGhost(bool on);
 
   SimRunner& runner() { return *runner_; }
   ArmView* armView() const { return view_; }

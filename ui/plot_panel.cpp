@@ -36,6 +36,10 @@ void setNiceRange(QValueAxis* axis, double lo, double hi) {
       step = m * p;
       break;
     }
+  // Fixed decimals from the step: Qt accumulates dynamic ticks, so %g would print the zero tick
+  // as -1.4e-17.
+  const int decimals = std::max(0, int(-std::floor(std::log10(step) + 1e-9)));
+  axis->setLabelFormat(QStringLiteral("%.%1f").arg(decimals));
   // The interval before the range: a wide range with the old, fine interval would make Qt Charts
   // build one item per tick (billions, when a force runs away before divergence is declared).
   axis->setTickType(QValueAxis::TicksDynamic);
