@@ -273,7 +273,7 @@ void ArmView::drawArm(QPainter& p, const Snapshot& s, double alpha, bool ghost) 
   p.drawEllipse(ee, jr * 0.9, jr * 0.9);
   if (ghost) {
     p.setPen(pal_.text);
-    p.drawText(ee + QPointF(12, 34),
+    p.drawText(ee + QPointF(12, 52),
                QStringLiteral("ghost: no filter, |f| = %1 N").arg(s.f.norm(), 0, 'f', 1));
   }
 }
