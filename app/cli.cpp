@@ -170,7 +170,7 @@ int runCommand(const RunArgs& a) {
     if (!a.quiet || r.diverged) printSummary(sc, r, wall_s);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
-    return kExitBadInput;
+    return kExitWriteFailed;
   }
   return r.diverged ? kExitDiverged : kExitOk;
 }

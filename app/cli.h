@@ -2,10 +2,12 @@
 
 namespace implab::cli {
 
-// Exit codes: 0 ran, 2 bad input (nothing written), 3 the simulation diverged.
+// Exit codes: 0 ran, 2 bad input (nothing written), 3 the simulation diverged, 4 an output file
+// could not be written (disk full, ...; no partial file is left).
 constexpr int kExitOk = 0;
 constexpr int kExitBadInput = 2;
 constexpr int kExitDiverged = 3;
+constexpr int kExitWriteFailed = 4;
 
 int main(int argc, char** argv);
 

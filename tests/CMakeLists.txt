@@ -21,6 +21,7 @@ implab_add_test(box2d_plant_test core/box2d_plant_test.cpp)
 implab_add_test(sim_runner_test core/sim_runner_test.cpp)
 implab_add_test(stability_test core/stability_test.cpp)
 implab_add_test(numerical_faults_test reliability/numerical_faults_test.cpp)
+implab_add_test(file_failure_test reliability/file_failure_test.cpp)
 
 # The CLI, run as a user would run it.
 add_executable(cli_test app/cli_test.cpp)

@@ -154,6 +154,20 @@ TEST_F(Cli, UnwritableCsvPathIsACleanError) {
   EXPECT_NE(r.err.find("cannot write '/nonexistent-dir/out.csv'"), std::string::npos) << r.err;
 }
 
+TEST_F(Cli, FullDiskExitsFourAndLeavesNoPartialFile) {
+  // A real write failure: files limited to 20 KB (ulimit -f counts 1 KB blocks in bash), SIGXFSZ
+  // ignored so write() fails with EFBIG as on a full disk.
+  const std::string cmd = "bash -c \"trap '' XFSZ; ulimit -f 20; exec " + std::string(IMPLAB_CLI) +
+                          " run --duration 2 --csv " + path("f.csv") + "\" 2> " + path("err");
+  const int status = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 4);
+  const std::string err = read(path("err"));
+  EXPECT_NE(err.find("cannot write '" + path("f.csv") + "'"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(path("f.csv")));
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
 TEST_F(Cli, DivergenceExitsThreeAndKeepsTheCsv) {
   const Result r = run("run --set impedance.mt=0.001 --set wall.ke=1e8 --csv " + path("d.csv"));
   EXPECT_EQ(r.code, 3) << r.err;

@@ -51,9 +51,7 @@ Result runOneSecond(Scenario sc) {
   return {Outcome::kFinite, ""};
 }
 
-std::vector<double> extremes(const ParamKey& k) {
-  return {k.min, 0.5 * (k.min + k.max), k.max};
-}
+std::vector<double> extremes(const ParamKey& k) { return {k.min, 0.5 * (k.min + k.max), k.max}; }
 
 TEST(NumericalFaults, EveryParameterAtItsExtremes) {
   int refused = 0, finite_runs = 0, diverged = 0;
@@ -63,7 +61,9 @@ TEST(NumericalFaults, EveryParameterAtItsExtremes) {
       Scenario sc = builtinScenario("paper");
       setParameter(sc, k.key, v);
       const Result r = runOneSecond(sc);
-      (r.outcome == Outcome::kRefused ? refused : r.outcome == Outcome::kFinite ? finite_runs : diverged)++;
+      (r.outcome == Outcome::kRefused  ? refused
+       : r.outcome == Outcome::kFinite ? finite_runs
+                                       : diverged)++;
     }
   }
   // Most settings run; the counts are printed so a change in behaviour is visible.
@@ -104,7 +104,8 @@ TEST(NumericalFaults, BothPlantsSurviveTheHarshestCorners) {
     // finite over this second, the Box2D one stops at t ≈ 0.99 s on a runaway joint speed.
     const Result r = runOneSecond(sc);
     EXPECT_NE(r.outcome, Outcome::kRefused) << plantKindName(plant);
-    std::printf("%s: %s\n", plantKindName(plant), r.outcome == Outcome::kDiverged ? r.message.c_str() : "finite");
+    std::printf("%s: %s\n", plantKindName(plant),
+                r.outcome == Outcome::kDiverged ? r.message.c_str() : "finite");
   }
 }
 
@@ -112,8 +113,8 @@ TEST(NumericalFaults, InverseKinematicsAtAndBeyondItsLimits) {
   const ArmParams arm;
   const double r_max = arm.l1 + arm.l2;
   for (const Eigen::Vector2d& p :
-       {Eigen::Vector2d(r_max, 0), Eigen::Vector2d(r_max - kReachMargin, 0),
-        Eigen::Vector2d(0, 0), Eigen::Vector2d(1e-13, -1e-13), Eigen::Vector2d(kReachMargin, 0),
+       {Eigen::Vector2d(r_max, 0), Eigen::Vector2d(r_max - kReachMargin, 0), Eigen::Vector2d(0, 0),
+        Eigen::Vector2d(1e-13, -1e-13), Eigen::Vector2d(kReachMargin, 0),
         Eigen::Vector2d(1e6, -1e6), Eigen::Vector2d(-3, 0.1), Eigen::Vector2d(0, -r_max)}) {
     CartesianSample target;
     target.p = p;
@@ -135,11 +136,11 @@ TEST(NumericalFaults, AwkwardWallPlacements) {
     const char* what;
     double x, y, normal_deg;
   };
-  for (const Case& c : {Case{"through the base", 0.0, 0.0, 180.0},
-                        Case{"behind the arm", -0.1, 0.0, 0.0},
-                        Case{"at the arm's start: in contact at t = 0", 0.1, 0.0, 180.0},
-                        Case{"the start deep inside it", 0.05, 0.0, 180.0},
-                        Case{"a tilted floor under the path", 0.0, -0.05, 80.0}}) {
+  for (const Case& c :
+       {Case{"through the base", 0.0, 0.0, 180.0}, Case{"behind the arm", -0.1, 0.0, 0.0},
+        Case{"at the arm's start: in contact at t = 0", 0.1, 0.0, 180.0},
+        Case{"the start deep inside it", 0.05, 0.0, 180.0},
+        Case{"a tilted floor under the path", 0.0, -0.05, 80.0}}) {
     for (PlantKind plant : {PlantKind::kAnalytic, PlantKind::kBox2D}) {
       Scenario sc = builtinScenario("paper");
       sc.wall.x = c.x, sc.wall.y = c.y, sc.wall.normal_deg = c.normal_deg;
