@@ -22,6 +22,7 @@ implab_add_test(sim_runner_test core/sim_runner_test.cpp)
 implab_add_test(stability_test core/stability_test.cpp)
 implab_add_test(numerical_faults_test reliability/numerical_faults_test.cpp)
 implab_add_test(file_failure_test reliability/file_failure_test.cpp)
+implab_add_test(stress_test reliability/stress_test.cpp)
 
 # The CLI, run as a user would run it.
 add_executable(cli_test app/cli_test.cpp)
@@ -33,7 +34,7 @@ gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
 # The widgets, on the offscreen platform.
 if(IMPLAB_BUILD_UI)
   find_package(Qt6 REQUIRED COMPONENTS Test)
-  add_executable(ui_test ui/ui_test_main.cpp ui/main_window_test.cpp)
+  add_executable(ui_test ui/ui_test_main.cpp ui/main_window_test.cpp ui/long_run_test.cpp)
   target_link_libraries(ui_test PRIVATE implab_ui Qt6::Test GTest::gtest implab_warnings)
   target_compile_definitions(ui_test PRIVATE IMPLAB_CLI="$<TARGET_FILE:impedance-lab-cli>")
   add_dependencies(ui_test impedance-lab-cli)

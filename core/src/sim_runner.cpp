@@ -46,6 +46,7 @@ void SimRunner::post(std::function<void()> command) {
   {
     std::lock_guard<std::mutex> lk(mtx_);
     commands_.push_back(std::move(command));
+    ++posted_;
   }
   wake_.notify_all();
 }
@@ -170,7 +171,10 @@ void SimRunner::loop() {
       std::lock_guard<std::mutex> lk(mtx_);
       todo.swap(commands_);
     }
-    for (auto& c : todo) c();
+    for (auto& c : todo) {
+      ++applied_count_;  // before: a sync() command wakes its waiter from inside c()
+      c();
+    }
     todo.clear();
 
     // 2. Advance to where the wall clock says the simulation should be.

@@ -75,6 +75,8 @@ class SimRunner {
   RunnerStatus status() const;
   Scenario scenario() const;         // the latest one set (possibly not applied yet)
   Scenario appliedScenario() const;  // the one the simulation runs now
+  long commandsPosted() const { return posted_; }
+  long commandsApplied() const { return applied_count_; }
 
  private:
   void post(std::function<void()> command);
@@ -101,6 +103,7 @@ class SimRunner {
   Scenario requested_, applied_;
 
   std::atomic<bool> quit_{false};
+  std::atomic<long> posted_{0}, applied_count_{0};
   std::thread thread_;
 };
 

@@ -1,0 +1,61 @@
+// Long runs: one simulated hour at maximum speed through the whole window (plots, trails, the
+// export record) keeps memory flat once its bounded buffers are full. Measured as resident memory
+// after ten simulated minutes and at the hour, with a generous bound on the growth.
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QFile>
+#include <cstdio>
+
+#include "implab/scenario_io.h"
+#include "main_window.h"
+#include "plot_panel.h"
+
+namespace implab::ui {
+namespace {
+
+double residentMegabytes() {
+  QFile f("/proc/self/status");
+  if (!f.open(QIODevice::ReadOnly)) return 0.0;
+  for (const QByteArray& line : f.readAll().split('\n'))
+    if (line.startsWith("VmRSS:")) return line.mid(6).trimmed().split(' ')[0].toDouble() / 1024.0;
+  return 0.0;
+}
+
+TEST(LongRun, OneSimulatedHourKeepsMemoryFlat) {
+  MainWindow::Options o;
+  Scenario sc = builtinScenario("paper");
+  sc.sim.duration = 1e6;
+  o.scenario = sc;
+  o.use_settings = false;
+  MainWindow w(o);
+  w.resize(1400, 900);
+  w.show();
+  w.runner().setUnpaced(true);
+  double rss_10min = 0.0, rss_30min = 0.0;
+  int next_print = 600;
+  while (w.runner().status().t < 3600.0) {
+    w.tick();
+    QApplication::processEvents();
+    const double t = w.runner().status().t;
+    if (rss_10min == 0.0 && t >= 600.0) rss_10min = residentMegabytes();
+    if (rss_30min == 0.0 && t >= 1800.0) rss_30min = residentMegabytes();
+    if (t >= next_print) {
+      std::printf("  t = %4d s: %.1f MB\n", next_print, residentMegabytes());
+      next_print += 600;
+    }
+  }
+  w.tick();
+  const double rss_hour = residentMegabytes();
+  std::printf("resident memory: %.1f MB at 10 min, %.1f MB at 60 min; %zu rows kept for export, "
+              "%zu plot points\n",
+              rss_10min, rss_hour, w.recorded().size(), w.plots()->bufferedPoints());
+  EXPECT_LE(w.recorded().size(), MainWindow::kMaxRecordedRows);
+  EXPECT_LE(w.plots()->bufferedPoints(),
+            PlotPanel::kMaxWholeRunPoints + size_t(PlotPanel::kRecentSeconds * 1000) + 1000);
+  EXPECT_LT(rss_hour - rss_10min, 40.0);
+  EXPECT_LT(rss_hour - rss_30min, 15.0);  // and the second half hour far less: a plateau
+}
+
+}  // namespace
+}  // namespace implab::ui
