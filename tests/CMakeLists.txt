@@ -27,6 +27,7 @@ implab_add_test(stress_test reliability/stress_test.cpp)
 # The CLI, run as a user would run it.
 add_executable(cli_test app/cli_test.cpp)
 target_link_libraries(cli_test PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json implab_warnings)
+target_include_directories(cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(cli_test PRIVATE IMPLAB_CLI="$<TARGET_FILE:impedance-lab-cli>")
 add_dependencies(cli_test impedance-lab-cli)
 gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)

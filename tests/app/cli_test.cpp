@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "temp_dir_test.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -17,30 +19,14 @@ struct Result {
   std::string out, err;
 };
 
-class Cli : public ::testing::Test {
+class Cli : public implab::test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("implab_cli_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   Result run(const std::string& args) {
     const std::string out = (dir_ / "stdout").string(), err = (dir_ / "stderr").string();
     const std::string cmd = std::string(IMPLAB_CLI) + " " + args + " > " + out + " 2> " + err;
     const int status = std::system(cmd.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read(out), read(err)};
   }
-  static std::string read(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
   bool nothingWritten() const {
     for (const auto& e : fs::directory_iterator(dir_)) {
       const std::string n = e.path().filename().string();
@@ -48,8 +34,6 @@ class Cli : public ::testing::Test {
     }
     return true;
   }
-
-  fs::path dir_;
 };
 
 TEST_F(Cli, PaperRunWritesCsvJsonAndSummary) {

@@ -12,30 +12,16 @@
 #include <sstream>
 
 #include "implab/atomic_file.h"
+#include "temp_dir_test.h"
 
 namespace implab {
 namespace {
 
 namespace fs = std::filesystem;
 
-class FileFailure : public ::testing::Test {
+class FileFailure : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("implab_files_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   size_t entries() const { return size_t(std::distance(fs::directory_iterator(dir_), {})); }
-  static std::string read(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-  fs::path dir_;
 };
 
 // Runs f in a child whose files may not exceed `limit` bytes; returns the child's exit code.

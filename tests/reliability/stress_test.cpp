@@ -76,8 +76,10 @@ TEST(Stress, EverythingAtOnceFromSeveralThreads) {
       while (!stop) {
         const Snapshot s = runner.latest();
         for (const RunnerSample& r : runner.drainSamples())
-          if (!r.main.joints.q.allFinite()) ADD_FAILURE() << "non-finite sample at t = " << r.main.t;
-        if (!s.joints.q.allFinite() && !runner.status().diverged) ADD_FAILURE() << "non-finite state";
+          if (!r.main.joints.q.allFinite())
+            ADD_FAILURE() << "non-finite sample at t = " << r.main.t;
+        if (!s.joints.q.allFinite() && !runner.status().diverged)
+          ADD_FAILURE() << "non-finite state";
         runner.latestGhost();
         ++reads;
         std::this_thread::sleep_for(16ms);
@@ -94,8 +96,8 @@ TEST(Stress, EverythingAtOnceFromSeveralThreads) {
     EXPECT_EQ(runner.commandsApplied(), runner.commandsPosted());
     EXPECT_GT(sets.load(), 5000);  // about 1 kHz for 10 s on a loaded machine
     EXPECT_GT(reads.load(), 100);
-    std::printf("%ld scenario changes, %ld commands in all, %ld UI reads, t = %.3f s\n", sets.load(),
-                runner.commandsApplied(), reads.load(), runner.status().t);
+    std::printf("%ld scenario changes, %ld commands in all, %ld UI reads, t = %.3f s\n",
+                sets.load(), runner.commandsApplied(), reads.load(), runner.status().t);
   });
   if (body.wait_for(kDeadline) != std::future_status::ready) {
     std::fprintf(stderr, "Stress test did not finish in 60 s: a deadlock\n");

@@ -47,9 +47,10 @@ TEST(LongRun, OneSimulatedHourKeepsMemoryFlat) {
   }
   w.tick();
   const double rss_hour = residentMegabytes();
-  std::printf("resident memory: %.1f MB at 10 min, %.1f MB at 60 min; %zu rows kept for export, "
-              "%zu plot points\n",
-              rss_10min, rss_hour, w.recorded().size(), w.plots()->bufferedPoints());
+  std::printf(
+      "resident memory: %.1f MB at 10 min, %.1f MB at 60 min; %zu rows kept for export, "
+      "%zu plot points\n",
+      rss_10min, rss_hour, w.recorded().size(), w.plots()->bufferedPoints());
   EXPECT_LE(w.recorded().size(), MainWindow::kMaxRecordedRows);
   EXPECT_LE(w.plots()->bufferedPoints(),
             PlotPanel::kMaxWholeRunPoints + size_t(PlotPanel::kRecentSeconds * 1000) + 1000);
