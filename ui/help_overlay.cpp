@@ -20,7 +20,7 @@ const char* const kLines[][2] = {
     {"double-click the wall", "remove / restore it"},
     {"Ctrl+drag", "pull the end effector with a spring (the filter feels it)"},
     {"wheel / drag background", "zoom / pan the scene"},
-    {"plots, while paused", "drag a box to zoom, wheel, right-click to reset"},
+    {"plots, while paused", "drag a box to zoom, Shift+drag to pan, wheel, right-click resets"},
 };
 }  // namespace
 

@@ -72,13 +72,35 @@ class ChartView : public QChartView {
     if (!interactive_) return;
     chart()->zoom(e->angleDelta().y() > 0 ? 1.25 : 0.8);
   }
+  // Shift+drag or the middle button pans; a plain drag draws the zoom rectangle.
+  void mousePressEvent(QMouseEvent* e) override {
+    panning_ =
+        interactive_ && (e->button() == Qt::MiddleButton ||
+                         (e->button() == Qt::LeftButton && (e->modifiers() & Qt::ShiftModifier)));
+    last_ = e->position();
+    if (!panning_) QChartView::mousePressEvent(e);
+  }
+  void mouseMoveEvent(QMouseEvent* e) override {
+    if (!panning_) return QChartView::mouseMoveEvent(e);
+    const QPointF d = e->position() - last_;
+    chart()->scroll(-d.x(), d.y());
+    last_ = e->position();
+  }
   void mouseReleaseEvent(QMouseEvent* e) override {
+    if (panning_) {
+      panning_ = false;
+      return;
+    }
     if (interactive_ && e->button() == Qt::RightButton) {
       chart()->zoomReset();
       return;
     }
     QChartView::mouseReleaseEvent(e);
   }
+
+ private:
+  bool panning_ = false;
+  QPointF last_;
 };
 }  // namespace
 
@@ -97,7 +119,8 @@ PlotPanel::PlotPanel(const Options& opts, QWidget* parent) : QWidget(parent), op
     bar->addWidget(window_box_);
     whole_box_ = new QCheckBox(tr("whole run"), this);
     bar->addWidget(whole_box_);
-    auto* hint = new QLabel(tr("paused: drag to zoom, wheel, right-click to reset"), this);
+    auto* hint =
+        new QLabel(tr("paused: drag to zoom, Shift+drag to pan, wheel, right-click resets"), this);
     hint->setEnabled(false);
     bar->addWidget(hint);
     bar->addStretch(1);
