@@ -11,6 +11,14 @@
 #include "main_window.h"
 #include "plot_panel.h"
 
+#if defined(__SANITIZE_ADDRESS__)
+#define IMPLAB_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define IMPLAB_UNDER_ASAN 1
+#endif
+#endif
+
 namespace implab::ui {
 namespace {
 
@@ -54,8 +62,15 @@ TEST(LongRun, OneSimulatedHourKeepsMemoryFlat) {
   EXPECT_LE(w.recorded().size(), MainWindow::kMaxRecordedRows);
   EXPECT_LE(w.plots()->bufferedPoints(),
             PlotPanel::kMaxWholeRunPoints + size_t(PlotPanel::kRecentSeconds * 1000) + 1000);
+#ifndef IMPLAB_UNDER_ASAN
   EXPECT_LT(rss_hour - rss_10min, 40.0);
   EXPECT_LT(rss_hour - rss_30min, 15.0);  // and the second half hour far less: a plateau
+#else
+  // AddressSanitizer keeps freed blocks in its quarantine (up to 256 MB), so resident memory
+  // measures its allocator, not ours; the run still checks every access. The bound is asserted
+  // in the normal builds.
+  (void)rss_30min;
+#endif
 }
 
 }  // namespace
