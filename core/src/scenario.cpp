@@ -144,7 +144,10 @@ size_t editDistance(std::string_view a, std::string_view b) {
 }
 
 [[noreturn]] void badValue(const ParamKey& k, const nlohmann::json& v, const std::string& why) {
-  throw ScenarioError(k.key, std::string(k.key) + " = " + v.dump() + " " + why);
+  // Replace, not throw, on invalid UTF-8: the value may be any bytes a user typed (found by
+  // fuzzing: dump() threw type_error.316 from inside this error path).
+  const std::string shown = v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  throw ScenarioError(k.key, std::string(k.key) + " = " + shown + " " + why);
 }
 
 double checkedNumber(const ParamKey& k, const nlohmann::json& whole, const nlohmann::json& v) {
@@ -285,8 +288,14 @@ void applyOverride(Scenario& sc, std::string_view assignment) {
                                                      "' is not KEY=VALUE (e.g. impedance.kt=90)");
   const std::string key(assignment.substr(0, eq));
   const std::string text(assignment.substr(eq + 1));
-  nlohmann::json value = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (value.is_discarded()) value = text;  // plain words such as box2d or on
+  nlohmann::json value;
+  try {
+    value = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception&) {
+    // Not JSON (plain words such as box2d or on), or a number beyond double (1e400: found by
+    // fuzzing, it throws out_of_range rather than a parse error): taken as text, then refused.
+    value = text;
+  }
   setParameter(sc, key, value);
 }
 

@@ -49,7 +49,8 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for numbers beyond double (found by fuzzing).
     throw ScenarioError("", origin + ": not valid JSON: " + e.what());
   }
   try {

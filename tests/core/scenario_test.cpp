@@ -140,6 +140,24 @@ TEST(Scenario, MalformedJsonNamesTheOrigin) {
   EXPECT_TRUE(contains(errorOf([] { parseScenario("[1, 2]", "x"); }), "JSON object"));
 }
 
+// Regressions from fuzzing (tests/fuzz): each once escaped as an uncaught exception.
+TEST(Scenario, FuzzFoundNumberBeyondDoubleIsRefused) {
+  const std::string msg = errorOf([] { parseScenario("66666e66666 \xcctraj-6}},*\"", "fuzz"); });
+  EXPECT_TRUE(contains(msg, "not valid JSON")) << msg;
+  EXPECT_TRUE(contains(errorOf([] { parseScenario(R"({"wall": {"ke": 1e400}})", "f"); }),
+                       "not valid JSON"));
+  Scenario sc;
+  EXPECT_TRUE(contains(errorOf([&] { applyOverride(sc, "wall.ke=1e400"); }), "not a number"));
+}
+
+TEST(Scenario, FuzzFoundInvalidUtf8InAValueIsRefused) {
+  Scenario sc;
+  const std::string msg = errorOf([&] { applyOverride(sc, "sim.plant=bo\xff\xffx2d"); });
+  EXPECT_TRUE(contains(msg, "sim.plant = ")) << msg;
+  EXPECT_TRUE(contains(msg, "one of analytic,box2d")) << msg;
+  EXPECT_EQ(sc.sim.plant, PlantKind::kAnalytic);
+}
+
 TEST(Scenario, EveryKeyIsListedWithUnitAndRange) {
   for (const ParamKey& k : parameterKeys()) {
     EXPECT_FALSE(describeRange(k).empty()) << k.key;
