@@ -90,10 +90,9 @@ void printSummary(const Scenario& sc, const RunResult& r, double wall_s) {
 int runCommand(const RunArgs& a) {
   Scenario sc;
   std::unique_ptr<Simulator> sim;
-  long stride = 0;
   try {
     sc = buildScenario(a);
-    stride = sampleStride(a.sample, sc.sim.step);
+    sampleStride(a.sample, sc.sim.step);  // refuses a --sample that is not a multiple of the step
     if (!a.plot.empty() && !figurePathOk(a.plot))
       throw ScenarioError("plot", "--plot = '" + a.plot + "' must end in .png or .svg");
 #ifndef IMPLAB_WITH_UI
@@ -105,7 +104,6 @@ int runCommand(const RunArgs& a) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
     return kExitBadInput;
   }
-  (void)stride;
 
   std::unique_ptr<AtomicFile> csv_file;
   const bool to_stdout = a.csv == "-";
