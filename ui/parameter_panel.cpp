@@ -92,25 +92,73 @@ void ParameterPanel::build() {
   root->addWidget(error_);
   root->addStretch(1);
 
-  for (auto* s : {mt_, dt_, kt_, ke_, be_, kp_, kv_, wall_x_, wall_angle_}) {
-    connect(s, &LabeledSlider::valueChanged, this, &ParameterPanel::commit);
-    connect(s, &LabeledSlider::refused, this, &ParameterPanel::showError);
-  }
+  // Each control changes only its own field: the others keep the scenario's values even where a
+  // slider's range cannot show them (a file may hold wall.x = 1 m, Kt = 0 or per-axis gains).
+  auto edit = [this](LabeledSlider* row, void (*apply)(Scenario&, double, bool)) {
+    connect(row, &LabeledSlider::valueChanged, this, [this, apply](double v) {
+      Scenario sc = sc_;
+      apply(sc, v, damping_as_ratio_);
+      showError({});
+      emit edited(sc);
+    });
+    connect(row, &LabeledSlider::refused, this, &ParameterPanel::showError);
+  };
+  // With damping shown as ζ, ζ is what the user holds: Dt (and Kv) follow Mt, Kt (and Kp).
+  edit(mt_, [](Scenario& sc, double v, bool ratio) {
+    const double z = ratioOf(sc.impedance.dt(0), sc.impedance.mt(0), sc.impedance.kt(0));
+    sc.impedance.mt.setConstant(v);
+    if (ratio) sc.impedance.dt.setConstant(dampingOf(z, v, sc.impedance.kt(0)));
+  });
+  edit(kt_, [](Scenario& sc, double v, bool ratio) {
+    const double z = ratioOf(sc.impedance.dt(0), sc.impedance.mt(0), sc.impedance.kt(0));
+    sc.impedance.kt.setConstant(v);
+    if (ratio) sc.impedance.dt.setConstant(dampingOf(z, sc.impedance.mt(0), v));
+  });
+  edit(dt_, [](Scenario& sc, double v, bool ratio) {
+    sc.impedance.dt.setConstant(ratio ? dampingOf(v, sc.impedance.mt(0), sc.impedance.kt(0)) : v);
+  });
+  edit(ke_, [](Scenario& sc, double v, bool) { sc.wall.ke = v; });
+  edit(be_, [](Scenario& sc, double v, bool) { sc.wall.be = v; });
+  edit(kp_, [](Scenario& sc, double v, bool ratio) {
+    const double z = ratioOf(sc.control.kv, 1.0, sc.control.kp);
+    sc.control.kp = v;
+    if (ratio) sc.control.kv = dampingOf(z, 1.0, v);
+  });
+  edit(kv_, [](Scenario& sc, double v, bool ratio) {
+    sc.control.kv = ratio ? dampingOf(v, 1.0, sc.control.kp) : v;
+  });
+  edit(wall_x_, [](Scenario& sc, double v, bool) { sc.wall.x = v; });
+  edit(wall_angle_, [](Scenario& sc, double v, bool) { sc.wall.normal_deg = v; });
   connect(speed_, &LabeledSlider::refused, this, &ParameterPanel::showError);
   connect(speed_, &LabeledSlider::valueChanged, this, &ParameterPanel::speedChanged);
-  for (auto* c : {impedance_on_, wall_on_})
-    connect(c, &QCheckBox::toggled, this, &ParameterPanel::commit);
-  connect(plant_, &QComboBox::currentIndexChanged, this, &ParameterPanel::commit);
+  connect(impedance_on_, &QCheckBox::toggled, this, [this](bool on) {
+    Scenario sc = sc_;
+    sc.impedance.enabled = on;
+    emit edited(sc);
+  });
+  connect(wall_on_, &QCheckBox::toggled, this, [this](bool on) {
+    Scenario sc = sc_;
+    sc.wall.enabled = on;
+    emit edited(sc);
+  });
+  connect(plant_, &QComboBox::currentIndexChanged, this, [this](int i) {
+    Scenario sc = sc_;
+    sc.sim.plant = i == 0 ? PlantKind::kAnalytic : PlantKind::kBox2D;
+    sc.wall.rigid = i == 2;
+    emit edited(sc);
+  });
   connect(ghost_, &QCheckBox::toggled, this, &ParameterPanel::ghostToggled);
   connect(ratio_mode_, &QCheckBox::toggled, this, &ParameterPanel::showDampingAsRatio);
   connect(paper, &QPushButton::clicked, this, &ParameterPanel::paperValuesRequested);
   connect(critical_dt, &QPushButton::clicked, this, [this] {
-    dt_->setValue(damping_as_ratio_ ? 1.0 : dampingOf(1.0, mt_->value(), kt_->value()));
-    commit();
+    Scenario sc = sc_;
+    sc.impedance.dt = 2.0 * (sc.impedance.mt.cwiseProduct(sc.impedance.kt)).cwiseSqrt();
+    emit edited(sc);
   });
   connect(critical_kv, &QPushButton::clicked, this, [this] {
-    kv_->setValue(damping_as_ratio_ ? 1.0 : dampingOf(1.0, 1.0, kp_->value()));
-    commit();
+    Scenario sc = sc_;
+    sc.control.kv = 2.0 * std::sqrt(sc.control.kp);
+    emit edited(sc);
   });
   setScenario(sc_);
 }
@@ -159,26 +207,6 @@ void ParameterPanel::setGhost(bool on) {
 void ParameterPanel::showError(const QString& message) {
   error_->setText(message);
   error_->setVisible(!message.isEmpty());
-}
-
-void ParameterPanel::commit() {
-  Scenario sc = sc_;
-  sc.impedance.enabled = impedance_on_->isChecked();
-  sc.impedance.mt.setConstant(mt_->value());
-  sc.impedance.kt.setConstant(kt_->value());
-  sc.impedance.dt.setConstant(
-      damping_as_ratio_ ? dampingOf(dt_->value(), mt_->value(), kt_->value()) : dt_->value());
-  sc.control.kp = kp_->value();
-  sc.control.kv = damping_as_ratio_ ? dampingOf(kv_->value(), 1.0, kp_->value()) : kv_->value();
-  sc.wall.enabled = wall_on_->isChecked();
-  sc.wall.ke = ke_->value();
-  sc.wall.be = be_->value();
-  sc.wall.x = wall_x_->value();
-  sc.wall.normal_deg = wall_angle_->value();
-  sc.sim.plant = plant_->currentIndex() == 0 ? PlantKind::kAnalytic : PlantKind::kBox2D;
-  sc.wall.rigid = plant_->currentIndex() == 2;
-  showError({});
-  emit edited(sc);
 }
 
 }  // namespace implab::ui

@@ -1,7 +1,8 @@
 // The parameter panel: a row per gain (Mt, Dt, Kt, Ke, Be, Kp, Kv), the wall's position and angle,
-// the speed, and the toggles (impedance filter, wall, plant, ghost). It edits a copy of the
-// scenario and emits it whole (edited); the main window hands it to the simulation, which
-// validates, and calls showError() when a value is refused.
+// the speed, and the toggles (impedance filter, wall, plant, ghost). Each control changes its own
+// field of a copy of the scenario, which is emitted whole (edited); the main window hands it to
+// the simulation, which validates, and calls showError() when a value is refused. Fields a
+// control cannot show (ranges beyond its slider, per-axis gains) are never touched by others.
 #pragma once
 
 #include <QWidget>
@@ -42,7 +43,6 @@ class ParameterPanel : public QWidget {
   void build();
   void showDampingAsRatio(bool ratio);
   void refreshDamping();
-  void commit();  // reads every control into sc_ and emits edited
 
   Scenario sc_;
   bool damping_as_ratio_ = false;

@@ -80,6 +80,24 @@ TEST(MainWindow, KtSliderChangesTheSimulationWithinOneTick) {
   EXPECT_EQ(w->runner().appliedScenario().impedance.kt(1), shown);
 }
 
+// A control changes its own field only: values no slider can show survive other edits.
+TEST(MainWindow, EditingOneControlKeepsValuesTheOthersCannotShow) {
+  auto w = makeWindow(true);
+  Scenario sc = builtinScenario("paper");
+  sc.wall.x = 1.0;                            // beyond the position slider's ±0.4 m
+  sc.impedance.kt = Eigen::Vector2d(50, 80);  // per axis; the panel shows X
+  sc.wall.be = 0.0;                           // below the log slider's minimum
+  ASSERT_TRUE(w->loadScenario(sc));
+  QSlider* mt = w->parameters()->findChildren<LabeledSlider*>().front()->slider();
+  mt->setValue(mt->value() + 50);
+  settle(*w);
+  const Scenario now = w->runner().appliedScenario();
+  EXPECT_NE(now.impedance.mt(0), 2.0);
+  EXPECT_EQ(now.wall.x, 1.0);
+  EXPECT_EQ(now.impedance.kt, Eigen::Vector2d(50, 80));
+  EXPECT_EQ(now.wall.be, 0.0);
+}
+
 TEST(MainWindow, DraggingTheWallMovesItByTheDraggedDistance) {
   auto w = makeWindow(true);
   ArmView* view = w->armView();
