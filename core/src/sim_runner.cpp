@@ -28,7 +28,11 @@ Scenario SimRunner::ghostScenario(const Scenario& sc) {
 }
 
 SimRunner::SimRunner(const Scenario& sc, bool start_paused)
-    : sim_(std::make_unique<Simulator>(sc)), paused_(start_paused), requested_(sc), applied_(sc) {
+    : sim_(std::make_unique<Simulator>(sc)),
+      paused_(start_paused),
+      sample_every_(sampleEvery(sc)),
+      requested_(sc),
+      applied_(sc) {
   latest_ = sim_->snapshot();
   status_.paused = paused_;
   status_.plant = plantDescription(sc);
@@ -60,6 +64,8 @@ void SimRunner::setScenario(const Scenario& sc) {
   post([this, sc] {
     sim_->setScenario(sc);
     if (ghost_) ghost_->setScenario(ghostScenario(sc));
+    sample_every_ = sampleEvery(sc);
+    scenario_changed_ = true;
     reanchor_ = true;  // a new step size or plant must not make the clock jump
   });
 }
@@ -150,7 +156,7 @@ bool SimRunner::stepAll(std::vector<RunnerSample>* out) {
   const bool ok = sim_->step();
   if (ghost_) ghost_->step();  // a diverged ghost just stops; the main run goes on
   const Snapshot& s = sim_->snapshot();
-  if (ok && s.step % sampleEvery(sim_->scenario()) == 0)
+  if (ok && s.step % sample_every_ == 0)
     out->push_back({s, bool(ghost_), ghost_ ? ghost_->snapshot() : Snapshot{}});
   if (!ok) paused_ = true;  // MuJoCo's way: stop and say so, never crash
   return ok;
@@ -220,8 +226,11 @@ void SimRunner::loop() {
       status_.speed = speed_;
       status_.measured_rtf = paused_ ? 0.0 : measured_rtf;
       status_.slow_motion = !paused_ && seconds(after - last_slow) < 1.0;
-      status_.plant = plantDescription(sim_->scenario());
-      applied_ = sim_->scenario();
+      if (scenario_changed_) {  // a copy of the scenario only when it changed, not every wake
+        status_.plant = plantDescription(sim_->scenario());
+        applied_ = sim_->scenario();
+        scenario_changed_ = false;
+      }
     }
     produced.clear();
 

@@ -89,6 +89,8 @@ class SimRunner {
   std::unique_ptr<Simulator> sim_;
   std::unique_ptr<Simulator> ghost_;
   bool paused_ = false, unpaced_ = false, reanchor_ = true;
+  bool scenario_changed_ = false;  // publish applied_ and the plant's name on the next wake
+  long sample_every_ = 1;          // steps between samples, from the running scenario's step
   double speed_ = 1.0;
   Perturbation perturbation_;
 
