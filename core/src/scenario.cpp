@@ -218,9 +218,9 @@ const ParamKey* findParameterKey(std::string_view key) {
   return e ? &e->info : nullptr;
 }
 
-nlohmann::json getParameter(const Scenario& sc, const ParamKey& key) {
-  const Entry* e = findEntry(key.key);
-  if (!e) unknownKey(key.key);
+namespace {
+// The value of one entry's field, as JSON (getParameter, and validate which has the entry).
+nlohmann::json valueOf(const Entry& e, const Scenario& sc) {
   Scenario& s = const_cast<Scenario&>(sc);  // the accessor only reads here
   return std::visit(Overloaded{[](double* d) { return nlohmann::json(*d); },
                                [](Eigen::Vector2d* v) {
@@ -235,7 +235,14 @@ nlohmann::json getParameter(const Scenario& sc, const ParamKey& key) {
                                  for (const auto& q : *p) a.push_back(pointJson(q));
                                  return a;
                                }},
-                    e->field(s));
+                    e.field(s));
+}
+}  // namespace
+
+nlohmann::json getParameter(const Scenario& sc, const ParamKey& key) {
+  const Entry* e = findEntry(key.key);
+  if (!e) unknownKey(key.key);
+  return valueOf(*e, sc);
 }
 
 void setParameter(Scenario& sc, std::string_view key, const nlohmann::json& v) {
@@ -300,11 +307,10 @@ void applyOverride(Scenario& sc, std::string_view assignment) {
 }
 
 void validate(const Scenario& sc) {
-  // 1. Every key on its own: type and range (the same check as setParameter).
-  for (const auto& e : entries()) {
-    Scenario probe;  // a scratch copy receives the value, so the check is exactly set's
-    setParameter(probe, e.info.key, getParameter(sc, e.info));
-  }
+  // 1. Every key on its own: type and range (the same check as setParameter). A scratch
+  // scenario receives each value, so the check is exactly set's.
+  Scenario probe;
+  for (const auto& e : entries()) setParameter(probe, e.info.key, valueOf(e, sc));
   // 2. Conditions that join several keys.
   if (const std::string why = trajectoryProblem(sc.trajectory); !why.empty())
     throw ScenarioError("trajectory.points", why);
