@@ -10,17 +10,10 @@
 #include <QVBoxLayout>
 #include <cmath>
 
+#include "implab/stability.h"
 #include "labeled_slider.h"
 
 namespace implab::ui {
-
-namespace {
-// ζ = D / (2 √(M K)) for Dt (with Mt, Kt), and Kv / (2 √Kp) for the inner loop (unit mass).
-double ratioOf(double d, double m, double k) {
-  return m > 0 && k > 0 ? d / (2 * std::sqrt(m * k)) : 0;
-}
-double dampingOf(double zeta, double m, double k) { return zeta * 2 * std::sqrt(m * k); }
-}  // namespace
 
 ParameterPanel::ParameterPanel(QWidget* parent) : QWidget(parent) { build(); }
 
@@ -103,29 +96,31 @@ void ParameterPanel::build() {
     });
     connect(row, &LabeledSlider::refused, this, &ParameterPanel::showError);
   };
-  // With damping shown as ζ, ζ is what the user holds: Dt (and Kv) follow Mt, Kt (and Kp).
+  // With damping shown as ζ (Dt / (2 √(Mt Kt)), and Kv / (2 √Kp) for the inner loop's unit
+  // mass), ζ is what the user holds: Dt (and Kv) follow Mt, Kt (and Kp).
   edit(mt_, [](Scenario& sc, double v, bool ratio) {
-    const double z = ratioOf(sc.impedance.dt(0), sc.impedance.mt(0), sc.impedance.kt(0));
+    const double z = dampingRatio(sc.impedance.mt(0), sc.impedance.dt(0), sc.impedance.kt(0));
     sc.impedance.mt.setConstant(v);
-    if (ratio) sc.impedance.dt.setConstant(dampingOf(z, v, sc.impedance.kt(0)));
+    if (ratio) sc.impedance.dt.setConstant(dampingForRatio(z, v, sc.impedance.kt(0)));
   });
   edit(kt_, [](Scenario& sc, double v, bool ratio) {
-    const double z = ratioOf(sc.impedance.dt(0), sc.impedance.mt(0), sc.impedance.kt(0));
+    const double z = dampingRatio(sc.impedance.mt(0), sc.impedance.dt(0), sc.impedance.kt(0));
     sc.impedance.kt.setConstant(v);
-    if (ratio) sc.impedance.dt.setConstant(dampingOf(z, sc.impedance.mt(0), v));
+    if (ratio) sc.impedance.dt.setConstant(dampingForRatio(z, sc.impedance.mt(0), v));
   });
   edit(dt_, [](Scenario& sc, double v, bool ratio) {
-    sc.impedance.dt.setConstant(ratio ? dampingOf(v, sc.impedance.mt(0), sc.impedance.kt(0)) : v);
+    sc.impedance.dt.setConstant(ratio ? dampingForRatio(v, sc.impedance.mt(0), sc.impedance.kt(0))
+                                      : v);
   });
   edit(ke_, [](Scenario& sc, double v, bool) { sc.wall.ke = v; });
   edit(be_, [](Scenario& sc, double v, bool) { sc.wall.be = v; });
   edit(kp_, [](Scenario& sc, double v, bool ratio) {
-    const double z = ratioOf(sc.control.kv, 1.0, sc.control.kp);
+    const double z = dampingRatio(1.0, sc.control.kv, sc.control.kp);
     sc.control.kp = v;
-    if (ratio) sc.control.kv = dampingOf(z, 1.0, v);
+    if (ratio) sc.control.kv = dampingForRatio(z, 1.0, v);
   });
   edit(kv_, [](Scenario& sc, double v, bool ratio) {
-    sc.control.kv = ratio ? dampingOf(v, 1.0, sc.control.kp) : v;
+    sc.control.kv = ratio ? dampingForRatio(v, 1.0, sc.control.kp) : v;
   });
   edit(wall_x_, [](Scenario& sc, double v, bool) { sc.wall.x = v; });
   edit(wall_angle_, [](Scenario& sc, double v, bool) { sc.wall.normal_deg = v; });
@@ -152,12 +147,13 @@ void ParameterPanel::build() {
   connect(paper, &QPushButton::clicked, this, &ParameterPanel::paperValuesRequested);
   connect(critical_dt, &QPushButton::clicked, this, [this] {
     Scenario sc = sc_;
-    sc.impedance.dt = 2.0 * (sc.impedance.mt.cwiseProduct(sc.impedance.kt)).cwiseSqrt();
+    for (int axis = 0; axis < 2; ++axis)
+      sc.impedance.dt(axis) = dampingForRatio(1.0, sc.impedance.mt(axis), sc.impedance.kt(axis));
     emit edited(sc);
   });
   connect(critical_kv, &QPushButton::clicked, this, [this] {
     Scenario sc = sc_;
-    sc.control.kv = 2.0 * std::sqrt(sc.control.kp);
+    sc.control.kv = dampingForRatio(1.0, 1.0, sc.control.kp);
     emit edited(sc);
   });
   setScenario(sc_);
@@ -177,8 +173,9 @@ void ParameterPanel::showDampingAsRatio(bool ratio) {
 
 void ParameterPanel::refreshDamping() {
   const double mt = sc_.impedance.mt(0), kt = sc_.impedance.kt(0), dt = sc_.impedance.dt(0);
-  dt_->setValue(damping_as_ratio_ ? ratioOf(dt, mt, kt) : dt);
-  kv_->setValue(damping_as_ratio_ ? ratioOf(sc_.control.kv, 1.0, sc_.control.kp) : sc_.control.kv);
+  dt_->setValue(damping_as_ratio_ ? dampingRatio(mt, dt, kt) : dt);
+  kv_->setValue(damping_as_ratio_ ? dampingRatio(1.0, sc_.control.kv, sc_.control.kp)
+                                  : sc_.control.kv);
 }
 
 void ParameterPanel::setScenario(const Scenario& sc) {

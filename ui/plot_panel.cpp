@@ -263,10 +263,7 @@ void PlotPanel::fill(const std::deque<Point>& pts, double t0, double t1, int onl
   // minimum and maximum in time order, so spikes (impacts) are never decimated away.
   const auto first = std::lower_bound(pts.begin(), pts.end(), t0,
                                       [](const Point& p, double t) { return p.t < t; });
-  const Eigen::Vector2d n = wallNormal(sc_.wall.normal_deg);
-  const double kt = sc_.impedance.kt(0) * n(0) * n(0) + sc_.impedance.kt(1) * n(1) * n(1);
-  const double ke = sc_.wall.ke;
-  const double k_series = sc_.wall.enabled && kt + ke > 0 ? kt * ke / (kt + ke) : 0.0;
+  const double k_series = seriesStiffness(sc_);
   const bool predict = sc_.wall.enabled && sc_.impedance.enabled;
 
   struct Track {

@@ -8,15 +8,11 @@ namespace implab {
 namespace {
 constexpr double kLightDamping = 0.1;  // below this ζ a mode rings for many periods
 
-double along(const Eigen::Vector2d& per_axis, const Eigen::Vector2d& n) {
-  return per_axis(0) * n(0) * n(0) + per_axis(1) * n(1) * n(1);
-}
-
 Mode mode(double m, double d, double k) {
   Mode md;
   if (m <= 0.0 || k <= 0.0) return md;
   md.wn = std::sqrt(k / m);
-  md.zeta = d / (2.0 * std::sqrt(m * k));
+  md.zeta = dampingRatio(m, d, k);
   return md;
 }
 
@@ -27,6 +23,22 @@ std::string fmt(double v, int precision = 3) {
   return os.str();
 }
 }  // namespace
+
+double alongDirection(const Eigen::Vector2d& per_axis, const Eigen::Vector2d& n) {
+  return per_axis(0) * n(0) * n(0) + per_axis(1) * n(1) * n(1);
+}
+
+double seriesStiffness(const Scenario& sc) {
+  const double kt = alongDirection(sc.impedance.kt, wallNormal(sc.wall.normal_deg));
+  const double ke = sc.wall.ke;
+  return sc.wall.enabled && kt + ke > 0.0 ? kt * ke / (kt + ke) : 0.0;
+}
+
+double dampingRatio(double m, double d, double k) {
+  return m > 0.0 && k > 0.0 ? d / (2.0 * std::sqrt(m * k)) : 0.0;
+}
+
+double dampingForRatio(double zeta, double m, double k) { return zeta * 2.0 * std::sqrt(m * k); }
 
 const char* verdictName(Verdict v) {
   switch (v) {
@@ -40,8 +52,8 @@ const char* verdictName(Verdict v) {
 StabilityReport analyzeStability(const Scenario& sc) {
   StabilityReport r;
   const Eigen::Vector2d n = wallNormal(sc.wall.normal_deg);
-  const double mt = along(sc.impedance.mt, n), dt = along(sc.impedance.dt, n);
-  const double kt = along(sc.impedance.kt, n);
+  const double mt = alongDirection(sc.impedance.mt, n), dt = alongDirection(sc.impedance.dt, n);
+  const double kt = alongDirection(sc.impedance.kt, n);
   const double ke = sc.wall.ke, be = sc.wall.be, h = sc.sim.step;
   r.free_space = mode(mt, dt, kt);
   r.contact = mode(mt, dt + be, kt + ke);

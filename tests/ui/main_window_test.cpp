@@ -12,6 +12,7 @@
 #include <QElapsedTimer>
 #include <QFile>
 #include <QImage>
+#include <QPushButton>
 #include <QSlider>
 #include <QSvgRenderer>
 #include <QTemporaryDir>
@@ -96,6 +97,16 @@ TEST(MainWindow, EditingOneControlKeepsValuesTheOthersCannotShow) {
   EXPECT_EQ(now.wall.x, 1.0);
   EXPECT_EQ(now.impedance.kt, Eigen::Vector2d(50, 80));
   EXPECT_EQ(now.wall.be, 0.0);
+}
+
+TEST(MainWindow, CriticalButtonsSetCriticalDamping) {
+  auto w = makeWindow(true);
+  for (QPushButton* b : w->parameters()->findChildren<QPushButton*>())
+    if (b->text() == "critical") b->click();
+  settle(*w);
+  const Scenario sc = w->runner().appliedScenario();
+  EXPECT_NEAR(sc.impedance.dt(0), 2 * std::sqrt(2.0 * 90.0), 1e-12);  // 2 √(Mt Kt)
+  EXPECT_NEAR(sc.control.kv, 2 * std::sqrt(4000.0), 1e-12);           // 2 √Kp
 }
 
 TEST(MainWindow, DraggingTheWallMovesItByTheDraggedDistance) {

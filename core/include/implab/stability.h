@@ -37,6 +37,16 @@ struct StabilityReport {
 
 StabilityReport analyzeStability(const Scenario& sc);
 
+// A per-axis (X, Y) gain taken along the unit direction n: nᵀ diag(g) n.
+double alongDirection(const Eigen::Vector2d& per_axis, const Eigen::Vector2d& n);
+// Kt·Ke/(Kt+Ke), Kt along the wall's normal: target and wall springs in series [N/m]; 0 without
+// a wall. Times the reference's penetration it predicts the settled contact force.
+double seriesStiffness(const Scenario& sc);
+// ζ = D / (2 √(M K)) [-]; 0 when M or K is not positive.
+double dampingRatio(double m, double d, double k);
+// D = 2 ζ √(M K): the damping that gives the ratio ζ (ζ = 1: critical).
+double dampingForRatio(double zeta, double m, double k);
+
 const char* verdictName(Verdict v);  // "green", "amber", "red"
 
 }  // namespace implab
