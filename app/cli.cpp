@@ -62,13 +62,6 @@ Scenario buildScenario(const RunArgs& a) {
   return sc;
 }
 
-// FILE.csv → FILE.json; a name without the .csv ending gets .json appended.
-std::string sidecarPath(const std::string& csv) {
-  std::filesystem::path p(csv);
-  if (p.extension() == ".csv") return p.replace_extension(".json").string();
-  return csv + ".json";
-}
-
 void printSummary(const Scenario& sc, const RunResult& r, double wall_s) {
   const RunStats& s = r.stats;
   std::fprintf(stderr, "%s on the %s plant: %ld steps of %g s, t = 0 to %.6g s%s\n",
@@ -156,7 +149,7 @@ int runCommand(const RunArgs& a) {
       side["run"]["wall_clock_s"] = wall_s;
       side["run"]["real_time_factor"] = wall_s > 0 ? r.t_end / wall_s : 0.0;
       // The sidecar first: a CSV never stands without the parameters that made it.
-      writeFileAtomically(sidecarPath(a.csv), side.dump(2) + "\n");
+      writeFileAtomically(recordPathFor(a.csv), side.dump(2) + "\n");
       csv_file->commit();
     }
 #ifdef IMPLAB_WITH_UI

@@ -26,12 +26,6 @@ void open(QSaveFile& f) {
 }
 }  // namespace
 
-QString sidecarPathFor(const QString& csv_path) {
-  const QFileInfo fi(csv_path);
-  if (fi.suffix() == "csv") return fi.path() + "/" + fi.completeBaseName() + ".json";
-  return csv_path + ".json";
-}
-
 void savePng(const QString& path, QSize size, const PaintFn& paint) {
   QImage img(size, QImage::Format_ARGB32_Premultiplied);
   img.fill(Qt::white);
@@ -89,7 +83,7 @@ void saveRunData(const QString& csv_path, const Scenario& sc, const std::vector<
   const auto record = runRecord(sc, false, "", last.step, last.t, sample,
                                 QFileInfo(csv_path).fileName().toStdString(), stats);
   // The record first: a CSV never stands without the parameters that made it.
-  QSaveFile side(sidecarPathFor(csv_path));
+  QSaveFile side(QString::fromStdString(recordPathFor(csv_path.toStdString())));
   open(side);
   commit(side, QByteArray::fromStdString(record.dump(2) + "\n"));
   QSaveFile data(csv_path);

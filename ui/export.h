@@ -27,6 +27,4 @@ void saveSvg(const QString& path, QSize size, const QString& title, const PaintF
 void saveRunData(const QString& csv_path, const Scenario& sc, const std::vector<Snapshot>& rows,
                  double sample);
 
-QString sidecarPathFor(const QString& csv_path);
-
 }  // namespace implab::ui

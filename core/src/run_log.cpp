@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <filesystem>
 
 namespace implab {
 
@@ -52,6 +53,12 @@ nlohmann::ordered_json RunStats::toJson() const {
   j["peak_penetration_m"] = peak_penetration;
   j["time_out_of_reach_s"] = time_out_of_reach;
   return j;
+}
+
+std::string recordPathFor(const std::string& csv_path) {
+  std::filesystem::path p(csv_path);
+  if (p.extension() == ".csv") return p.replace_extension(".json").string();
+  return csv_path + ".json";
 }
 
 nlohmann::ordered_json runRecord(const Scenario& sc, bool diverged, const std::string& message,

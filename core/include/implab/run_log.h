@@ -31,6 +31,10 @@ struct RunStats {
   nlohmann::ordered_json toJson() const;
 };
 
+// Where a run's JSON record goes beside its CSV: FILE.csv → FILE.json; a name without the .csv
+// ending gets .json appended.
+std::string recordPathFor(const std::string& csv_path);
+
 // The JSON record written beside a run's CSV: the full scenario (loadable as a scenario file)
 // and the run's status, plant, steps, sample interval and summary.
 nlohmann::ordered_json runRecord(const Scenario& sc, bool diverged, const std::string& message,
