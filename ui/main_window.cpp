@@ -305,8 +305,8 @@ void MainWindow::tick() {
   const std::vector<RunnerSample> samples = runner_->drainSamples();
   for (const RunnerSample& r : samples) {
     if (!record_.empty() && r.main.step <= record_.back().step) {  // a reset happened
+      // (the plots notice a reset themselves, in append, even mid-batch)
       record_.clear();
-      plots_->clear();
       view_->clearTrails();
       last_trail_step_ = -1000000;
     }
@@ -330,9 +330,12 @@ void MainWindow::tick() {
   } else {
     banner_->hide();
   }
-  run_action_->setIcon(
-      style()->standardIcon(st.paused ? QStyle::SP_MediaPlay : QStyle::SP_MediaPause));
-  run_action_->setText(st.paused ? tr("Run") : tr("Pause"));
+  if (st.paused != shown_paused_) {  // the action changes only when the state does
+    shown_paused_ = st.paused;
+    run_action_->setIcon(
+        style()->standardIcon(st.paused ? QStyle::SP_MediaPlay : QStyle::SP_MediaPause));
+    run_action_->setText(st.paused ? tr("Run") : tr("Pause"));
+  }
   updateStatus(st, s);
   // Paint now, so the frame time includes the drawing.
   view_->repaint();

@@ -94,6 +94,7 @@ class MainWindow : public QMainWindow {
   std::deque<Snapshot> record_;
   double speed_ = 1.0;
   bool dark_ = false;
+  std::optional<bool> shown_paused_;  // what the Run/Pause action shows
   long last_trail_step_ = -1000000;
   QElapsedTimer fps_clock_;
   int fps_frames_ = 0;
