@@ -20,13 +20,6 @@ std::string when(double t) {
 }
 }  // namespace
 
-JointState initialState(const Scenario& sc) {
-  const Trajectory traj(sc.trajectory);
-  JointState s;
-  s.q = inverseKinematicsPosition(sc.arm, traj.sample(0.0).p);
-  return s;
-}
-
 Simulator::Simulator(const Scenario& sc) : sc_(sc) {
   validate(sc_);
   env_.setWall(sc_.wall);
@@ -68,7 +61,9 @@ void Simulator::setPerturbation(const Perturbation& p) {
 
 void Simulator::reset() {
   plant_->setArm(sc_.arm);
-  plant_->reset(initialState(sc_));
+  JointState start;  // MODEL.md: θ = IK(Pd(0)), θ̇ = 0
+  start.q = inverseKinematicsPosition(sc_.arm, trajectory_->sample(0.0).p);
+  plant_->reset(start);
   plant_->setEnvironment(env_);
   filter_ = ImpedanceState{};
   k_ = k_anchor_ = 0;

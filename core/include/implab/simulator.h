@@ -93,7 +93,4 @@ class Simulator {
   std::string message_;
 };
 
-// The initial joint state of a scenario: θ = IK(Pd(0)), θ̇ = 0.
-JointState initialState(const Scenario& sc);
-
 }  // namespace implab
