@@ -38,7 +38,6 @@ class ArmView : public QWidget {
   void addTrail(const Eigen::Vector2d& pd, const Eigen::Vector2d& pr);
   void clearTrails();
   void setDark(bool dark);
-  void setPerturbationStiffness(double k) { perturbation_.stiffness = k; }
 
   const ViewTransform& transform() const { return view_; }
   void fitWorkspace();

@@ -40,15 +40,6 @@ double dampingRatio(double m, double d, double k) {
 
 double dampingForRatio(double zeta, double m, double k) { return zeta * 2.0 * std::sqrt(m * k); }
 
-const char* verdictName(Verdict v) {
-  switch (v) {
-    case Verdict::kGreen: return "green";
-    case Verdict::kAmber: return "amber";
-    case Verdict::kRed: return "red";
-  }
-  return "?";
-}
-
 StabilityReport analyzeStability(const Scenario& sc) {
   StabilityReport r;
   const Eigen::Vector2d n = wallNormal(sc.wall.normal_deg);

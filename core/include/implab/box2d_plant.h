@@ -44,8 +44,6 @@ class Box2DPlant final : public Plant {
   EndEffectorForces sense(const Environment& env, const Eigen::Vector2d& x,
                           const Eigen::Vector2d& xd) const override;
 
-  bool rigidWall() const { return rigid_wall_; }
-
  private:
   struct World;
   void rebuild(const JointState& s);

@@ -47,6 +47,4 @@ double dampingRatio(double m, double d, double k);
 // D = 2 ζ √(M K): the damping that gives the ratio ζ (ζ = 1: critical).
 double dampingForRatio(double zeta, double m, double k);
 
-const char* verdictName(Verdict v);  // "green", "amber", "red"
-
 }  // namespace implab
