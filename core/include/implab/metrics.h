@@ -1,0 +1,100 @@
+// Per-run metrics, accumulated one step at a time while a run streams: nothing of the run's
+// history is kept, so a sweep of a million runs holds no rows. One definition, used by the CLI's
+// `run` summary and JSON record, by `sweep`, by the batch engine, by the GUI and by Python.
+//
+// The accumulator is fed every snapshot of a run in order, k = 0 (the initial state) to k = n
+// (n = stepCount(duration, h)); on divergence the diverged snapshot is not fed. Definitions (the
+// model document, core/MODEL.md, states them with their units):
+//   first_contact_s     time of the first sample in contact (penetration > 0); empty when never
+//   peak_force_n        max |f| over the run
+//   impact_peak_n       max |f| over samples with first_contact_s ≤ t ≤ first_contact_s + 0.5 s
+//   final_force_n       |f| at the last sample
+//   predicted_force_n   the series-spring estimate Kt·Ke/(Kt+Ke)·δref at the last sample, Kt and
+//                       Ke along the wall's normal, δref = max(0, −n·(Pd − p_w)); 0 without a wall
+//   final_error_n       final_force_n − predicted_force_n
+//   overshoot_n         max over samples t ≥ first_contact_s of (|f(t)| − f_pred(t)), floored at 0
+//   settling_time_s     from first contact, the time after which ||f| − f_pred| stays within
+//                       max(0.02·f_pred, 0.05 N) for the rest of the run; empty when the last
+//                       sample is outside that band (or there was no contact)
+//   contact_losses      contact-to-free transitions after first contact (bounces)
+//   max_penetration_m   max δ over the run, floored at 0
+//   out_of_reach_s      samples whose reference the reach clamp moved, times h
+//   max_tracking_error_m  max |X − Pr| over samples with t ≥ 0.5 s (Pr before the clamp)
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "implab/scenario.h"
+
+namespace implab {
+
+struct Snapshot;
+
+// What the metrics read of one sample: the state at t_k as a Snapshot holds it (or a batch lane).
+struct MetricSample {
+  long step = 0;                                 // k
+  double t = 0.0;                                // [s]
+  Eigen::Vector2d x = Eigen::Vector2d::Zero();   // end effector X [m]
+  Eigen::Vector2d pd = Eigen::Vector2d::Zero();  // desired Pd [m]
+  Eigen::Vector2d pr = Eigen::Vector2d::Zero();  // modified Pr, before the reach clamp [m]
+  Eigen::Vector2d f = Eigen::Vector2d::Zero();   // sensed force of the arm on its surroundings [N]
+  double penetration = 0.0;                      // δ [m]
+  bool contact = false;
+  bool out_of_reach = false;
+};
+
+MetricSample metricSample(const Snapshot& s);
+
+enum class RunStatus { kOk, kDiverged, kRefused };
+const char* runStatusName(RunStatus s);  // "ok", "diverged", "refused"
+
+struct RunMetrics {
+  RunStatus status = RunStatus::kOk;
+  std::string message;  // empty when ok
+  std::optional<double> first_contact_s;
+  double peak_force_n = 0.0;
+  double impact_peak_n = 0.0;
+  double final_force_n = 0.0;
+  double predicted_force_n = 0.0;
+  double final_error_n = 0.0;
+  double overshoot_n = 0.0;
+  std::optional<double> settling_time_s;
+  long contact_losses = 0;
+  double max_penetration_m = 0.0;
+  double out_of_reach_s = 0.0;
+  double max_tracking_error_m = 0.0;
+};
+
+// The metric columns in the sweep CSV's order (after `status`, before `message`), with units.
+struct MetricColumn {
+  const char* name;  // e.g. "peak_force_n"
+  const char* unit;  // e.g. "N"
+  const char* help;  // one line
+};
+const std::vector<MetricColumn>& metricColumns();
+// A metric by column name, as a number (NaN when empty, e.g. no contact); nullopt if unknown.
+std::optional<double> metricValue(const RunMetrics& m, const std::string& name);
+
+class MetricsAccumulator {
+ public:
+  explicit MetricsAccumulator(const Scenario& sc);  // reads h, the wall and Kt along its normal
+  void add(const MetricSample& s);
+  RunMetrics finish(RunStatus status = RunStatus::kOk, std::string message = {}) const;
+
+ private:
+  double h_ = 1e-4;
+  bool wall_ = false;
+  Eigen::Vector2d n_ = Eigen::Vector2d(-1.0, 0.0), pw_ = Eigen::Vector2d::Zero();
+  double k_series_ = 0.0;  // Kt·Ke/(Kt+Ke) along n [N/m]
+  RunMetrics m_;
+  bool any_ = false, in_contact_ = false;
+  long reach_samples_ = 0;
+  double last_violation_t_ = -1.0;  // last sample after first contact outside the band [s]
+  bool last_outside_ = false;
+  double last_t_ = 0.0;
+};
+
+}  // namespace implab
