@@ -1,4 +1,4 @@
-// Planar RR arm with point masses at the link ends (../shared/MODEL.md, "Arm").
+// Planar RR arm with point masses at the link ends (core/MODEL.md, "The arm").
 //
 // Symbols: q = (θ1, θ2) joint angles [rad], θ1 from +X, θ2 relative to link 1, CCW positive;
 // qd = dq/dt [rad/s]; X = end-effector position in the world frame [m], Y up, base at origin.

@@ -1,4 +1,4 @@
-// Computed-torque control in joint space (../shared/MODEL.md, "Inner loop").
+// Computed-torque control in joint space (core/MODEL.md, "Inner loop").
 //
 //   u = M(θ) [θ̈d + Kv (θ̇d − θ̇) + Kp (θd − θ)] + C(θ, θ̇) + G(θ)
 // with the plant's own M, C, G (a perfect model); the contact force is not fed forward.

@@ -1,4 +1,4 @@
-// Position-based impedance (admittance) filter (../shared/MODEL.md, "Outer loop").
+// Position-based impedance (admittance) filter (core/MODEL.md, "Outer loop").
 //
 // Per axis of the world frame:   Mt ë + Dt ė + Kt e = f,   e = Pd − Pr
 // f is the sensed force of the arm on its environment [N]; the filter bends the reference:

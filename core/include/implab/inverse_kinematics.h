@@ -1,4 +1,4 @@
-// Geometric inverse kinematics, elbow branch θ2 ≥ 0, with the reach clamp of ../shared/MODEL.md.
+// Geometric inverse kinematics, elbow branch θ2 ≥ 0, with the reach clamp of core/MODEL.md.
 //
 //   D = (px² + py² − l1² − l2²) / (2 l1 l2),  θ2 = atan2(+√(1 − D²), D)
 //   θ1 = atan2(py, px) − atan2(l2 sin θ2, l1 + l2 cos θ2)

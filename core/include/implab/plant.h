@@ -1,4 +1,4 @@
-// The plant: the arm's joint dynamics with its surroundings (../shared/MODEL.md, "Arm"):
+// The plant: the arm's joint dynamics with its surroundings (core/MODEL.md, "The arm"):
 //   M(θ) θ̈ + C(θ, θ̇) + G(θ) = u − Jᵀ(θ) f(X, Ẋ)
 // Inputs: joint torques u [N·m], held constant over the step, and the Environment whose forces f
 // are evaluated by the plant itself, at every stage of its integrator. Output: the joint state.

@@ -1,4 +1,4 @@
-// A scenario: every parameter of a run, the paper's values as defaults (../shared/MODEL.md).
+// A scenario: every parameter of a run, the paper's values as defaults (core/MODEL.md).
 //
 // Parameters are addressed by dotted keys (arm.l1, impedance.kt, ...), the same in scenario files
 // and on the command line. The table of keys (parameterKeys()) is the one place that knows each

@@ -1,4 +1,4 @@
-// One-sided spring-damper wall (../shared/MODEL.md, "Environment").
+// One-sided spring-damper wall (core/MODEL.md, "The wall").
 //
 // The wall is the half-plane behind its face: a point p_w on the face and the unit normal n that
 // points out of the wall, towards the free side. With the end effector at X moving at Ẋ:
