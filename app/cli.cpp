@@ -17,6 +17,7 @@
 #endif
 #include "implab/run.h"
 #include "implab/scenario_io.h"
+#include "implab_version.h"
 
 namespace implab::cli {
 
@@ -216,7 +217,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "Impedance Lab, headless: runs the paper's impedance-control experiment and others."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "impedance-lab-cli 0.1.0");
+  app.set_version_flag("--version", "impedance-lab-cli " IMPLAB_VERSION_LINE,
+                       "Print the version and the commit it was built from, and exit");
 
   RunArgs ra;
   CLI::App* run =

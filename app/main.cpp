@@ -2,18 +2,22 @@
 //   impedance-lab [--scenario NAME|FILE] [--paused]
 //   impedance-lab --profile SECONDS --stats FILE.json    measure speed on the paper scenario
 //   impedance-lab --screenshot FILE.png [--after SECONDS] a picture of the window, then quit
+//   impedance-lab --version                              the release and the commit, then quit
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QElapsedTimer>
 #include <QFile>
+#include <QIcon>
 #include <QMessageBox>
 #include <QTimer>
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <nlohmann/json.hpp>
 
 #include "implab/atomic_file.h"
 #include "implab/scenario_io.h"
+#include "implab_version.h"
 #include "main_window.h"
 
 namespace {
@@ -36,12 +40,25 @@ double percentile(std::vector<double> v, double p) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // --version answers before QApplication exists, so it works without a display too.
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--version") == 0 || std::strcmp(argv[i], "-v") == 0) {
+      std::printf("impedance-lab %s\n", IMPLAB_VERSION_LINE);
+      return 0;
+    }
+  }
   QApplication app(argc, argv);
   QApplication::setApplicationName("impedance-lab");
+  QApplication::setApplicationVersion(IMPLAB_VERSION_LINE);
   QApplication::setOrganizationName("ImpedanceLab");
+  // The installed desktop entry and icon (cmake/packaging.cmake) share this id; the window's own
+  // icon comes from the program's resources, so it shows from the build tree as well.
+  QGuiApplication::setDesktopFileName("io.github.impedancelab.ImpedanceLab");
+  QApplication::setWindowIcon(QIcon(":/icons/io.github.impedancelab.ImpedanceLab.svg"));
   QCommandLineParser cl;
   cl.setApplicationDescription("Impedance Lab: an interactive simulator of impedance control");
   cl.addHelpOption();
+  cl.addVersionOption();  // handled above; listed in --help
   cl.addOption({"scenario", "Built-in scenario name or a scenario .json file.", "NAME|FILE"});
   cl.addOption({"paused", "Start paused."});
   cl.addOption({"dark", "Dark theme."});

@@ -29,7 +29,8 @@ add_executable(cli_test app/cli_test.cpp)
 target_link_libraries(cli_test PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json implab_warnings)
 target_include_directories(cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_features(cli_test PRIVATE cxx_std_20)
-target_compile_definitions(cli_test PRIVATE IMPLAB_CLI="$<TARGET_FILE:impedance-lab-cli>")
+target_compile_definitions(cli_test PRIVATE IMPLAB_CLI="$<TARGET_FILE:impedance-lab-cli>"
+  IMPLAB_PROJECT_VERSION="${PROJECT_VERSION}")
 add_dependencies(cli_test impedance-lab-cli)
 gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
 

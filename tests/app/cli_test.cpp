@@ -186,4 +186,18 @@ TEST_F(Cli, HelpExitsZero) {
   EXPECT_NE(r.out.find("--scenario"), std::string::npos);
 }
 
+// The release comes from the project's CMake version; the commit is whatever the build's
+// `git describe` said (the CI stage that installs the package compares it with the checkout).
+TEST_F(Cli, VersionNamesTheReleaseAndTheCommit) {
+  const Result r = run("--version");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string head = std::string("impedance-lab-cli ") + IMPLAB_PROJECT_VERSION + " (commit ";
+  ASSERT_EQ(r.out.rfind(head, 0), 0u) << r.out;
+  ASSERT_GE(r.out.size(), head.size() + 3) << r.out;
+  EXPECT_EQ(r.out.substr(r.out.size() - 2), ")\n") << r.out;
+  const std::string commit = r.out.substr(head.size(), r.out.size() - head.size() - 2);
+  EXPECT_FALSE(commit.empty());
+  EXPECT_EQ(commit.find_first_of(" ()\n"), std::string::npos) << commit;
+}
+
 }  // namespace
