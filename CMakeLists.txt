@@ -20,6 +20,8 @@ if(implab_ipo_ok AND IMPLAB_LTO)
   set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELWITHDEBINFO ON)
 endif()
 
+include(GNUInstallDirs)
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(box2d 2.4 REQUIRED)
@@ -27,6 +29,9 @@ find_package(CLI11 2.0 REQUIRED)
 if(IMPLAB_BUILD_UI)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets Charts Svg)
   qt_standard_project_setup()
+  # It adds $ORIGIN/../lib to the installed programs' RPATH; we install no library of our own, and
+  # a program in /usr/bin finds its libraries where the system keeps them.
+  set(CMAKE_INSTALL_RPATH "")
 endif()
 
 # Warnings for our own targets only (never global).
@@ -39,6 +44,7 @@ if(IMPLAB_BUILD_UI)
   add_subdirectory(ui)
 endif()
 add_subdirectory(app)
+include(cmake/packaging.cmake)
 
 include(CTest)
 if(IMPLAB_FUZZ)
