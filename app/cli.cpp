@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -13,8 +14,11 @@
 #ifdef IMPLAB_WITH_UI
 #include <QApplication>
 
+#include "bode_figure.h"
 #include "figure.h"
 #endif
+#include "implab/impedance_measurement.h"
+#include "implab/reference_comparison.h"
 #include "implab/run.h"
 #include "implab/scenario_io.h"
 
@@ -30,6 +34,19 @@ struct RunArgs {
   double sample = 1e-3;
   std::string csv;
   std::string plot;
+  std::string compare;                 // reference CSV
+  std::optional<double> tol_m, tol_n;  // [m], [N]
+  bool quiet = false;
+};
+
+struct MeasureArgs {
+  std::string scenario = "paper";
+  std::vector<std::string> sets;
+  std::string plant;
+  std::string axis = "x";
+  std::string probe = "chirp";
+  MeasureOptions opts;
+  std::string out, plot;
   bool quiet = false;
 };
 
@@ -80,9 +97,51 @@ void printSummary(const Scenario& sc, const RunResult& r, double wall_s) {
   if (r.diverged) std::fprintf(stderr, "%s\n", r.message.c_str());
 }
 
+// The comparison's figures, one line per column; true when a tolerance is exceeded.
+bool printComparison(const ReferenceComparison& c, const RunArgs& a, std::FILE* to) {
+  bool exceeded = false;
+  std::fprintf(to, "comparison with %s (run interpolated at the reference's times):\n",
+               c.reference().source.c_str());
+  std::fprintf(to, "  %-6s %8s %14s %14s %12s  %s\n", "column", "samples", "rms", "max", "at t [s]",
+               "tolerance");
+  for (const ColumnError& e : c.errors()) {
+    const bool position = e.quantity == RefQuantity::kX || e.quantity == RefQuantity::kY;
+    const std::optional<double>& tol = position ? a.tol_m : a.tol_n;
+    const char* unit = refQuantityUnit(e.quantity);
+    std::string verdict = "-";
+    if (tol) {
+      const bool over = e.max > *tol;
+      exceeded = exceeded || over;
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%s %g %s", over ? "EXCEEDED" : "ok, within", *tol, unit);
+      verdict = buf;
+    }
+    std::fprintf(to, "  %-6s %8ld %12.6g %s %12.6g %s %12.6g  %s\n", refQuantityName(e.quantity),
+                 e.samples, e.rms, unit, e.max, unit, e.t_max, verdict.c_str());
+  }
+  return exceeded;
+}
+
+nlohmann::ordered_json comparisonJson(const ReferenceComparison& c, const RunArgs& a) {
+  nlohmann::ordered_json j;
+  j["reference"] = std::filesystem::path(c.reference().source).filename().string();
+  for (const ColumnError& e : c.errors()) {
+    nlohmann::ordered_json col;
+    col["samples"] = e.samples;
+    col["rms"] = e.rms;
+    col["max"] = e.max;
+    col["t_max_s"] = e.t_max;
+    j["columns"][refQuantityName(e.quantity)] = col;
+  }
+  if (a.tol_m) j["tolerance_m"] = *a.tol_m;
+  if (a.tol_n) j["tolerance_n"] = *a.tol_n;
+  return j;
+}
+
 int runCommand(const RunArgs& a) {
   Scenario sc;
   std::unique_ptr<Simulator> sim;
+  std::optional<ReferenceComparison> comparison;
   try {
     sc = buildScenario(a);
     sampleStride(a.sample, sc.sim.step);  // refuses a --sample that is not a multiple of the step
@@ -92,6 +151,20 @@ int runCommand(const RunArgs& a) {
     if (!a.plot.empty())
       throw ScenarioError("plot", "--plot needs the Qt build (this one was built without Qt)");
 #endif
+    for (const auto& [name, tol] :
+         {std::pair{"--tolerance-m", a.tol_m}, {"--tolerance-n", a.tol_n}}) {
+      if (!tol) continue;
+      if (a.compare.empty())
+        throw ScenarioError("compare", std::string(name) + " needs --compare REF.csv");
+      if (!std::isfinite(*tol) || *tol < 0.0)
+        throw ScenarioError("compare", std::string(name) + " = " + std::to_string(*tol) +
+                                           " must be a finite number >= 0");
+    }
+    if (!a.compare.empty()) {
+      ReferenceCurve ref = loadReferenceCsv(a.compare);
+      checkOverlap(ref, 0.0, double(stepCount(sc.sim.duration, sc.sim.step)) * sc.sim.step);
+      comparison.emplace(std::move(ref));
+    }
     sim = std::make_unique<Simulator>(sc);
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
@@ -133,6 +206,7 @@ int runCommand(const RunArgs& a) {
   }
   if (show_progress)
     opts.on_progress = [](double f) { std::fprintf(stderr, "\r  running %3.0f%%", 100.0 * f); };
+  if (comparison) opts.on_step = [&](const Snapshot& s) { comparison->add(s); };
 
   const auto t0 = std::chrono::steady_clock::now();
   RunResult r;
@@ -148,6 +222,7 @@ int runCommand(const RunArgs& a) {
                     std::filesystem::path(a.csv).filename().string(), r.stats);
       side["run"]["wall_clock_s"] = wall_s;
       side["run"]["real_time_factor"] = wall_s > 0 ? r.t_end / wall_s : 0.0;
+      if (comparison) side["compare"] = comparisonJson(*comparison, a);
       // The sidecar first: a CSV never stands without the parameters that made it.
       writeFileAtomically(recordPathFor(a.csv), side.dump(2) + "\n");
       csv_file->commit();
@@ -163,7 +238,79 @@ int runCommand(const RunArgs& a) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
     return kExitWriteFailed;
   }
-  return r.diverged ? kExitDiverged : kExitOk;
+  if (r.diverged) return kExitDiverged;
+  if (comparison && printComparison(*comparison, a, to_stdout ? stderr : stdout))
+    return kExitToleranceExceeded;
+  return kExitOk;
+}
+
+int measureCommand(MeasureArgs a) {
+  Scenario sc;
+  try {
+    RunArgs ra;
+    ra.scenario = a.scenario;
+    ra.sets = a.sets;
+    ra.plant = a.plant;
+    sc = buildScenario(ra);
+    a.opts.axis = a.axis == "y" ? 1 : 0;
+    a.opts.probe = a.probe == "step" ? ProbeKind::kStep : ProbeKind::kChirp;
+    if (!a.plot.empty() && !figurePathOk(a.plot))
+      throw ScenarioError("plot", "--plot = '" + a.plot + "' must end in .png or .svg");
+#ifndef IMPLAB_WITH_UI
+    if (!a.plot.empty())
+      throw ScenarioError("plot", "--plot needs the Qt build (this one was built without Qt)");
+#endif
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
+    return kExitBadInput;
+  }
+  if (!a.quiet && ::isatty(STDERR_FILENO))
+    a.opts.on_progress = [](double f) { std::fprintf(stderr, "\r  measuring %3.0f%%", 100.0 * f); };
+  ImpedanceMeasurement m;
+  try {
+    m = measureImpedance(sc, a.opts);
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::runtime_error& e) {  // the fit is undetermined: nothing to write
+    std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
+    return kExitBadInput;
+  }
+  if (a.opts.on_progress) std::fprintf(stderr, "\r                 \r");
+  if (m.diverged) {
+    std::fprintf(stderr, "impedance-lab-cli: %s\n", m.message.c_str());
+    return kExitDiverged;
+  }
+  try {
+    const std::string name = std::filesystem::path(a.out).filename().string();
+    // The record first, as for runs: the CSV never stands without its settings.
+    writeFileAtomically(recordPathFor(a.out), measurementRecord(m, name).dump(2) + "\n");
+    writeFileAtomically(a.out, bodeCsv(m));
+#ifdef IMPLAB_WITH_UI
+    if (!a.plot.empty()) {
+      auto qapp = headlessApp();
+      ui::writeBodeFigure(QString::fromStdString(a.plot), m);
+    }
+#endif
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
+    return kExitWriteFailed;
+  }
+  if (!a.quiet) {
+    const char* ax = a.opts.axis == 0 ? "x" : "y";
+    std::printf("impedance along %s (%s probe, %g N; %ld samples):\n", ax, a.probe.c_str(),
+                a.opts.amplitude, m.fit.samples);
+    std::printf("  %-10s %12s %12s %9s\n", "", "fitted", "target", "deviation");
+    auto line = [](const char* what, double fit, double target, const char* unit) {
+      std::printf("  %-10s %12.6g %12.6g %+8.2f %%  %s\n", what, fit, target,
+                  100.0 * (fit - target) / target, unit);
+    };
+    line("mass", m.fit.m, m.target_m, "kg");
+    line("damping", m.fit.d, m.target_d, "N*s/m");
+    line("stiffness", m.fit.k, m.target_k, "N/m");
+    std::printf("  r2 = %.6f\n", m.fit.r2);
+  }
+  return kExitOk;
 }
 
 int figureCommand(const std::string& which, const std::string& out) {
@@ -240,7 +387,44 @@ int main(int argc, char** argv) {
   run->add_option("--csv", ra.csv,
                   "Write rows to FILE (parameters to FILE.json beside it), or - for stdout");
   run->add_option("--plot", ra.plot, "Draw X, Y and force of the run to FILE.png or FILE.svg");
+  run->add_option("--compare", ra.compare,
+                  "Compare the run with a reference CSV (columns t or time, and x, y, fx, fy)");
+  run->add_option("--tolerance-m", ra.tol_m,
+                  "With --compare: exit 5 when a position's max error exceeds this [m]");
+  run->add_option("--tolerance-n", ra.tol_n,
+                  "With --compare: exit 5 when a force's max error exceeds this [N]");
   run->add_flag("--quiet,-q", ra.quiet, "No summary (errors are still printed)");
+
+  MeasureArgs ma;
+  CLI::App* measure = app.add_subcommand(
+      "measure", "Measure the impedance the closed loop achieves in free space: fit and Bode data");
+  measure->add_option("--scenario", ma.scenario, "Built-in scenario name or a scenario .json file")
+      ->capture_default_str();
+  measure->add_option("--set", ma.sets, "Override a parameter, KEY=VALUE (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  measure->add_option("--plant", ma.plant, "Plant: analytic or box2d")
+      ->check(CLI::IsMember({"analytic", "box2d"}));
+  measure->add_option("--axis", ma.axis, "Axis of the probe force")
+      ->check(CLI::IsMember({"x", "y"}))
+      ->capture_default_str();
+  measure->add_option("--probe", ma.probe, "Probe: chirp (0.1 to 50 Hz) or step")
+      ->check(CLI::IsMember({"chirp", "step"}))
+      ->capture_default_str();
+  measure->add_option("--amplitude", ma.opts.amplitude, "Probe force amplitude [N]")
+      ->capture_default_str();
+  measure->add_option("--sweep", ma.opts.duration, "Chirp sweep duration [s]")
+      ->capture_default_str();
+  measure->add_option("--f0", ma.opts.f0, "Chirp start frequency [Hz]")->capture_default_str();
+  measure->add_option("--f1", ma.opts.f1, "Chirp end frequency [Hz]")->capture_default_str();
+  measure->add_option("--tail", ma.opts.tail,
+                      "Record after the sweep or step [s]; default 8 decay times 2Mt/Dt");
+  measure->add_option("--points", ma.opts.points, "Frequencies in the Bode data")
+      ->capture_default_str();
+  measure->add_option("--out", ma.out, "Bode data FILE.csv (the fit and probe to FILE.json)")
+      ->required();
+  measure->add_option("--plot", ma.plot, "Draw the Bode plot to FILE.png or FILE.svg");
+  measure->add_flag("--quiet,-q", ma.quiet, "Do not print the fit");
 
   std::string figure_name, figure_out;
   CLI::App* figure = app.add_subcommand("figure", "Draw a figure of the paper (PNG or SVG)");
@@ -258,6 +442,7 @@ int main(int argc, char** argv) {
     return code == 0 ? kExitOk : kExitBadInput;
   }
   if (*run) return runCommand(ra);
+  if (*measure) return measureCommand(ma);
   if (*list) return listCommand();
   if (*figure) return figureCommand(figure_name, figure_out);
   return kExitBadInput;

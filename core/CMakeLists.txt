@@ -33,6 +33,13 @@ add_library(implab_core STATIC
   src/stability.cpp
   src/trajectory.cpp
   src/wall.cpp
+  src/compare/reference_curve.cpp
+  src/compare/reference_comparison.cpp
+  src/energy/energy.cpp
+  src/measure/force_probe.cpp
+  src/measure/impedance_fit.cpp
+  src/measure/impedance_measurement.cpp
+  src/measure/measurement_record.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
 target_include_directories(implab_core PUBLIC include)
 target_compile_features(implab_core PUBLIC cxx_std_20)

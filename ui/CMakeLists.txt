@@ -2,6 +2,7 @@
 qt_add_library(implab_ui STATIC
   app_settings.cpp app_settings.h
   arm_view.cpp arm_view.h
+  bode_figure.cpp bode_figure.h
   chart_style.cpp chart_style.h
   export.cpp export.h
   figure.cpp figure.h

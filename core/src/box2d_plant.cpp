@@ -161,7 +161,8 @@ void Box2DPlant::advance(const Eigen::Vector2d& u, const Environment& env, doubl
   const ArmTrig t = ArmTrig::of(s.q);
   const Eigen::Vector2d x = forwardKinematics(arm_, t), xd = jacobian(arm_, t) * s.qd;
   const EndEffectorForces forces = endEffectorForces(env, x, xd);
-  const Eigen::Vector2d f = rigid_wall_ ? forces.perturbation : forces.total();
+  const Eigen::Vector2d f =
+      rigid_wall_ ? Eigen::Vector2d(forces.perturbation + forces.probe) : forces.total();
   // Box2D clears applied forces after every Step: apply them again each time.
   world_->link1->ApplyTorque(static_cast<float>(u(0) - u(1)), true);
   world_->link2->ApplyTorque(static_cast<float>(u(1)), true);

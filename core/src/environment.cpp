@@ -13,6 +13,7 @@ EndEffectorForces endEffectorForces(const Environment& env, const Eigen::Vector2
   EndEffectorForces f;
   f.wall = wallContact(env.wall, env.wall_normal, x, xd);
   f.perturbation = perturbationForce(env.perturbation, x, xd);
+  f.probe = -env.probe_force;
   return f;
 }
 

@@ -31,6 +31,7 @@ RunResult runToEnd(Simulator& sim, const RunOptions& opts) {
     if (opts.on_row) opts.on_row(s);
   };
   r.stats.add(sim.snapshot(), 0.0);
+  if (opts.on_step) opts.on_step(sim.snapshot());
   emit(sim.snapshot());
   for (long k = 1; k <= n; ++k) {
     const bool ok = sim.step();
@@ -41,6 +42,7 @@ RunResult runToEnd(Simulator& sim, const RunOptions& opts) {
       r.message = sim.statusMessage();
       break;
     }
+    if (opts.on_step) opts.on_step(s);
     if (k % stride == 0 || k == n) emit(s);
     if (opts.on_progress && k % progress_every == 0) opts.on_progress(double(k) / double(n));
   }

@@ -17,7 +17,8 @@ void put(std::string* out, double v) {
 
 std::string_view csvHeader() {
   return "t,x,y,xd,yd,xr,yr,fx,fy,q1,q2,dq1,dq2,u1,u2,vx,vy,ex,ey,penetration,contact,out_of_reach,"
-         "kinetic,potential\n";
+         "kinetic,potential,target_spring,target_kinetic,wall_spring,dissipated_dt,dissipated_be,"
+         "work_u,work_contact,contact_power,energy_balance,port_released,nonpassive,nonpassive_t\n";
 }
 
 void appendCsvRow(std::string* out, const Snapshot& s) {
@@ -32,6 +33,13 @@ void appendCsvRow(std::string* out, const Snapshot& s) {
   out->append(s.out_of_reach ? "1," : "0,");
   put(out, s.kinetic);
   put(out, s.potential);
+  const EnergyFigures& g = s.energy;
+  for (double v :
+       {g.target_spring, g.target_kinetic, g.wall_spring, g.dissipated_dt, g.dissipated_be,
+        g.work_u, g.work_contact, g.contact_power, g.balance, g.port_released})
+    put(out, v);
+  out->append(g.nonpassive ? "1," : "0,");
+  put(out, g.nonpassive_t);
   out->back() = '\n';
 }
 

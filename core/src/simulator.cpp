@@ -59,6 +59,11 @@ void Simulator::setPerturbation(const Perturbation& p) {
   evaluate();
 }
 
+void Simulator::setProbe(const ForceProbe& p) {
+  probe_ = p;
+  evaluate();
+}
+
 void Simulator::reset() {
   plant_->setArm(sc_.arm);
   JointState start;  // MODEL.md: θ = IK(Pd(0)), θ̇ = 0
@@ -71,13 +76,16 @@ void Simulator::reset() {
   status_ = SimStatus::kRunning;
   message_.clear();
   evaluate();
+  energy_.start(snap_, sc_);
+  energy_.fill(&snap_, filter_.ed, sc_);
 }
 
 void Simulator::evaluate() {
   Snapshot& s = snap_;
   s.step = k_;
   s.t = t_anchor_ + static_cast<double>(k_ - k_anchor_) * sc_.sim.step;
-  // 1. Sensors: θ, θ̇ and the end-effector force at t_k.
+  // 1. Sensors: θ, θ̇ and the end-effector force at t_k (the probe's force held from t_k).
+  env_.probe_force = probeForce(probe_, s.t);
   s.joints = plant_->state();
   const ArmTrig trig = ArmTrig::of(s.joints.q);
   s.x = forwardKinematics(sc_.arm, trig);
@@ -97,6 +105,7 @@ void Simulator::evaluate() {
   pr.v = pd.v - filter_.ed;
   pr.a = pd.a - edd_;
   s.pd = pd.p;
+  s.vd = pd.v;
   s.pr = pr.p;
   s.e = filter_.e;
   // 4. Inverse kinematics, with the reach clamp.
@@ -107,16 +116,21 @@ void Simulator::evaluate() {
   s.u = computedTorque(sc_.arm, sc_.control, s.joints, trig, ref);
   s.kinetic = kineticEnergy(sc_.arm, trig, s.joints.qd);
   s.potential = potentialEnergy(sc_.arm, trig);
+  energy_.fill(&s, filter_.ed, sc_);
 }
 
 bool Simulator::step() {
   if (status_ == SimStatus::kDiverged) return false;
+  energy_.before(snap_, filter_.ed, sc_);
   // 6. Plant over [t_k, t_k + h] with u_k held.
   plant_->advance(snap_.u, env_, sc_.sim.step);
   // 7. Filter update, semi-implicit Euler.
   if (sc_.impedance.enabled) filter_ = impedanceAdvance(filter_, edd_, sc_.sim.step);
   ++k_;
   evaluate();
+  // 8. Energy integrals over the step (energy.h).
+  energy_.after(snap_, filter_.ed, plant_->lastStepWork(), sc_, sc_.sim.step);
+  energy_.fill(&snap_, filter_.ed, sc_);
   checkDivergence();
   return status_ == SimStatus::kRunning;
 }

@@ -14,10 +14,12 @@ class AnalyticPlant final : public Plant {
   void reset(const JointState& s) override { s_ = s; }
   JointState state() const override { return s_; }
   void advance(const Eigen::Vector2d& u, const Environment& env, double h) override;
+  StepWork lastStepWork() const override { return work_; }
 
  private:
   ArmParams arm_;
   JointState s_;
+  StepWork work_;  // RK4 quadrature of the stage powers of the last step (energy.h)
 };
 
 // θ̈ of MODEL.md's dynamics for state s, torques u and surroundings env [rad/s²].

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "implab/arm_model.h"
+#include "implab/energy.h"
 #include "implab/environment.h"
 
 namespace implab {
@@ -29,6 +30,9 @@ class Plant {
   virtual void setEnvironment(const Environment& /*env*/) {}
   // Advances over [t, t + h] with u held constant.
   virtual void advance(const Eigen::Vector2d& u, const Environment& env, double h) = 0;
+  // The contact work and the wall's dissipation over the last advance(), from the integrator's
+  // own stages (energy.h); invalid by default (the simulator then uses the step's ends).
+  virtual StepWork lastStepWork() const { return {}; }
   // The end-effector forces at the current state (end effector at x moving at xd), as a force
   // sensor would read them. By default the shared environment model; a plant with a contact of
   // its own overrides it.

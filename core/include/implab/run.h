@@ -13,6 +13,7 @@ namespace implab {
 struct RunOptions {
   double sample = 1e-3;                              // row interval [s], a multiple of sim.step
   std::function<void(const Snapshot&)> on_row;       // each emitted row
+  std::function<void(const Snapshot&)> on_step;      // every step, k = 0 included
   std::function<void(double fraction)> on_progress;  // now and then, 0..1
 };
 

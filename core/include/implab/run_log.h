@@ -2,9 +2,12 @@
 //
 // CSV columns (SI units; f is the force of the arm on the wall, MODEL.md's sign):
 //   t,x,y,xd,yd,xr,yr,fx,fy,q1,q2,dq1,dq2,u1,u2,vx,vy,ex,ey,penetration,contact,out_of_reach,
-//   kinetic,potential
+//   kinetic,potential,target_spring,target_kinetic,wall_spring,dissipated_dt,dissipated_be,
+//   work_u,work_contact,contact_power,energy_balance,port_released,nonpassive,nonpassive_t
 // (xd, yd) is the desired Pd, (xr, yr) the modified Pr = Pd − e before any reach clamp, (vx, vy)
-// the end-effector velocity, (ex, ey) the impedance filter's e. Numbers are written in the shortest
+// the end-effector velocity, (ex, ey) the impedance filter's e. The energy columns [J, W] are
+// EnergyFigures (energy.h): nonpassive is 1 while the passivity observer fails, nonpassive_t the
+// first time it did (−1: never). Numbers are written in the shortest
 // form that reads back to the same double, with '.' whatever the locale.
 #pragma once
 

@@ -22,6 +22,8 @@
 #include <string>
 
 #include "implab/analytic_plant.h"
+#include "implab/energy.h"
+#include "implab/force_probe.h"
 #include "implab/scenario.h"
 
 namespace implab {
@@ -34,6 +36,7 @@ struct Snapshot {
   Eigen::Vector2d xd = Eigen::Vector2d::Zero();     // Ẋ [m/s]
   Eigen::Vector2d elbow = Eigen::Vector2d::Zero();  // link-1 tip [m]
   Eigen::Vector2d pd = Eigen::Vector2d::Zero();     // desired Pd [m]
+  Eigen::Vector2d vd = Eigen::Vector2d::Zero();     // desired ṗd [m/s]
   Eigen::Vector2d pr = Eigen::Vector2d::Zero();  // modified Pr = Pd − e, before the reach clamp [m]
   Eigen::Vector2d e = Eigen::Vector2d::Zero();  // impedance filter e [m]
   Eigen::Vector2d f = Eigen::Vector2d::Zero();  // sensed force of the arm on its surroundings [N]
@@ -44,6 +47,7 @@ struct Snapshot {
   bool contact = false;
   bool out_of_reach = false;              // Pr was clamped onto the reach limits
   double kinetic = 0.0, potential = 0.0;  // [J]
+  EnergyFigures energy;                   // balance, dissipation, passivity flag (energy.h)
 };
 
 enum class SimStatus { kRunning, kDiverged };
@@ -63,6 +67,8 @@ class Simulator {
 
   // The user's perturbation of the end effector (environment.h); takes effect at once.
   void setPerturbation(const Perturbation& p);
+  // A known force on the end effector (force_probe.h), F(t_k) held over each step; at once.
+  void setProbe(const ForceProbe& p);
 
   // Back to t = 0: θ = IK(Pd(0)), θ̇ = 0, e = ė = 0; clears a divergence.
   void reset();
@@ -84,6 +90,8 @@ class Simulator {
   std::unique_ptr<Trajectory> trajectory_;
   std::unique_ptr<Plant> plant_;
   ImpedanceState filter_;
+  EnergyAccount energy_;  // the running energy integrals (energy.h), part of the state
+  ForceProbe probe_;
   Eigen::Vector2d edd_ = Eigen::Vector2d::Zero();  // ë_k of the current snapshot
   long k_ = 0;                                     // step count since reset
   long k_anchor_ = 0;  // step index at which t_anchor_ holds (moved when h changes)

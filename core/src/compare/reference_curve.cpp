@@ -1,0 +1,170 @@
+#include "implab/reference_curve.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "implab/scenario.h"
+
+namespace implab {
+
+namespace {
+[[noreturn]] void refuse(const std::string& source, const std::string& why) {
+  throw ScenarioError("compare", "reference '" + source + "': " + why);
+}
+
+std::string_view trim(std::string_view s) {
+  auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '"' || c == '\''; };
+  while (!s.empty() && blank(s.front())) s.remove_prefix(1);
+  while (!s.empty() && blank(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+std::vector<std::string_view> splitCells(std::string_view line) {
+  std::vector<std::string_view> cells;
+  size_t start = 0;
+  for (;;) {
+    const size_t comma = line.find(',', start);
+    cells.push_back(trim(line.substr(start, comma - start)));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return cells;
+}
+
+// The data lines (no comments, no blank lines), each with its 1-based line number.
+std::vector<std::pair<int, std::string_view>> dataLines(std::string_view text) {
+  std::vector<std::pair<int, std::string_view>> lines;
+  int number = 0;
+  size_t start = 0;
+  while (start <= text.size()) {
+    size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string_view line = text.substr(start, end - start);
+    ++number;
+    const std::string_view t = trim(line);
+    if (!t.empty() && t.front() != '#') lines.emplace_back(number, line);
+    if (end == text.size()) break;
+    start = end + 1;
+  }
+  return lines;
+}
+
+int findColumn(const std::vector<std::string_view>& names, const std::string& wanted) {
+  const std::string w = lower(wanted);
+  for (size_t i = 0; i < names.size(); ++i)
+    if (lower(names[i]) == w) return static_cast<int>(i);
+  return -1;
+}
+}  // namespace
+
+const char* refQuantityName(RefQuantity q) {
+  static const char* kNames[kRefQuantities] = {"x", "y", "fx", "fy"};
+  return kNames[static_cast<int>(q)];
+}
+
+const char* refQuantityUnit(RefQuantity q) {
+  return q == RefQuantity::kX || q == RefQuantity::kY ? "m" : "N";
+}
+
+std::vector<std::string> csvColumnNames(std::string_view text) {
+  const auto lines = dataLines(text);
+  std::vector<std::string> names;
+  if (lines.empty()) return names;
+  for (std::string_view c : splitCells(lines.front().second)) names.emplace_back(c);
+  return names;
+}
+
+ReferenceCurve parseReferenceCsv(std::string_view text, const ReferenceColumnMap& map,
+                                 const std::string& source) {
+  const auto lines = dataLines(text);
+  if (lines.empty()) refuse(source, "the file is empty (a header line is needed)");
+  const std::vector<std::string_view> header = splitCells(lines.front().second);
+
+  int time_col = -1;
+  if (!map.time.empty()) {
+    time_col = findColumn(header, map.time);
+    if (time_col < 0) refuse(source, "no time column named '" + map.time + "'");
+  } else {
+    time_col = findColumn(header, "t");
+    if (time_col < 0) time_col = findColumn(header, "time");
+    if (time_col < 0) refuse(source, "no time column (a column named t or time is needed)");
+  }
+  ReferenceCurve ref;
+  ref.source = source;
+  std::vector<int> cols;
+  for (int q = 0; q < kRefQuantities; ++q) {
+    const std::string& mapped = map.columns[q];
+    if (mapped == "-") continue;
+    const std::string name = mapped.empty() ? refQuantityName(RefQuantity(q)) : mapped;
+    const int c = findColumn(header, name);
+    if (c < 0) {
+      if (!mapped.empty()) refuse(source, "no column named '" + mapped + "'");
+      continue;
+    }
+    ref.quantities.push_back(RefQuantity(q));
+    cols.push_back(c);
+  }
+  if (cols.empty())
+    refuse(source, "no usable column: none of x, y, fx, fy is in the header (map them by name)");
+  ref.values.assign(cols.size(), {});
+
+  auto number = [&](std::string_view cell, int line, std::string_view column) {
+    double v = 0.0;
+    const auto r = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+    if (r.ec != std::errc() || r.ptr != cell.data() + cell.size() || !std::isfinite(v))
+      refuse(source, "line " + std::to_string(line) + ", column " + std::string(column) + ": '" +
+                         std::string(cell) + "' is not a finite number");
+    return v;
+  };
+  const size_t needed =
+      static_cast<size_t>(std::max(time_col, *std::max_element(cols.begin(), cols.end()))) + 1;
+  for (size_t i = 1; i < lines.size(); ++i) {
+    const auto [line, textline] = lines[i];
+    const std::vector<std::string_view> cells = splitCells(textline);
+    if (cells.size() < needed)
+      refuse(source, "line " + std::to_string(line) + " has " + std::to_string(cells.size()) +
+                         " cells, " + std::to_string(needed) + " needed");
+    const double t = number(cells[time_col], line, header[time_col]);
+    if (!ref.t.empty() && !(t > ref.t.back())) {
+      std::ostringstream os;
+      os.precision(10);
+      os << "time is not strictly increasing at line " << line << " (t = " << t
+         << " s after t = " << ref.t.back() << " s)";
+      refuse(source, os.str());
+    }
+    ref.t.push_back(t);
+    for (size_t c = 0; c < cols.size(); ++c)
+      ref.values[c].push_back(number(cells[cols[c]], line, header[cols[c]]));
+  }
+  if (ref.t.empty()) refuse(source, "no data rows after the header");
+  return ref;
+}
+
+ReferenceCurve loadReferenceCsv(const std::string& path, const ReferenceColumnMap& map) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError("compare", "reference '" + path + "' cannot be read");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return parseReferenceCsv(s.str(), map, path);
+}
+
+void checkOverlap(const ReferenceCurve& ref, double t0, double t1) {
+  const auto it = std::lower_bound(ref.t.begin(), ref.t.end(), t0);
+  if (it != ref.t.end() && *it <= t1) return;
+  std::ostringstream os;
+  os << "no overlap with the run: the reference spans t = " << ref.t.front() << " to "
+     << ref.t.back() << " s, the run t = " << t0 << " to " << t1 << " s";
+  refuse(ref.source, os.str());
+}
+
+}  // namespace implab
