@@ -179,6 +179,96 @@ TEST_F(Cli, ListShowsScenariosAndKeys) {
     EXPECT_NE(r.out.find(s), std::string::npos) << s;
 }
 
+// A reference made from the run's own CSV (t, x, y, fx, fy are its columns 0, 1, 2, 7, 8) with
+// x moved by dx: the comparison must report an x error of exactly dx.
+std::string shiftedReference(const std::string& csv, double dx) {
+  std::istringstream in(csv);
+  std::string line, out = "time,X,y,fx,fy\n";
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    std::ostringstream row;
+    row.precision(17);
+    row << cells[0] << "," << std::stod(cells[1]) + dx << "," << cells[2] << "," << cells[7] << ","
+        << cells[8] << "\n";
+    out += row.str();
+  }
+  return out;
+}
+
+TEST_F(Cli, CompareReportsTheErrorsAndHoldsTheTolerance) {
+  ASSERT_EQ(run("run --scenario paper --duration 6 --csv " + path("own.csv") + " -q").code, 0);
+  { std::ofstream(path("ref.csv")) << shiftedReference(read(path("own.csv")), 0.001); }
+  Result r = run("run --scenario paper --duration 6 -q --compare " + path("ref.csv") +
+                 " --tolerance-m 0.0015 --tolerance-n 1e-9 --csv " + path("out.csv"));
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  // x: 6001 samples, RMS = max = 1 mm; y and the forces: zero error.
+  EXPECT_NE(r.out.find("  x          6001        0.001 m        0.001 m"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("  fx         6001            0 N            0 N"), std::string::npos)
+      << r.out;
+  const auto side = nlohmann::json::parse(read(path("out.json")));
+  EXPECT_NEAR(side["compare"]["columns"]["x"]["rms"].get<double>(), 0.001, 1e-12);
+  EXPECT_EQ(side["compare"]["columns"]["y"]["max"].get<double>(), 0.0);
+
+  r = run("run --scenario paper --duration 6 -q --compare " + path("ref.csv") +
+          " --tolerance-m 0.0005");
+  EXPECT_EQ(r.code, 5) << r.err << r.out;
+  EXPECT_NE(r.out.find("EXCEEDED 0.0005 m"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, CompareRefusesBadReferencesAndWritesNothing) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"t,a,b\n0,1,2\n", "no usable column"},
+      {"t,x\n0,1\n0,2\n", "time is not strictly increasing"},
+      {"t,x\n20,1\n21,1\n", "no overlap with the run"},
+  };
+  fs::create_directories(dir_ / "refs");
+  for (const auto& [text, reason] : cases) {
+    const std::string ref = (dir_ / "refs" / "ref.csv").string();
+    std::ofstream(ref) << text;
+    const Result r = run("run --scenario paper --compare " + ref + " --csv " + path("out.csv"));
+    EXPECT_EQ(r.code, 2) << text;
+    EXPECT_NE(r.err.find(reason), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(path("out.csv")));
+    EXPECT_FALSE(fs::exists(path("out.json")));
+  }
+  const Result r = run("run --scenario paper --tolerance-m 0.1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--tolerance-m needs --compare"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, MeasureWritesBodeCsvAndTheFit) {
+  const Result r = run("measure --scenario paper --sweep 8 --tail 8 --points 20 --out " +
+                       path("bode.csv") + " --plot " + path("bode.svg"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = read(path("bode.csv"));
+  EXPECT_EQ(csv.rfind("frequency_hz,achieved_mag_m_per_n,achieved_phase_deg,target_mag_m_per_n,"
+                      "target_phase_deg,",
+                      0),
+            0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21);
+  const auto side = nlohmann::json::parse(read(path("bode.json")));
+  EXPECT_EQ(side["fit"]["axis"], "x");
+  EXPECT_NEAR(side["fit"]["k"].get<double>(), 90.0, 5.0);
+  EXPECT_NEAR(side["fit"]["m"].get<double>(), 2.0, 0.2);
+  EXPECT_GT(side["fit"]["r2"].get<double>(), 0.9);
+  EXPECT_EQ(side["probe"]["kind"], "chirp");
+  EXPECT_EQ(side["probe"]["f1_hz"], 50.0);
+  EXPECT_EQ(side["scenario"]["wall"]["enabled"], false);
+  EXPECT_NE(r.out.find("stiffness"), std::string::npos) << r.out;
+  EXPECT_NE(read(path("bode.svg")).find("<svg"), std::string::npos);
+}
+
+TEST_F(Cli, MeasureBadOptionIsBadInputAndWritesNothing) {
+  const Result r = run("measure --amplitude -2 --out " + path("bode.csv"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("amplitude = -2"), std::string::npos) << r.err;
+  EXPECT_TRUE(nothingWritten());
+}
+
 TEST_F(Cli, HelpExitsZero) {
   EXPECT_EQ(run("--help").code, 0);
   const Result r = run("run --help");
