@@ -5,30 +5,151 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 namespace implab {
 
 namespace {
 constexpr size_t kFlushBytes = 1 << 16;
+constexpr int kMaxLinks = 40;  // as the kernel's own limit on a chain of symbolic links
 
 [[noreturn]] void fail(const std::string& what, const std::string& path, int err) {
   throw std::runtime_error("cannot " + what + " '" + path + "': " + std::strerror(err));
 }
+
+[[noreturn]] void fail(const std::string& path, const std::string& why) {
+  throw std::runtime_error("cannot write '" + path + "': " + why);
+}
+
+// A path that does not exist yet can be created only in a folder that does.
+void requireFolder(const std::string& path, const std::filesystem::path& target) {
+  const std::string folder = target.has_parent_path() ? target.parent_path().string() : ".";
+  struct stat st {};
+  if (::stat(folder.c_str(), &st) != 0) {
+    if (errno == ENOENT) fail(path, "the folder '" + folder + "' does not exist");
+    fail("write", path, errno);
+  }
+  if (!S_ISDIR(st.st_mode)) fail(path, "'" + folder + "' is not a folder");
+}
+
+// N when `p` is /proc/self/fd/N or /proc/<our pid>/fd/N (which /dev/stdout and /dev/fd/N lead
+// to), −1 otherwise.
+int descriptorOf(const std::filesystem::path& p) {
+  std::error_code ec;
+  const std::filesystem::path folder = std::filesystem::canonical(p.parent_path(), ec);
+  if (ec || folder != std::filesystem::path("/proc") / std::to_string(::getpid()) / "fd") return -1;
+  const std::string name = p.filename().string();
+  int fd = -1;
+  const auto r = std::from_chars(name.data(), name.data() + name.size(), fd);
+  return r.ec == std::errc() && r.ptr == name.data() + name.size() ? fd : -1;
+}
+
+// The descriptor that `path` leads to through its links, if it is one of ours; −1 otherwise.
+int descriptorBehind(const std::string& path) {
+  std::filesystem::path p(path);
+  for (int links = 0; links <= kMaxLinks; ++links) {
+    const int fd = descriptorOf(p);
+    if (fd >= 0) return fd;
+    struct stat st {};
+    if (::lstat(p.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return -1;
+    std::error_code ec;
+    const std::filesystem::path to = std::filesystem::read_symlink(p, ec);
+    if (ec) return -1;
+    p = to.is_absolute() ? to : p.parent_path() / to;
+  }
+  return -1;
+}
+
+// The folder's own entry holds the rename: flush it too, so a crash keeps the new file. A folder
+// that cannot be opened or synced (some file systems) only loses that extra guarantee.
+void syncFolder(const std::filesystem::path& target) {
+  const std::string folder = target.has_parent_path() ? target.parent_path().string() : ".";
+  const int dfd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd < 0) return;
+  ::fsync(dfd);
+  ::close(dfd);
+}
 }  // namespace
 
+OutputTarget resolveOutputTarget(const std::string& path) {
+  if (path.empty()) fail(path, "the path is empty");
+  // /dev/stdout, /dev/fd/N, /proc/self/fd/N: an open descriptor of the process, used as it is even
+  // when it names a file (the shell's `>>` must stay an append, not become a replacement).
+  if (descriptorBehind(path) >= 0) return {path, TargetKind::kSpecial};
+  // What the path finally names, links followed by the kernel (so /proc/self/fd/1 naming a pipe
+  // is a pipe, though its link text "pipe:[…]" is no path).
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) fail("write", path, EISDIR);
+    if (!S_ISREG(st.st_mode)) return {path, TargetKind::kSpecial};
+  } else if (errno != ENOENT) {
+    fail("write", path, errno);  // a link loop, no permission, a file used as a folder, ...
+  }
+  // A regular file, or nothing yet (maybe at the end of a dangling link): the name that the
+  // temporary replaces is the last link's target, found link by link.
+  std::filesystem::path p(path);
+  for (int links = 0;;) {
+    if (::lstat(p.c_str(), &st) != 0) {
+      if (errno != ENOENT) fail("write", path, errno);
+      requireFolder(path, p);
+      return {p.string(), TargetKind::kFile};
+    }
+    if (S_ISLNK(st.st_mode)) {
+      if (++links > kMaxLinks) fail("write", path, ELOOP);
+      std::error_code ec;
+      const std::filesystem::path to = std::filesystem::read_symlink(p, ec);
+      if (ec) fail("write", path, ec.value());
+      p = to.is_absolute() ? to : p.parent_path() / to;  // relative to the link's own folder
+      continue;
+    }
+    if (S_ISREG(st.st_mode)) return {p.string(), TargetKind::kFile};
+    if (S_ISDIR(st.st_mode)) fail("write", path, EISDIR);
+    return {p.string(), TargetKind::kSpecial};
+  }
+}
+
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
-  tmp_ = path_ + ".tmp-XXXXXX";
-  fd_ = ::mkstemp(tmp_.data());
-  if (fd_ < 0) fail("write", path_, errno);
+  target_ = resolveOutputTarget(path_);
+  if (target_.kind == TargetKind::kSpecial) {
+    const int descriptor = descriptorBehind(target_.resolved);
+    if (descriptor >= 0) {
+      // Our own descriptor (/dev/stdout, ...): shared as it is, with its offset and its O_APPEND.
+      fd_ = ::fcntl(descriptor, F_DUPFD_CLOEXEC, 0);
+      if (fd_ < 0) fail("write", path_, errno);
+    } else {
+      // No O_CREAT, no O_TRUNC: a device or a FIFO is used as it is, never replaced.
+      do {
+        fd_ = ::open(target_.resolved.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
+      } while (fd_ < 0 && errno == EINTR);
+      if (fd_ < 0) fail("write", path_, errno);
+      struct stat st {};
+      if (::fstat(fd_, &st) != 0 || S_ISREG(st.st_mode) || S_ISDIR(st.st_mode)) {
+        ::close(fd_);
+        fd_ = -1;
+        fail(path_, "it changed while it was being opened");
+      }
+    }
+  } else {
+    struct stat st {};
+    if (::stat(target_.resolved.c_str(), &st) == 0 && S_ISREG(st.st_mode))
+      mode_ = st.st_mode & 07777;
+    tmp_ = target_.resolved + ".tmp-XXXXXX";
+    fd_ = ::mkstemp(tmp_.data());
+    if (fd_ < 0) {
+      tmp_.clear();
+      fail("write", path_, errno);
+    }
+  }
   buffer_.reserve(kFlushBytes * 2);
 }
 
 AtomicFile::~AtomicFile() {
   if (fd_ >= 0) ::close(fd_);
-  if (!committed_) ::unlink(tmp_.c_str());
+  if (!committed_ && !tmp_.empty()) ::unlink(tmp_.c_str());
 }
 
 void AtomicFile::flushBuffer() {
@@ -51,23 +172,33 @@ void AtomicFile::write(std::string_view data) {
 }
 
 void AtomicFile::commit() {
+  if (committed_) throw std::logic_error("AtomicFile::commit twice");
   flushBuffer();
+  if (target_.kind == TargetKind::kSpecial) {  // nothing to sync or rename: the data is there
+    const int rc = ::close(fd_);
+    fd_ = -1;
+    if (rc != 0 && errno != EINTR) fail("write", path_, errno);
+    committed_ = true;
+    return;
+  }
   if (::fsync(fd_) != 0) fail("write", path_, errno);
-  // mkstemp creates 0600; give the file the usual permissions of a new file. umask can only be
-  // read by setting it, so that happens once, the first time (before the GUI starts threads).
+  // mkstemp creates 0600; a replaced file keeps its own permissions, a new one gets the usual
+  // ones. umask can only be read by setting it, so that happens once, the first time (before the
+  // GUI starts threads).
   static const mode_t kMask = [] {
     const mode_t m = ::umask(022);
     ::umask(m);
     return m;
   }();
-  ::fchmod(fd_, 0666 & ~kMask);
+  ::fchmod(fd_, mode_ != 0 ? static_cast<mode_t>(mode_) : (0666 & ~kMask));
   if (::close(fd_) != 0) {
     fd_ = -1;
     fail("write", path_, errno);
   }
   fd_ = -1;
-  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) fail("replace", path_, errno);
+  if (std::rename(tmp_.c_str(), target_.resolved.c_str()) != 0) fail("replace", path_, errno);
   committed_ = true;
+  syncFolder(target_.resolved);
 }
 
 void writeFileAtomically(const std::string& path, std::string_view contents) {

@@ -1,7 +1,18 @@
-// Files that are written completely or not at all: the data goes to a temporary file beside the
-// target, which is flushed to disk and renamed over the target only on commit(). A failure at any
-// point (unwritable folder, full disk) throws std::runtime_error naming the path and the reason,
-// and leaves any earlier file at that path untouched.
+// The one writer of every output file (CSV and JSON records, figures, screenshots, scenario files,
+// statistics). What it does depends on what the path names once symbolic links are followed
+// (chains too, up to 40 links):
+//   - nothing yet, or a regular file: the data goes to a temporary file beside it, which is
+//     flushed to disk and renamed over it only on commit(), so the file is complete or absent and
+//     a failure leaves any earlier file untouched. Through a link the temporary sits beside the
+//     link's final target and replaces that; the link stays a link. A replaced file keeps its
+//     permissions; a new one gets 0666 less the umask.
+//   - a FIFO, a character or block device or any other non-regular file: it is opened for writing
+//     as it is (nothing is created, truncated or renamed) and the data goes straight to it, in
+//     blocks of 64 KiB as it is written; a FIFO blocks until a reader opens it, as the shell's
+//     `>` does. What was written before a failure cannot be taken back. An open descriptor of the
+//     process (/dev/stdout, /dev/fd/N, /proc/self/fd/N) is written in place too, whatever it is.
+//   - a directory, a path in a folder that does not exist, a link loop: an error, nothing created.
+// Every failure throws std::runtime_error "cannot write 'PATH': reason" with the path as given.
 #pragma once
 
 #include <string>
@@ -9,25 +20,46 @@
 
 namespace implab {
 
+enum class TargetKind {
+  kFile,     // missing or a regular file (through links or not): replaced atomically
+  kSpecial,  // FIFO, device, ...: written in place
+};
+
+struct OutputTarget {
+  std::string resolved;  // the path with every symbolic link followed
+  TargetKind kind = TargetKind::kFile;
+};
+
+// What writing to `path` would do, without creating or opening anything; throws the writer's
+// errors (a directory, a missing folder, a link loop, ...). Lets a caller refuse a bad path before
+// a long run, or decide whether a record belongs beside the file.
+OutputTarget resolveOutputTarget(const std::string& path);
+
 class AtomicFile {
  public:
-  explicit AtomicFile(std::string path);  // throws if the temporary file cannot be created
+  explicit AtomicFile(std::string path);  // throws if the target cannot be opened or created
   ~AtomicFile();                          // removes the temporary file unless committed
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
 
   void write(std::string_view data);  // buffered; throws on a write error
-  void commit();                      // flush, fsync, rename; throws on failure
+  void commit();                      // flush, then fsync and rename (or close); throws on failure
   const std::string& path() const { return path_; }
+  // True when the output is (or becomes) a regular file, directly or through links; false for a
+  // FIFO, a device, ...
+  bool isFile() const { return target_.kind == TargetKind::kFile; }
 
  private:
   void flushBuffer();
   std::string path_, tmp_;
+  OutputTarget target_;
   std::string buffer_;
   int fd_ = -1;
+  unsigned mode_ = 0;  // permissions of the file being replaced, or 0 for a new file
   bool committed_ = false;
 };
 
+// One whole output: AtomicFile, write, commit.
 void writeFileAtomically(const std::string& path, std::string_view contents);
 
 }  // namespace implab
