@@ -18,14 +18,16 @@ constexpr KindName kKindNames[] = {{TrajectoryKind::kRamp, "ramp"},
                                    {TrajectoryKind::kCircle, "circle"},
                                    {TrajectoryKind::kWaypoints, "waypoints"}};
 
-// Constant-velocity motion from a to b over [0, duration], holding b afterwards and a before.
+// Constant-velocity motion from a to b over [0, duration), holding a before and b from the end
+// on. The motion starts at t = 0 itself: a sample at t = 0 already has the velocity (MODEL.md:
+// the first step feeds it forward).
 CartesianSample linear(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double duration,
                        double t) {
   CartesianSample s;
-  if (duration <= 0.0 || t >= duration) {
-    s.p = b;
-  } else if (t <= 0.0) {
+  if (t < 0.0) {
     s.p = a;
+  } else if (duration <= 0.0 || t >= duration) {
+    s.p = b;
   } else {
     s.v = (b - a) / duration;
     s.p = a + s.v * t;
@@ -122,7 +124,7 @@ CartesianSample Trajectory::sample(double t) const {
 CartesianSample Trajectory::sampleWaypoints(double t) const {
   const double tb = p_.blend;
   CartesianSample s;
-  if (t <= 0.0) {
+  if (t < 0.0) {  // at t = 0 the first blend has begun: at rest, but already accelerating
     s.p = p_.points.front();
     return s;
   }

@@ -54,6 +54,41 @@ TEST(Trajectory, PaperRampMatchesModel) {
   EXPECT_EQ(traj.endTime(), 15.0);
 }
 
+// MODEL.md: the ramp's velocity holds from t = 0 itself; only t < 0 is before the start.
+TEST(Trajectory, RampAndSegmentMoveFromTimeZeroItself) {
+  const Trajectory ramp(paperRamp());
+  const CartesianSample s0 = ramp.sample(0.0);
+  EXPECT_EQ(s0.p, Eigen::Vector2d(0.1, 0.0));
+  EXPECT_NEAR(s0.v(0), 0.3 / 15, 1e-17);
+  EXPECT_NEAR(s0.v(1), -0.2 / 15, 1e-17);
+  EXPECT_EQ(s0.a, Eigen::Vector2d::Zero());
+  EXPECT_EQ(ramp.sample(-1e-9).v, Eigen::Vector2d::Zero());  // before the start: at rest
+  EXPECT_EQ(ramp.sample(-1e-9).p, Eigen::Vector2d(0.1, 0.0));
+  EXPECT_EQ(ramp.sample(15.0).v, Eigen::Vector2d::Zero());  // the end: held
+
+  TrajectoryParams p;
+  p.kind = TrajectoryKind::kSegment;
+  p.x0 = 0.1, p.y0 = 0.1, p.x1 = 0.13, p.y1 = 0.14;
+  p.speed = 0.01;
+  const CartesianSample g0 = Trajectory(p).sample(0.0);
+  EXPECT_EQ(g0.p, Eigen::Vector2d(0.1, 0.1));
+  EXPECT_NEAR(g0.v(0), 0.006, 1e-17);  // 0.01 m/s along (3, 4)/5
+  EXPECT_NEAR(g0.v(1), 0.008, 1e-17);
+}
+
+// Waypoints start at rest, with the first half-blend's constant acceleration already at t = 0.
+TEST(Trajectory, WaypointsStartAtRestButAccelerateFromTimeZero) {
+  const TrajectoryParams p = waypoints();
+  const Trajectory traj(p);
+  const Eigen::Vector2d d = p.points[1] - p.points[0];
+  const Eigen::Vector2d a0 = d / d.norm() * p.speed / p.blend;  // from rest to v_1 in one blend
+  const CartesianSample s0 = traj.sample(0.0);
+  EXPECT_EQ(s0.p, p.points.front());
+  EXPECT_EQ(s0.v, Eigen::Vector2d::Zero());
+  EXPECT_LT((s0.a - a0).norm(), 1e-15) << s0.a.transpose() << " vs " << a0.transpose();
+  EXPECT_EQ(traj.sample(-1e-9).a, Eigen::Vector2d::Zero());
+}
+
 TEST(Trajectory, SegmentMovesAtItsSpeed) {
   TrajectoryParams p;
   p.kind = TrajectoryKind::kSegment;

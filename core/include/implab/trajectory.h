@@ -1,6 +1,8 @@
 // Desired Cartesian trajectories Pd(t) in closed form: position, velocity and acceleration.
 //
-// Kinds (every one holds its final point once it has ended, so a run may outlast it):
+// Kinds (every one holds its final point once it has ended, so a run may outlast it; a motion
+// starts at t = 0 itself, so the sample at t = 0 carries its velocity and acceleration, and
+// t < 0 is "before the start", at rest at the first point):
 //   ramp       p0 → p1 in time t_end at constant velocity (the paper: (0.1, 0) → (0.4, −0.2), 15 s)
 //   hold       p0 for ever
 //   segment    p0 → p1 at constant speed `speed`, starting at t = 0
