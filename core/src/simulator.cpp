@@ -1,6 +1,9 @@
 #include "implab/simulator.h"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 #include "implab/plant_factory.h"
@@ -11,6 +14,28 @@ namespace {
 // Beyond these the state is not a physical arm any more: stop before NaN spreads.
 constexpr double kMaxJointSpeed = 1e4;    // [rad/s]
 constexpr double kMaxFilterOffset = 1e3;  // |e| [m]
+
+// Decimals of h as written in its shortest form (1e-4 → 4, 2.5e-5 → 6); −1 when it has so many
+// that the grid below would not be exact.
+int stepDecimals(double h) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, h, std::chars_format::fixed);
+  const char* dot = static_cast<const char*>(std::memchr(buf, '.', size_t(r.ptr - buf)));
+  const int d = dot ? int(r.ptr - dot - 1) : 0;
+  return d <= 15 ? d : -1;
+}
+
+// The double nearest to t rounded to `decimals` decimals: n / 10^d with n and 10^d exact doubles
+// is the nearest double to the decimal n·10^-d (one correctly rounded division).
+double onDecimalGrid(double t, int decimals) {
+  if (decimals < 0) return t;
+  constexpr double kPow10[] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                               1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};  // exact doubles
+  const double scale = kPow10[decimals];
+  const double n = t * scale;
+  if (!(std::abs(n) < 1e15)) return t;  // beyond where t·10^d still resolves units
+  return std::round(n) / scale;
+}
 
 std::string when(double t) {
   std::ostringstream os;
@@ -42,6 +67,8 @@ void Simulator::setScenario(const Scenario& sc) {
   if (sc.sim.step != sc_.sim.step) {  // keep t continuous across a change of h
     t_anchor_ = snap_.t;
     k_anchor_ = k_;
+    const int d = stepDecimals(sc.sim.step);
+    t_decimals_ = (d < 0 || t_decimals_ < 0) ? -1 : std::max(t_decimals_, d);
   }
   if (!sc.impedance.enabled) filter_ = ImpedanceState{};  // off: Pr = Pd, restart from rest
   sc_ = sc;
@@ -68,6 +95,7 @@ void Simulator::reset() {
   filter_ = ImpedanceState{};
   k_ = k_anchor_ = 0;
   t_anchor_ = 0.0;
+  t_decimals_ = stepDecimals(sc_.sim.step);
   status_ = SimStatus::kRunning;
   message_.clear();
   evaluate();
@@ -76,7 +104,9 @@ void Simulator::reset() {
 void Simulator::evaluate() {
   Snapshot& s = snap_;
   s.step = k_;
-  s.t = t_anchor_ + static_cast<double>(k_ - k_anchor_) * sc_.sim.step;
+  // t_k = k h, as the decimal the user wrote: 50100 steps of 1e-4 s are 5.01 s, not the product's
+  // 5.010000000000001; everything (trajectory, CSV, records) uses this one time.
+  s.t = onDecimalGrid(t_anchor_ + static_cast<double>(k_ - k_anchor_) * sc_.sim.step, t_decimals_);
   // 1. Sensors: θ, θ̇ and the end-effector force at t_k.
   s.joints = plant_->state();
   const ArmTrig trig = ArmTrig::of(s.joints.q);

@@ -27,8 +27,8 @@
 namespace implab {
 
 struct Snapshot {
-  long step = 0;                                    // k
-  double t = 0.0;                                   // [s]
+  long step = 0;  // k
+  double t = 0.0;  // t_k = k·h [s], the double nearest to it in h's decimals (5.01, not 5.0100…01)
   JointState joints;                                // θ [rad], θ̇ [rad/s]
   Eigen::Vector2d x = Eigen::Vector2d::Zero();      // end effector X [m]
   Eigen::Vector2d xd = Eigen::Vector2d::Zero();     // Ẋ [m/s]
@@ -88,6 +88,7 @@ class Simulator {
   long k_ = 0;                                     // step count since reset
   long k_anchor_ = 0;  // step index at which t_anchor_ holds (moved when h changes)
   double t_anchor_ = 0.0;
+  int t_decimals_ = 0;  // decimals of h (and of t_anchor_): t is rounded to them; −1 none
   Snapshot snap_;
   SimStatus status_ = SimStatus::kRunning;
   std::string message_;
