@@ -29,6 +29,7 @@ struct RunArgs {
   std::optional<double> duration, step;
   double sample = 1e-3;
   std::string csv;
+  std::string json;
   std::string plot;
   bool quiet = false;
 };
@@ -98,13 +99,29 @@ int runCommand(const RunArgs& a) {
     return kExitBadInput;
   }
 
+  if (a.csv == "-" && a.json == "-") {
+    std::fprintf(stderr,
+                 "impedance-lab-cli: --csv and --json cannot both be - (standard output): give "
+                 "one of them a file\n");
+    return kExitBadInput;
+  }
+
+  // Every output is opened or checked before the run, so a path that cannot be written (a
+  // directory, a missing folder) stops here, with nothing created.
   std::unique_ptr<AtomicFile> csv_file;
   const bool to_stdout = a.csv == "-";
+  std::string record_path = a.json;  // where the JSON record goes; empty: nowhere
   try {
-    if (!a.csv.empty() && !to_stdout) csv_file = std::make_unique<AtomicFile>(a.csv);
+    if (!a.csv.empty() && !to_stdout) {
+      csv_file = std::make_unique<AtomicFile>(a.csv);
+      // A record beside the CSV only when the CSV is a file: never beside a device or a FIFO.
+      if (record_path.empty() && csv_file->isFile()) record_path = recordPathFor(a.csv);
+    }
+    if (!record_path.empty() && record_path != "-") resolveOutputTarget(record_path);
+    if (!a.plot.empty()) resolveOutputTarget(a.plot);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "impedance-lab-cli: --csv: %s\n", e.what());
-    return kExitBadInput;
+    std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
+    return kExitWriteFailed;
   }
 
   std::string buf;
@@ -142,16 +159,22 @@ int runCommand(const RunArgs& a) {
     if (show_progress) std::fprintf(stderr, "\r               \r");
     const double wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (csv_file) {
-      nlohmann::ordered_json side =
-          runRecord(sc, r.diverged, r.message, r.steps, r.t_end, a.sample,
-                    std::filesystem::path(a.csv).filename().string(), r.stats);
-      side["run"]["wall_clock_s"] = wall_s;
-      side["run"]["real_time_factor"] = wall_s > 0 ? r.t_end / wall_s : 0.0;
-      // The sidecar first: a CSV never stands without the parameters that made it.
-      writeFileAtomically(recordPathFor(a.csv), side.dump(2) + "\n");
-      csv_file->commit();
+    if (!record_path.empty()) {
+      const std::string csv_name = a.csv.empty() ? ""
+                                   : to_stdout   ? "-"
+                                                 : std::filesystem::path(a.csv).filename().string();
+      nlohmann::ordered_json record =
+          runRecord(sc, r.diverged, r.message, r.steps, r.t_end, a.sample, csv_name, r.stats);
+      record["run"]["wall_clock_s"] = wall_s;
+      record["run"]["real_time_factor"] = wall_s > 0 ? r.t_end / wall_s : 0.0;
+      const std::string text = record.dump(2) + "\n";
+      // The record first: a CSV never stands without the parameters that made it.
+      if (record_path == "-")
+        std::fwrite(text.data(), 1, text.size(), stdout);
+      else
+        writeFileAtomically(record_path, text);
     }
+    if (csv_file) csv_file->commit();
 #ifdef IMPLAB_WITH_UI
     if (!a.plot.empty()) {
       auto qapp = headlessApp();
@@ -178,11 +201,12 @@ int figureCommand(const std::string& which, const std::string& out) {
   }
 #ifdef IMPLAB_WITH_UI
   try {
+    resolveOutputTarget(out);  // a directory or a missing folder: refused before the two runs
     auto qapp = headlessApp();
     ui::writePaperFigure(QString::fromStdString(out));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
-    return kExitBadInput;
+    return kExitWriteFailed;
   }
   return kExitOk;
 #else
@@ -238,7 +262,11 @@ int main(int argc, char** argv) {
   run->add_option("--sample", ra.sample, "Row interval of the CSV [s], a multiple of the step")
       ->capture_default_str();
   run->add_option("--csv", ra.csv,
-                  "Write rows to FILE (parameters to FILE.json beside it), or - for stdout");
+                  "Write rows to FILE (its JSON record to FILE.json beside it when FILE is a "
+                  "regular file), or - for stdout");
+  run->add_option("--json", ra.json,
+                  "Write the run's JSON record (scenario and summary) to FILE instead, or - for "
+                  "stdout");
   run->add_option("--plot", ra.plot, "Draw X, Y and force of the run to FILE.png or FILE.svg");
   run->add_flag("--quiet,-q", ra.quiet, "No summary (errors are still printed)");
 

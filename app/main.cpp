@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
       j["plant"] = st.plant;
       j["slow_motion"] = st.slow_motion;
       try {
-        implab::writeFileAtomically(stats.toStdString(), j.dump(2) + "\n");
+        implab::writeFileAtomically(QFile::encodeName(stats).toStdString(), j.dump(2) + "\n");
       } catch (const std::exception& e) {
         std::fprintf(stderr, "impedance-lab: %s\n", e.what());
         QApplication::exit(2);
@@ -141,6 +141,8 @@ int main(int argc, char** argv) {
           w.saveScreenshot(cl.value("screenshot"));
         } catch (const std::exception& e) {
           std::fprintf(stderr, "impedance-lab: %s\n", e.what());
+          QApplication::exit(4);  // as the CLI's "write failed"
+          return;
         }
         QApplication::quit();
       });

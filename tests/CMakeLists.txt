@@ -33,12 +33,16 @@ target_include_directories(cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_features(cli_test PRIVATE cxx_std_20)
 target_compile_definitions(cli_test PRIVATE IMPLAB_CLI="$<TARGET_FILE:impedance-lab-cli>")
 add_dependencies(cli_test impedance-lab-cli)
+if(IMPLAB_BUILD_UI)
+  target_compile_definitions(cli_test PRIVATE IMPLAB_CLI_DRAWS=1)  # --plot and `figure` exist
+endif()
 gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
 
 # The widgets, on the offscreen platform.
 if(IMPLAB_BUILD_UI)
   find_package(Qt6 REQUIRED COMPONENTS Test)
-  add_executable(ui_test ui/ui_test_main.cpp ui/main_window_test.cpp ui/long_run_test.cpp)
+  add_executable(ui_test ui/ui_test_main.cpp ui/main_window_test.cpp ui/long_run_test.cpp
+    ui/export_test.cpp)
   target_link_libraries(ui_test PRIVATE implab_ui Qt6::Test GTest::gtest implab_warnings)
   target_compile_definitions(ui_test PRIVATE IMPLAB_CLI="$<TARGET_FILE:impedance-lab-cli>")
   add_dependencies(ui_test impedance-lab-cli)

@@ -1,28 +1,24 @@
 #include "export.h"
 
 #include <QBuffer>
+#include <QFile>
 #include <QFileInfo>
 #include <QImage>
 #include <QPainter>
-#include <QSaveFile>
 #include <QSvgGenerator>
 #include <stdexcept>
 
+#include "implab/atomic_file.h"
 #include "implab/run_log.h"
 
 namespace implab::ui {
 
 namespace {
-void commit(QSaveFile& f, const QByteArray& bytes) {
-  if (f.write(bytes) != bytes.size() || !f.commit())
-    throw std::runtime_error("cannot write '" + f.fileName().toStdString() +
-                             "': " + f.errorString().toStdString());
-}
+std::string localPath(const QString& path) { return QFile::encodeName(path).toStdString(); }
 
-void open(QSaveFile& f) {
-  if (!f.open(QIODevice::WriteOnly))
-    throw std::runtime_error("cannot write '" + f.fileName().toStdString() +
-                             "': " + f.errorString().toStdString());
+void writeBytes(const QString& path, const QByteArray& bytes) {
+  writeFileAtomically(localPath(path),
+                      std::string_view(bytes.constData(), static_cast<size_t>(bytes.size())));
 }
 }  // namespace
 
@@ -39,9 +35,7 @@ void savePng(const QString& path, QSize size, const PaintFn& paint) {
   buf.open(QIODevice::WriteOnly);
   if (!img.save(&buf, "PNG"))
     throw std::runtime_error("cannot encode PNG for '" + path.toStdString() + "'");
-  QSaveFile f(path);
-  open(f);
-  commit(f, bytes);
+  writeBytes(path, bytes);
 }
 
 void saveSvg(const QString& path, QSize size, const QString& title, const PaintFn& paint) {
@@ -58,9 +52,7 @@ void saveSvg(const QString& path, QSize size, const QString& title, const PaintF
     QPainter p(&gen);
     paint(&p, QRectF(QPointF(0, 0), QSizeF(size)));
   }
-  QSaveFile f(path);
-  open(f);
-  commit(f, bytes);
+  writeBytes(path, bytes);
 }
 
 void saveFigure(const QString& path, QSize size, const QString& title, const PaintFn& paint) {
@@ -71,8 +63,8 @@ void saveFigure(const QString& path, QSize size, const QString& title, const Pai
                            "': the figure's file must end in .png or .svg");
 }
 
-void saveRunData(const QString& csv_path, const Scenario& sc, const std::vector<Snapshot>& rows,
-                 double sample) {
+QStringList saveRunData(const QString& csv_path, const Scenario& sc,
+                        const std::vector<Snapshot>& rows, double sample) {
   std::string csv(csvHeader());
   RunStats stats;
   for (size_t i = 0; i < rows.size(); ++i) {
@@ -82,13 +74,17 @@ void saveRunData(const QString& csv_path, const Scenario& sc, const std::vector<
   const Snapshot last = rows.empty() ? Snapshot{} : rows.back();
   const auto record = runRecord(sc, false, "", last.step, last.t, sample,
                                 QFileInfo(csv_path).fileName().toStdString(), stats);
-  // The record first: a CSV never stands without the parameters that made it.
-  QSaveFile side(QString::fromStdString(recordPathFor(csv_path.toStdString())));
-  open(side);
-  commit(side, QByteArray::fromStdString(record.dump(2) + "\n"));
-  QSaveFile data(csv_path);
-  open(data);
-  commit(data, QByteArray::fromStdString(csv));
+  AtomicFile data(localPath(csv_path));
+  data.write(csv);
+  QStringList written{csv_path};
+  if (data.isFile()) {  // a record beside a regular file only, never beside a FIFO or a device
+    // The record first: a CSV never stands without the parameters that made it.
+    const std::string side = recordPathFor(localPath(csv_path));
+    writeFileAtomically(side, record.dump(2) + "\n");
+    written << QFile::decodeName(QByteArray::fromStdString(side));
+  }
+  data.commit();
+  return written;
 }
 
 }  // namespace implab::ui

@@ -1,11 +1,13 @@
-// Exports: figures as PNG or SVG, data as the CLI's CSV with its JSON record. Every file is
-// written through QSaveFile (a temporary file renamed on success), so it is complete or absent;
-// a failure throws std::runtime_error naming the file and the reason.
+// Exports: figures as PNG or SVG, data as the CLI's CSV with its JSON record. The bytes are made
+// in memory and written by core's one output writer (implab/atomic_file.h): a regular file is
+// complete or absent, a link is followed, a FIFO or a device is written in place; a failure
+// throws std::runtime_error naming the file and the reason.
 #pragma once
 
 #include <QRectF>
 #include <QSize>
 #include <QString>
+#include <QStringList>
 #include <functional>
 #include <vector>
 
@@ -23,8 +25,9 @@ void saveFigure(const QString& path, QSize size, const QString& title, const Pai
 void savePng(const QString& path, QSize size, const PaintFn& paint);
 void saveSvg(const QString& path, QSize size, const QString& title, const PaintFn& paint);
 
-// rows → path (CSV, the CLI's columns) and its record beside it (path with .json).
-void saveRunData(const QString& csv_path, const Scenario& sc, const std::vector<Snapshot>& rows,
-                 double sample);
+// rows → path (CSV, the CLI's columns) and, when that is a regular file, its record beside it
+// (path with .json). Returns the files written.
+QStringList saveRunData(const QString& csv_path, const Scenario& sc,
+                        const std::vector<Snapshot>& rows, double sample);
 
 }  // namespace implab::ui

@@ -8,6 +8,7 @@
 #include <QDialog>
 #include <QDialogButtonBox>
 #include <QDockWidget>
+#include <QFile>
 #include <QFileDialog>
 #include <QFormLayout>
 #include <QHBoxLayout>
@@ -415,7 +416,7 @@ void MainWindow::saveScenario() {
                                                     tr("Scenarios (*.json)"));
   if (path.isEmpty()) return;
   try {
-    writeFileAtomically(path.toStdString(), scenarioToText(runner_->scenario()));
+    writeFileAtomically(QFile::encodeName(path).toStdString(), scenarioToText(runner_->scenario()));
   } catch (const std::exception& e) {
     QMessageBox::warning(this, tr("Cannot save scenario"), QString::fromStdString(e.what()));
   }
@@ -450,8 +451,7 @@ QStringList MainWindow::exportRun(const ExportRequest& req) {
   }
   if (req.data) {
     const std::vector<Snapshot> rows(record_.begin(), record_.end());
-    saveRunData(base + ".csv", runner_->scenario(), rows, 1e-3);
-    written << base + ".csv" << base + ".json";
+    written << saveRunData(base + ".csv", runner_->scenario(), rows, 1e-3);
   }
   return written;
 }

@@ -73,7 +73,8 @@ nlohmann::ordered_json runRecord(const Scenario& sc, bool diverged, const std::s
   run["steps"] = steps;
   run["t_end_s"] = t_end;
   run["sample_s"] = sample;
-  run["csv"] = csv_name;
+  run["csv"] =
+      csv_name.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(csv_name);
   run["summary"] = stats.toJson();
   side["run"] = run;
   return side;

@@ -1,12 +1,20 @@
 // The command line as a user runs it: exit codes, messages, files written or not, determinism.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <charconv>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "temp_dir_test.h"
 
@@ -36,6 +44,47 @@ class Cli : public implab::test::TempDirTest {
   }
 };
 
+// A FIFO of the test's own, read on a thread while the command writes to it.
+class FifoReader {
+ public:
+  explicit FifoReader(std::string path) : path_(std::move(path)) {
+    ok_ = ::mkfifo(path_.c_str(), 0600) == 0;
+    if (ok_) thread_ = std::thread([this] { read(); });
+  }
+  bool ok() const { return ok_; }
+  // Everything read; if the writer never came, opening the other end lets the reader return.
+  std::string finish() {
+    if (!ok_) return {};
+    const int fd = ::open(path_.c_str(), O_WRONLY | O_NONBLOCK);
+    if (fd >= 0) ::close(fd);
+    thread_.join();
+    return data_;
+  }
+
+ private:
+  void read() {
+    const int fd = ::open(path_.c_str(), O_RDONLY);
+    if (fd < 0) return;
+    char buf[8192];
+    for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) != 0;) {
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) break;
+      data_.append(buf, size_t(n));
+    }
+    ::close(fd);
+  }
+  std::string path_, data_;
+  bool ok_ = false;
+  std::thread thread_;
+};
+
+std::vector<std::string> names(const fs::path& folder) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(folder)) out.push_back(e.path().filename());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 TEST_F(Cli, PaperRunWritesCsvJsonAndSummary) {
   const Result r = run("run --scenario paper --csv " + path("out.csv"));
   ASSERT_EQ(r.code, 0) << r.err;
@@ -62,6 +111,14 @@ TEST_F(Cli, CsvToStandardOutput) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1 + 3);  // header, t = 0, 0.005, 0.01
   EXPECT_TRUE(r.err.empty()) << r.err;
+  // The same through the process's own descriptor (where /dev/stdout leads; here a file the shell
+  // opened): written in place, no record beside it.
+  const Result d =
+      run("run --scenario paper-no-wall --duration 0.01 --sample 0.005 -q --csv "
+          "/proc/self/fd/1");
+  ASSERT_EQ(d.code, 0) << d.err;
+  EXPECT_EQ(d.out, r.out);
+  EXPECT_TRUE(nothingWritten());
 }
 
 TEST_F(Cli, ShorthandFlagsAndSetsApply) {
@@ -132,10 +189,200 @@ TEST_F(Cli, ScenarioFileWithUnknownKeyIsRefused) {
   EXPECT_NE(r.err.find("unknown key 'wall.stiffness'"), std::string::npos) << r.err;
 }
 
-TEST_F(Cli, UnwritableCsvPathIsACleanError) {
-  const Result r = run("run --csv /nonexistent-dir/out.csv");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("cannot write '/nonexistent-dir/out.csv'"), std::string::npos) << r.err;
+TEST_F(Cli, CsvInAMissingFolderExitsFourAndCreatesNothing) {
+  const Result r = run("run --csv " + path("no-such-folder/out.csv"));
+  EXPECT_EQ(r.code, 4);
+  EXPECT_NE(r.err.find("cannot write '" + path("no-such-folder/out.csv") + "'"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+  EXPECT_TRUE(nothingWritten());
+}
+
+// A directory, or a folder that is not there, for any of the outputs: refused before the run
+// with the path named, and nothing at all created (not even the outputs that could be written).
+TEST_F(Cli, ADirectoryOrAMissingFolderAsAnyOutputExitsFour) {
+  fs::create_directories(dir_ / "sub");
+  fs::create_directories(dir_ / "sub.svg");
+  std::vector<std::string> cases = {"--csv " + path("sub"),
+                                    "--csv " + path("a.csv") + " --json " + path("sub"),
+                                    "--csv " + path("a.csv") + " --json " + path("gone/r.json")};
+#ifdef IMPLAB_CLI_DRAWS
+  cases.push_back("--csv " + path("a.csv") + " --plot " + path("gone/p.png"));
+  cases.push_back("--csv " + path("a.csv") + " --plot " + path("sub.svg"));
+#endif
+  for (const std::string& args : cases) {
+    const Result r = run("run --duration 0.01 -q " + args);
+    EXPECT_EQ(r.code, 4) << args;
+    const std::string named = args.substr(args.rfind(' ') + 1);
+    EXPECT_NE(r.err.find("cannot write '" + named + "'"), std::string::npos) << r.err;
+    EXPECT_EQ(names(dir_), (std::vector<std::string>{"stderr", "stdout", "sub", "sub.svg"}))
+        << args;
+    EXPECT_TRUE(fs::is_empty(dir_ / "sub"));
+    EXPECT_TRUE(fs::is_empty(dir_ / "sub.svg"));
+  }
+#ifdef IMPLAB_CLI_DRAWS
+  const Result f = run("figure paper --out " + path("sub.svg"));
+  EXPECT_EQ(f.code, 4);
+  EXPECT_NE(f.err.find("cannot write '" + path("sub.svg") + "'"), std::string::npos) << f.err;
+  EXPECT_TRUE(fs::is_empty(dir_ / "sub.svg"));
+#endif
+}
+
+TEST_F(Cli, CsvIntoAFifoReachesTheReaderAndGetsNoRecordBesideIt) {
+  FifoReader fifo(path("rows.csv"));
+  ASSERT_TRUE(fifo.ok()) << std::strerror(errno);
+  const Result r = run("run --scenario paper-no-wall --duration 0.01 --sample 0.005 -q --csv " +
+                       path("rows.csv"));
+  const std::string got = fifo.finish();
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(got.rfind("t,x,y,", 0), 0u) << got;
+  EXPECT_EQ(std::count(got.begin(), got.end(), '\n'), 1 + 3);  // header, t = 0, 0.005, 0.01
+  EXPECT_TRUE(fs::is_fifo(fs::symlink_status(path("rows.csv"))));
+  EXPECT_EQ(names(dir_), (std::vector<std::string>{"rows.csv", "stderr", "stdout"}));
+}
+
+TEST_F(Cli, CsvThroughASymlinkReplacesItsTargetAndTheLinkStays) {
+  fs::create_directories(dir_ / "data");
+  fs::create_symlink("data/run.csv", dir_ / "latest.csv");
+  const Result r = run("run --duration 0.01 --sample 0.005 -q --csv " + path("latest.csv"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(dir_ / "latest.csv"));
+  EXPECT_EQ(fs::read_symlink(dir_ / "latest.csv"), "data/run.csv");
+  const std::string csv = read(dir_ / "data" / "run.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 3);
+  EXPECT_EQ(names(dir_ / "data"), std::vector<std::string>{"run.csv"});
+  // A link to a regular file is a regular file's CSV: its record beside the name given.
+  const auto side = nlohmann::json::parse(read(path("latest.json")));
+  EXPECT_EQ(side["run"]["csv"], "latest.csv");
+}
+
+// Our own null device (major 1, minor 3, made by mknod in the test's folder; never /dev/null
+// itself): the run exits 0, the node stays a character device and gets no record beside it.
+TEST_F(Cli, CsvToANullDeviceExitsZeroAndWritesNoRecord) {
+  if (::geteuid() != 0) GTEST_SKIP() << "making a device node with mknod(2) needs root";
+  if (::mknod(path("null").c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0)
+    GTEST_SKIP() << "mknod(2) refused here (" << std::strerror(errno) << ")";
+  const Result r = run("run --duration 0.05 -q --csv " + path("null"));
+  EXPECT_EQ(r.code, 0) << r.err;
+  struct stat st {};
+  ASSERT_EQ(::lstat(path("null").c_str(), &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));
+  EXPECT_EQ(st.st_rdev, makedev(1, 3));
+  EXPECT_EQ(names(dir_), (std::vector<std::string>{"null", "stderr", "stdout"}));
+  // --json writes the record where it is asked to, the device still getting none.
+  ASSERT_EQ(run("run --duration 0.05 -q --csv " + path("null") + " --json " + path("r.json")).code,
+            0);
+  EXPECT_EQ(nlohmann::json::parse(read(path("r.json")))["run"]["csv"], "null");
+  EXPECT_FALSE(fs::exists(path("null.json")));
+}
+
+TEST_F(Cli, JsonPutsTheRecordWhereItIsAsked) {
+  fs::create_directories(dir_ / "records");
+  Result r = run("run --scenario paper-no-wall --duration 0.01 --sample 0.005 -q --csv - --json " +
+                 path("records/r.json"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1 + 3);  // the rows on stdout only
+  auto rec = nlohmann::json::parse(read(path("records/r.json")));
+  EXPECT_EQ(rec["run"]["csv"], "-");
+  EXPECT_EQ(rec["run"]["steps"], 100);
+  EXPECT_EQ(rec["scenario"]["name"], "paper-no-wall");
+  EXPECT_EQ(names(dir_), (std::vector<std::string>{"records", "stderr", "stdout"}));  // no -.json
+
+  r = run("run --duration 0.01 -q --csv " + path("a.csv") + " --json " + path("records/a.json"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(path("a.csv")));
+  EXPECT_FALSE(fs::exists(path("a.json"))) << "the record goes where --json says, not beside";
+  EXPECT_EQ(nlohmann::json::parse(read(path("records/a.json")))["run"]["csv"], "a.csv");
+
+  r = run("run --duration 0.01 -q --json -");  // no rows at all: the record alone, on stdout
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["run"]["csv"], nullptr);
+  EXPECT_EQ(run("run --duration 0.01 --csv - --json -").code, 2);
+}
+
+TEST_F(Cli, PlotIntoAFifoAndThroughALink) {
+#ifndef IMPLAB_CLI_DRAWS
+  GTEST_SKIP() << "this impedance-lab-cli was built without Qt: no --plot";
+#endif
+  FifoReader fifo(path("plot.png"));
+  ASSERT_TRUE(fifo.ok());
+  const Result r = run("run --duration 0.02 -q --plot " + path("plot.png"));
+  const std::string png = fifo.finish();
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(png.rfind("\x89PNG\r\n\x1a\n", 0), 0u) << png.size() << " bytes";
+  EXPECT_TRUE(fs::is_fifo(fs::symlink_status(path("plot.png"))));
+
+  fs::create_directories(dir_ / "figs");
+  fs::create_symlink("figs/run.svg", dir_ / "run.svg");
+  ASSERT_EQ(run("run --duration 0.02 -q --plot " + path("run.svg")).code, 0);
+  EXPECT_TRUE(fs::is_symlink(dir_ / "run.svg"));
+  EXPECT_NE(read(dir_ / "figs" / "run.svg").find("<svg"), std::string::npos);
+}
+
+// The shortest text of the double nearest to the decimal i·10^−d, found from the decimal's own
+// digits (strtod rounds correctly), not from a product of doubles.
+std::string decimalTime(long i, int d) {
+  std::string digits = std::to_string(i);
+  if (digits.size() <= size_t(d)) digits = std::string(size_t(d) + 1 - digits.size(), '0') + digits;
+  const size_t point = digits.size() - size_t(d);
+  const std::string text = digits.substr(0, point) + "." + digits.substr(point);
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, std::strtod(text.c_str(), nullptr));
+  return std::string(buf, r.ptr);
+}
+
+std::vector<std::string> timeColumn(const std::string& csv) {
+  std::vector<std::string> t;
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) t.push_back(line.substr(0, line.find(',')));
+  return t;
+}
+
+TEST_F(Cli, TimesReadAsWrittenAndLineUpAcrossSteps) {
+  const Result fine =
+      run("run --scenario paper-no-wall --step 1e-5 --sample 1e-5 --duration "
+          "0.05 --csv - -q");
+  const Result coarse =
+      run("run --scenario paper-no-wall --step 1e-4 --sample 1e-4 --duration "
+          "0.05 --csv - -q");
+  ASSERT_EQ(fine.code, 0) << fine.err;
+  ASSERT_EQ(coarse.code, 0) << coarse.err;
+  const auto t5 = timeColumn(fine.out), t4 = timeColumn(coarse.out);
+  ASSERT_EQ(t5.size(), 5001u);
+  ASSERT_EQ(t4.size(), 501u);
+  for (long i = 0; i < 5001; ++i) ASSERT_EQ(t5[size_t(i)], decimalTime(i, 5)) << "row " << i;
+  for (long i = 0; i < 501; ++i) {
+    ASSERT_EQ(t4[size_t(i)], decimalTime(i, 4)) << "row " << i;
+    ASSERT_EQ(t4[size_t(i)], t5[size_t(10 * i)]) << "the same time at both steps";
+  }
+  EXPECT_EQ(t5[3], "3e-05");  // k·h in doubles: 3.0000000000000004e-05
+  EXPECT_EQ(t4.back(), "0.05");
+  // The issue's own case: 501000 steps of 1e-5 s are 5.01 s (the product prints 5.010000000000001).
+  const Result r =
+      run("run --scenario paper-no-wall --step 1e-5 --sample 0.01 --duration 5.01 "
+          "--csv - -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto t = timeColumn(r.out);
+  ASSERT_EQ(t.size(), 502u);
+  for (long i = 0; i < 502; ++i) ASSERT_EQ(t[size_t(i)], decimalTime(i, 2)) << "row " << i;
+  EXPECT_EQ(t.back(), "5.01");
+}
+
+TEST_F(Cli, TheDefaultRunsTimesAreTheMillisecondsAsWritten) {
+  const Result r = run("run --scenario paper-no-wall --duration 2 --csv - -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto t = timeColumn(r.out);
+  ASSERT_EQ(t.size(), 2001u);
+  long unchanged = 0;
+  for (long i = 0; i < 2001; ++i) {
+    ASSERT_EQ(t[size_t(i)], decimalTime(i, 3)) << "row " << i;
+    char buf[32];  // what the product k·h printed before: the same wherever it was exact
+    const auto e = std::to_chars(buf, buf + sizeof buf, double(10 * i) * 1e-4);
+    if (std::string(buf, e.ptr) == t[size_t(i)]) ++unchanged;
+  }
+  EXPECT_GT(unchanged, 1000);  // most rows: only the inexact products (0.009000000000000001) move
 }
 
 TEST_F(Cli, FullDiskExitsFourAndLeavesNoPartialFile) {

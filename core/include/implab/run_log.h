@@ -32,11 +32,13 @@ struct RunStats {
 };
 
 // Where a run's JSON record goes beside its CSV: FILE.csv → FILE.json; a name without the .csv
-// ending gets .json appended.
+// ending gets .json appended. Only for a CSV that is a regular file (AtomicFile::isFile): a FIFO,
+// a device or standard output never gets a record beside it.
 std::string recordPathFor(const std::string& csv_path);
 
-// The JSON record written beside a run's CSV: the full scenario (loadable as a scenario file)
-// and the run's status, plant, steps, sample interval and summary.
+// The JSON record of a run (beside its CSV, or where --json says): the full scenario (loadable as
+// a scenario file) and the run's status, plant, steps, sample interval, CSV name (null when the
+// rows went nowhere, "-" for standard output) and summary.
 nlohmann::ordered_json runRecord(const Scenario& sc, bool diverged, const std::string& message,
                                  long steps, double t_end, double sample,
                                  const std::string& csv_name, const RunStats& stats);
