@@ -169,33 +169,36 @@ TEST(Box2DPlant, RigidWallHoldsTheFaceAndTheTargetSpringSetsTheForce) {
   Scenario sc = builtinScenario("paper");
   sc.sim.plant = PlantKind::kBox2D;
   sc.wall.rigid = true;
-  RunResult r;
-  const auto rows = runRows(sc, 1e-3, &r);
-  EXPECT_NEAR(r.stats.first_contact_t, 5.0, 0.01);
   // The end effector rests exactly at Box2D's touching distance, so float rounding drops the
   // contact manifold for a single step now and then (Box2D 2.4 has no contact hysteresis); the
-  // sensed force is zero in those steps, and the next step's impact rings for some 50 ms.
-  // Measured: 14 of 9950 samples, in short clusters.
+  // sensed force is zero in those steps, and the next step's impact rings for some 50 ms. Every
+  // step is looked at: a dropout between two millisecond rows would go unseen, and its ringing
+  // be taken for the settled force. Measured: 133 of 99501 steps, in short clusters.
   long samples = 0, touching = 0, checked = 0, after_dropout = 0;
   double last_dropout = -1.0;
-  for (const Snapshot& s : rows) {
-    if (s.t < 5.05) continue;
+  RunOptions opts;
+  opts.sample = sc.sim.step;
+  opts.on_row = [&](const Snapshot& s) {
+    if (s.t < 5.05) return;
     ++samples;
     EXPECT_NEAR(s.x(0), 0.2, 1e-4) << s.t;
     if (!s.contact) {
       last_dropout = s.t;
-      continue;
+      return;
     }
     ++touching;
-    if (s.t < 8.0) continue;
+    if (s.t < 8.0) return;
     if (last_dropout >= 0 && s.t - last_dropout < 0.1) {
       ++after_dropout;
-      continue;
+      return;
     }
     ++checked;
     const double estimate = 90.0 * (s.pd(0) - 0.2);
     EXPECT_NEAR(s.f(0), estimate, 0.02 * estimate) << s.t;
-  }
+  };
+  Simulator sim(sc);
+  const RunResult r = runToEnd(sim, opts);
+  EXPECT_NEAR(r.stats.first_contact_t, 5.0, 0.01);
   EXPECT_GT(double(touching) / double(samples), 0.99) << touching << " of " << samples;
   EXPECT_LT(double(after_dropout), 0.05 * double(checked + after_dropout));
 }
