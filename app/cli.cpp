@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -63,19 +64,17 @@ Scenario buildScenario(const RunArgs& a) {
 }
 
 void printSummary(const Scenario& sc, const RunResult& r, double wall_s) {
-  const RunStats& s = r.stats;
   std::fprintf(stderr, "%s on the %s plant: %ld steps of %g s, t = 0 to %.6g s%s\n",
                sc.name.c_str(), plantDescription(sc).c_str(), r.steps, sc.sim.step, r.t_end,
                r.diverged ? " (DIVERGED)" : "");
-  if (s.first_contact_t >= 0.0)
-    std::fprintf(stderr, "  first contact      %.4f s\n", s.first_contact_t);
-  else
-    std::fprintf(stderr, "  first contact      none\n");
-  std::fprintf(stderr, "  peak |f|           %.4f N\n", s.peak_force);
-  std::fprintf(stderr, "  final |f|          %.4f N\n", s.final_force);
-  std::fprintf(stderr, "  peak penetration   %.4f mm\n", 1e3 * s.peak_penetration);
-  std::fprintf(stderr, "  out of reach       %.4f s\n", s.time_out_of_reach);
-  std::fprintf(stderr, "  wall clock         %.3f s (real-time factor %.1fx)\n", wall_s,
+  for (const auto& c : metricColumns()) {
+    const double v = *metricValue(r.metrics, c.name);
+    if (std::isnan(v))
+      std::fprintf(stderr, "  %-22s none\n", c.name);
+    else
+      std::fprintf(stderr, "  %-22s %.6g %s\n", c.name, v, c.unit);
+  }
+  std::fprintf(stderr, "  wall clock             %.3f s (real-time factor %.1fx)\n", wall_s,
                wall_s > 0 ? r.t_end / wall_s : 0.0);
   if (r.diverged) std::fprintf(stderr, "%s\n", r.message.c_str());
 }
@@ -145,7 +144,7 @@ int runCommand(const RunArgs& a) {
     if (csv_file) {
       nlohmann::ordered_json side =
           runRecord(sc, r.diverged, r.message, r.steps, r.t_end, a.sample,
-                    std::filesystem::path(a.csv).filename().string(), r.stats);
+                    std::filesystem::path(a.csv).filename().string(), r.metrics);
       side["run"]["wall_clock_s"] = wall_s;
       side["run"]["real_time_factor"] = wall_s > 0 ? r.t_end / wall_s : 0.0;
       // The sidecar first: a CSV never stands without the parameters that made it.

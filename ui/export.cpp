@@ -74,14 +74,17 @@ void saveFigure(const QString& path, QSize size, const QString& title, const Pai
 void saveRunData(const QString& csv_path, const Scenario& sc, const std::vector<Snapshot>& rows,
                  double sample) {
   std::string csv(csvHeader());
-  RunStats stats;
-  for (size_t i = 0; i < rows.size(); ++i) {
-    appendCsvRow(&csv, rows[i]);
-    stats.add(rows[i], i == 0 ? 0.0 : rows[i].t - rows[i - 1].t);
+  // The metrics of the recorded rows, one every `sample` seconds: each row stands for that long.
+  Scenario at_rows = sc;
+  at_rows.sim.step = sample;
+  MetricsAccumulator acc(at_rows);
+  for (const Snapshot& row : rows) {
+    appendCsvRow(&csv, row);
+    acc.add(metricSample(row));
   }
   const Snapshot last = rows.empty() ? Snapshot{} : rows.back();
   const auto record = runRecord(sc, false, "", last.step, last.t, sample,
-                                QFileInfo(csv_path).fileName().toStdString(), stats);
+                                QFileInfo(csv_path).fileName().toStdString(), acc.finish());
   // The record first: a CSV never stands without the parameters that made it.
   QSaveFile side(QString::fromStdString(recordPathFor(csv_path.toStdString())));
   open(side);

@@ -30,22 +30,28 @@ RunResult runToEnd(Simulator& sim, const RunOptions& opts) {
   auto emit = [&](const Snapshot& s) {
     if (opts.on_row) opts.on_row(s);
   };
-  r.stats.add(sim.snapshot(), 0.0);
+  MetricsAccumulator acc(sim.scenario());
+  acc.add(metricSample(sim.snapshot()));
   emit(sim.snapshot());
   for (long k = 1; k <= n; ++k) {
     const bool ok = sim.step();
     const Snapshot& s = sim.snapshot();
-    r.stats.add(s, h);
     if (!ok) {  // the diverged state is not written: the data stays finite up to there
       r.diverged = true;
       r.message = sim.statusMessage();
       break;
     }
+    acc.add(metricSample(s));
     if (k % stride == 0 || k == n) emit(s);
+    if (opts.cancel && k % 1024 == 0 && opts.cancel->load(std::memory_order_relaxed)) {
+      r.cancelled = true;
+      break;
+    }
     if (opts.on_progress && k % progress_every == 0) opts.on_progress(double(k) / double(n));
   }
   r.steps = sim.snapshot().step;
   r.t_end = sim.snapshot().t;
+  r.metrics = r.diverged ? acc.finish(RunStatus::kDiverged, r.message) : acc.finish();
   return r;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <filesystem>
 
 namespace implab {
@@ -35,23 +36,17 @@ void appendCsvRow(std::string* out, const Snapshot& s) {
   out->back() = '\n';
 }
 
-void RunStats::add(const Snapshot& s, double h) {
-  const double f = s.f.norm();
-  if (s.contact && first_contact_t < 0.0) first_contact_t = s.t;
-  peak_force = std::max(peak_force, f);
-  final_force = f;
-  peak_penetration = std::max(peak_penetration, s.penetration);
-  if (s.out_of_reach) time_out_of_reach += h;
-}
-
-nlohmann::ordered_json RunStats::toJson() const {
-  nlohmann::ordered_json j;
-  j["first_contact_s"] = first_contact_t < 0.0 ? nlohmann::ordered_json(nullptr)
-                                               : nlohmann::ordered_json(first_contact_t);
-  j["peak_force_n"] = peak_force;
-  j["final_force_n"] = final_force;
-  j["peak_penetration_m"] = peak_penetration;
-  j["time_out_of_reach_s"] = time_out_of_reach;
+nlohmann::ordered_json metricsJson(const RunMetrics& m) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const auto& c : metricColumns()) {
+    const double v = *metricValue(m, c.name);
+    if (std::isnan(v))
+      j[c.name] = nullptr;
+    else if (std::string_view(c.name) == "contact_losses")
+      j[c.name] = m.contact_losses;
+    else
+      j[c.name] = v;
+  }
   return j;
 }
 
@@ -63,7 +58,7 @@ std::string recordPathFor(const std::string& csv_path) {
 
 nlohmann::ordered_json runRecord(const Scenario& sc, bool diverged, const std::string& message,
                                  long steps, double t_end, double sample,
-                                 const std::string& csv_name, const RunStats& stats) {
+                                 const std::string& csv_name, const RunMetrics& metrics) {
   nlohmann::ordered_json side;
   side["scenario"] = orderedScenarioJson(sc);
   nlohmann::ordered_json run;
@@ -74,7 +69,7 @@ nlohmann::ordered_json runRecord(const Scenario& sc, bool diverged, const std::s
   run["t_end_s"] = t_end;
   run["sample_s"] = sample;
   run["csv"] = csv_name;
-  run["summary"] = stats.toJson();
+  run["metrics"] = metricsJson(metrics);
   side["run"] = run;
   return side;
 }

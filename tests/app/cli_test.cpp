@@ -47,7 +47,8 @@ TEST_F(Cli, PaperRunWritesCsvJsonAndSummary) {
   EXPECT_EQ(side["run"]["status"], "ok");
   EXPECT_EQ(side["run"]["plant"], "analytic");
   EXPECT_EQ(side["scenario"]["impedance"]["kt"], 90.0);
-  EXPECT_NE(r.err.find("first contact      5.0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("first_contact_s        5.0"), std::string::npos) << r.err;
+  EXPECT_NEAR(side["run"]["metrics"]["first_contact_s"].get<double>(), 5.0, 1e-3);
   EXPECT_NE(r.err.find("real-time factor"), std::string::npos);
 }
 

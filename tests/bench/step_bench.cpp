@@ -35,7 +35,7 @@ void paperRun(benchmark::State& state, const char* plant) {
     Simulator sim(sc);
     RunOptions opts;
     const RunResult r = runToEnd(sim, opts);
-    benchmark::DoNotOptimize(r.stats.peak_force);
+    benchmark::DoNotOptimize(r.metrics.peak_force_n);
   }
 }
 void BM_PaperRun15s(benchmark::State& state) { paperRun(state, "analytic"); }

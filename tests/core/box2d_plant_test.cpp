@@ -171,7 +171,7 @@ TEST(Box2DPlant, RigidWallHoldsTheFaceAndTheTargetSpringSetsTheForce) {
   sc.wall.rigid = true;
   RunResult r;
   const auto rows = runRows(sc, 1e-3, &r);
-  EXPECT_NEAR(r.stats.first_contact_t, 5.0, 0.01);
+  EXPECT_NEAR(r.metrics.first_contact_s.value_or(-1.0), 5.0, 0.01);
   // The end effector rests exactly at Box2D's touching distance, so float rounding drops the
   // contact manifold for a single step now and then (Box2D 2.4 has no contact hysteresis); the
   // sensed force is zero in those steps, and the next step's impact rings for some 50 ms.

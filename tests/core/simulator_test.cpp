@@ -19,7 +19,7 @@ TEST(Simulator, PaperContactBeginsWhenTheRampReachesTheWall) {
   // micrometre by then, so contact starts within a step or two of 5 s.
   RunResult r;
   runRows(builtinScenario("paper"), 1e-3, &r);
-  EXPECT_NEAR(r.stats.first_contact_t, 5.0, 1e-3);
+  EXPECT_NEAR(r.metrics.first_contact_s.value_or(-1.0), 5.0, 1e-3);
   EXPECT_FALSE(r.diverged);
 }
 
@@ -56,7 +56,7 @@ TEST(Simulator, PaperSettledForceFollowsTheSeriesSpringEstimate) {
 TEST(Simulator, PaperWithoutImpedanceForceExceedsOneHundredNewtons) {
   RunResult r;
   runRows(builtinScenario("paper-no-impedance"), 1e-3, &r);
-  EXPECT_GT(r.stats.peak_force, 100.0);
+  EXPECT_GT(r.metrics.peak_force_n, 100.0);
 }
 
 TEST(Simulator, PaperWithoutWallTracksUntilTheTargetLeavesTheWorkspace) {

@@ -20,6 +20,19 @@
 //   max_penetration_m   max δ over the run, floored at 0
 //   out_of_reach_s      samples whose reference the reach clamp moved, times h
 //   max_tracking_error_m  max |X − Pr| over samples with t ≥ 0.5 s (Pr before the clamp)
+// Where the words leave a choice, this is what the code does:
+//   - "in contact" is the sample's contact flag (δ > 0 for the spring wall); contact_losses counts
+//     samples in contact followed by one that is not, from first contact on.
+//   - Kt along n is nᵀ diag(Kt) n. With the impedance filter disabled Pr = Pd, so the filter adds
+//     no compliance and the estimate is Ke·δref (Kt → ∞). Kt + Ke = 0 gives 0.
+//   - settling_time_s = t_s − first_contact_s, t_s the time of the first sample of the last
+//     unbroken run of in-band samples that reaches the end (0 when no sample after first contact
+//     left the band). Samples out of contact after first contact count too.
+//   - Time comparisons (the 0.5 s window, t ≥ 0.5 s) allow 1e-9 s, since t is k·h in floating
+//     point.
+//   - A diverged run's metrics are those of the samples up to the last finite one. A refused run
+//     (the scenario failed validation) has no values: metricValue() gives NaN for every column and
+//     the sweep CSV leaves them empty.
 #pragma once
 
 #include <Eigen/Core>
@@ -85,6 +98,8 @@ class MetricsAccumulator {
   RunMetrics finish(RunStatus status = RunStatus::kOk, std::string message = {}) const;
 
  private:
+  double predicted(const Eigen::Vector2d& pd) const;  // f_pred at this Pd [N]
+
   double h_ = 1e-4;
   bool wall_ = false;
   Eigen::Vector2d n_ = Eigen::Vector2d(-1.0, 0.0), pw_ = Eigen::Vector2d::Zero();
@@ -92,8 +107,9 @@ class MetricsAccumulator {
   RunMetrics m_;
   bool any_ = false, in_contact_ = false;
   long reach_samples_ = 0;
-  double last_violation_t_ = -1.0;  // last sample after first contact outside the band [s]
-  bool last_outside_ = false;
+  bool settle_started_ = false;  // a sample after first contact was inside the band
+  double settle_start_t_ = 0.0;  // first sample of the last unbroken in-band stretch [s]
+  bool last_outside_ = false;    // the latest sample after first contact was outside the band
   double last_t_ = 0.0;
 };
 

@@ -2,9 +2,11 @@
 // (t = 0 and the final time included). Shared by the CLI, the GUI's export and the tests.
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <string>
 
+#include "implab/metrics.h"
 #include "implab/run_log.h"
 #include "implab/simulator.h"
 
@@ -14,14 +16,16 @@ struct RunOptions {
   double sample = 1e-3;                              // row interval [s], a multiple of sim.step
   std::function<void(const Snapshot&)> on_row;       // each emitted row
   std::function<void(double fraction)> on_progress;  // now and then, 0..1
+  const std::atomic<bool>* cancel = nullptr;         // polled every 1024 steps: stops the run
 };
 
 struct RunResult {
   bool diverged = false;
-  std::string message;  // the divergence, when there is one
+  bool cancelled = false;  // stopped by RunOptions::cancel: the metrics cover only a part
+  std::string message;     // the divergence, when there is one
   long steps = 0;
   double t_end = 0.0;  // [s]
-  RunStats stats;
+  RunMetrics metrics;  // status kOk or kDiverged (with the message)
 };
 
 // Steps between rows; throws ScenarioError unless sample is a positive multiple of the step.

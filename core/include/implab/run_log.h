@@ -1,4 +1,4 @@
-// What a run leaves behind: CSV rows of snapshots, and summary statistics.
+// What a run leaves behind: CSV rows of snapshots, and its metrics in a JSON record.
 //
 // CSV columns (SI units; f is the force of the arm on the wall, MODEL.md's sign):
 //   t,x,y,xd,yd,xr,yr,fx,fy,q1,q2,dq1,dq2,u1,u2,vx,vy,ex,ey,penetration,contact,out_of_reach,
@@ -12,6 +12,7 @@
 #include <string>
 #include <string_view>
 
+#include "implab/metrics.h"
 #include "implab/scenario_io.h"
 #include "implab/simulator.h"
 
@@ -20,25 +21,17 @@ namespace implab {
 std::string_view csvHeader();  // with its newline
 void appendCsvRow(std::string* out, const Snapshot& s);
 
-// Figures a user asks of a run, accumulated one snapshot at a time.
-struct RunStats {
-  double first_contact_t = -1.0;   // [s], −1 when the arm never touched the wall
-  double peak_force = 0.0;         // max |f| [N]
-  double final_force = 0.0;        // |f| at the last snapshot [N]
-  double peak_penetration = 0.0;   // max δ [m]
-  double time_out_of_reach = 0.0;  // [s]
-  void add(const Snapshot& s, double h);
-  nlohmann::ordered_json toJson() const;
-};
+// The metrics as a JSON object, one member per metricColumns() name; null for an empty value.
+nlohmann::ordered_json metricsJson(const RunMetrics& m);
 
 // Where a run's JSON record goes beside its CSV: FILE.csv → FILE.json; a name without the .csv
 // ending gets .json appended.
 std::string recordPathFor(const std::string& csv_path);
 
 // The JSON record written beside a run's CSV: the full scenario (loadable as a scenario file)
-// and the run's status, plant, steps, sample interval and summary.
+// and the run's status, plant, steps, sample interval and metrics (run.metrics).
 nlohmann::ordered_json runRecord(const Scenario& sc, bool diverged, const std::string& message,
                                  long steps, double t_end, double sample,
-                                 const std::string& csv_name, const RunStats& stats);
+                                 const std::string& csv_name, const RunMetrics& metrics);
 
 }  // namespace implab

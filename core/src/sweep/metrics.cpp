@@ -1,0 +1,148 @@
+#include "implab/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "implab/simulator.h"
+#include "implab/wall.h"
+
+namespace implab {
+
+namespace {
+// Times are k·h sums, so "t ≥ 0.5 s" and "t ≤ t_c + 0.5 s" compare with this slack [s].
+constexpr double kTimeSlack = 1e-9;
+constexpr double kImpactWindow = 0.5;   // [s] after first contact
+constexpr double kTrackingStart = 0.5;  // [s]
+constexpr double kBandRelative = 0.02;
+constexpr double kBandFloor = 0.05;  // [N]
+}  // namespace
+
+MetricSample metricSample(const Snapshot& s) {
+  MetricSample m;
+  m.step = s.step;
+  m.t = s.t;
+  m.x = s.x;
+  m.pd = s.pd;
+  m.pr = s.pr;
+  m.f = s.f;
+  m.penetration = s.penetration;
+  m.contact = s.contact;
+  m.out_of_reach = s.out_of_reach;
+  return m;
+}
+
+const char* runStatusName(RunStatus s) {
+  switch (s) {
+    case RunStatus::kOk: return "ok";
+    case RunStatus::kDiverged: return "diverged";
+    case RunStatus::kRefused: return "refused";
+  }
+  return "ok";
+}
+
+const std::vector<MetricColumn>& metricColumns() {
+  static const std::vector<MetricColumn> columns = {
+      {"first_contact_s", "s", "time of the first sample in contact (empty when never)"},
+      {"peak_force_n", "N", "max |f| over the run"},
+      {"impact_peak_n", "N", "max |f| within 0.5 s after first contact"},
+      {"final_force_n", "N", "|f| at the last sample"},
+      {"predicted_force_n", "N", "series-spring estimate Kt·Ke/(Kt+Ke)·δref at the last sample"},
+      {"final_error_n", "N", "final_force_n − predicted_force_n"},
+      {"overshoot_n", "N", "max of |f| − f_pred after first contact, floored at 0"},
+      {"settling_time_s", "s",
+       "from first contact until ||f| − f_pred| stays within max(2 %, 0.05 N) (empty: never)"},
+      {"contact_losses", "", "contact-to-free transitions after first contact"},
+      {"max_penetration_m", "m", "max penetration δ, floored at 0"},
+      {"out_of_reach_s", "s", "time the reach clamp moved the reference"},
+      {"max_tracking_error_m", "m", "max |X − Pr| from t = 0.5 s on"},
+  };
+  return columns;
+}
+
+std::optional<double> metricValue(const RunMetrics& m, const std::string& name) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const bool refused = m.status == RunStatus::kRefused;  // a refused run has no values at all
+  auto v = [&](double x) { return refused ? nan : x; };
+  auto opt = [&](const std::optional<double>& x) { return refused || !x ? nan : *x; };
+  if (name == "first_contact_s") return opt(m.first_contact_s);
+  if (name == "peak_force_n") return v(m.peak_force_n);
+  if (name == "impact_peak_n") return v(m.impact_peak_n);
+  if (name == "final_force_n") return v(m.final_force_n);
+  if (name == "predicted_force_n") return v(m.predicted_force_n);
+  if (name == "final_error_n") return v(m.final_error_n);
+  if (name == "overshoot_n") return v(m.overshoot_n);
+  if (name == "settling_time_s") return opt(m.settling_time_s);
+  if (name == "contact_losses") return v(static_cast<double>(m.contact_losses));
+  if (name == "max_penetration_m") return v(m.max_penetration_m);
+  if (name == "out_of_reach_s") return v(m.out_of_reach_s);
+  if (name == "max_tracking_error_m") return v(m.max_tracking_error_m);
+  return std::nullopt;
+}
+
+MetricsAccumulator::MetricsAccumulator(const Scenario& sc) : h_(sc.sim.step) {
+  wall_ = sc.wall.enabled;
+  if (!wall_) return;
+  n_ = wallNormal(sc.wall.normal_deg);
+  pw_ = Eigen::Vector2d(sc.wall.x, sc.wall.y);
+  const double ke = sc.wall.ke;
+  if (!sc.impedance.enabled) {
+    k_series_ = ke;  // Pr = Pd: the filter adds no compliance (Kt → ∞)
+    return;
+  }
+  // Kt is diagonal in the world frame; its stiffness along n is nᵀ diag(Kt) n.
+  const double kt = sc.impedance.kt(0) * n_(0) * n_(0) + sc.impedance.kt(1) * n_(1) * n_(1);
+  k_series_ = kt + ke > 0.0 ? kt * ke / (kt + ke) : 0.0;
+}
+
+double MetricsAccumulator::predicted(const Eigen::Vector2d& pd) const {
+  if (!wall_) return 0.0;
+  return k_series_ * std::max(0.0, -n_.dot(pd - pw_));
+}
+
+void MetricsAccumulator::add(const MetricSample& s) {
+  const double f = s.f.norm();
+  const double f_pred = predicted(s.pd);
+  any_ = true;
+  last_t_ = s.t;
+
+  m_.peak_force_n = std::max(m_.peak_force_n, f);
+  m_.final_force_n = f;
+  m_.predicted_force_n = f_pred;
+  m_.max_penetration_m = std::max(m_.max_penetration_m, s.penetration);
+  if (s.out_of_reach) ++reach_samples_;
+  if (s.t >= kTrackingStart - kTimeSlack)
+    m_.max_tracking_error_m = std::max(m_.max_tracking_error_m, (s.x - s.pr).norm());
+
+  if (!m_.first_contact_s && s.contact) m_.first_contact_s = s.t;
+  if (m_.first_contact_s) {
+    const double t_c = *m_.first_contact_s;
+    if (s.t - t_c <= kImpactWindow + kTimeSlack) m_.impact_peak_n = std::max(m_.impact_peak_n, f);
+    m_.overshoot_n = std::max(m_.overshoot_n, f - f_pred);
+    if (in_contact_ && !s.contact) ++m_.contact_losses;
+    // Settling: remember where the last unbroken in-band stretch began.
+    const bool inside = std::abs(f - f_pred) <= std::max(kBandRelative * f_pred, kBandFloor);
+    if (!inside) {
+      last_outside_ = true;
+    } else if (last_outside_ || !settle_started_) {
+      settle_start_t_ = s.t;
+      settle_started_ = true;
+      last_outside_ = false;
+    }
+  }
+  in_contact_ = s.contact;
+}
+
+RunMetrics MetricsAccumulator::finish(RunStatus status, std::string message) const {
+  RunMetrics r = m_;
+  r.status = status;
+  r.message = std::move(message);
+  r.final_error_n = r.final_force_n - r.predicted_force_n;
+  r.out_of_reach_s = static_cast<double>(reach_samples_) * h_;
+  r.settling_time_s.reset();
+  if (r.first_contact_s && settle_started_ && !last_outside_)
+    r.settling_time_s = settle_start_t_ - *r.first_contact_s;
+  return r;
+}
+
+}  // namespace implab
