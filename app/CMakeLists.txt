@@ -1,4 +1,5 @@
-add_executable(impedance-lab-cli cli_main.cpp cli.cpp)
+add_executable(impedance-lab-cli cli_main.cpp cli.cpp cli_sweep.cpp)
+target_compile_definitions(impedance-lab-cli PRIVATE IMPLAB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(impedance-lab-cli PRIVATE implab_core CLI11::CLI11 implab_warnings)
 if(IMPLAB_BUILD_UI)
   # --plot and `figure` draw with the GUI's charts, on the offscreen platform.

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <optional>
 
+#include "cli_sweep.h"
 #include "implab/atomic_file.h"
 #ifdef IMPLAB_WITH_UI
 #include <QApplication>
@@ -247,6 +248,11 @@ int main(int argc, char** argv) {
       ->required();
   figure->add_option("--out", figure_out, "Output FILE.png or FILE.svg")->required();
 
+  SweepArgs sa;
+  CLI::App* sweep = addSweepCommand(app, &sa);
+  MergeArgs ma;
+  CLI::App* merge = addMergeCommand(app, &ma);
+
   CLI::App* list = app.add_subcommand(
       "list", "List the built-in scenarios and every key with its default, unit and range");
 
@@ -258,6 +264,8 @@ int main(int argc, char** argv) {
   }
   if (*run) return runCommand(ra);
   if (*list) return listCommand();
+  if (*sweep) return sweepCommand(sa);
+  if (*merge) return mergeCommand(ma);
   if (*figure) return figureCommand(figure_name, figure_out);
   return kExitBadInput;
 }

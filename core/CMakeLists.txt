@@ -32,6 +32,10 @@ add_library(implab_core STATIC
   src/simulator.cpp
   src/stability.cpp
   src/sweep/metrics.cpp
+  src/sweep/run_sweep.cpp
+  src/sweep/sweep_csv.cpp
+  src/sweep/sweep_merge.cpp
+  src/sweep/sweep_spec.cpp
   src/trajectory.cpp
   src/wall.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)

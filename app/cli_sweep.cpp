@@ -1,0 +1,207 @@
+#include "cli_sweep.h"
+
+#include <unistd.h>
+
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <thread>
+
+#include "cli.h"
+#include "implab/atomic_file.h"
+#include "implab/run_log.h"
+#include "implab/scenario_io.h"
+#include "implab/sweep.h"
+
+#ifndef IMPLAB_VERSION
+#define IMPLAB_VERSION "unknown"
+#endif
+
+namespace implab::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Everything from the command line, checked before any file is touched; throws ScenarioError.
+SweepSpec buildSpec(const SweepArgs& a) {
+  SweepSpec spec;
+  Scenario sc = loadScenario(a.scenario);
+  for (const auto& s : a.sets) applyOverride(sc, s);
+  if (!a.plant.empty()) setParameter(sc, "sim.plant", a.plant);
+  if (a.duration) setParameter(sc, "sim.duration", *a.duration);
+  if (a.step) setParameter(sc, "sim.step", *a.step);
+  validate(sc);
+  spec.base = sc;
+  for (const auto& g : a.grids) spec.axes.push_back(parseGridSpec(g, sc));
+  if (a.seed && !a.random) throw ScenarioError("seed", "--seed is only for --random N");
+  if (a.random) {
+    spec.random = *a.random;
+    if (a.seed) {
+      const std::string& s = *a.seed;
+      const auto r = std::from_chars(s.data(), s.data() + s.size(), spec.seed);
+      if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size())
+        throw ScenarioError("seed", "--seed = '" + s + "' must be a whole number 0 to 2^64 - 1");
+    }
+  }
+  if (!a.shard.empty()) parseShard(a.shard, &spec.shard_k, &spec.shard_n);
+  if (a.jobs && *a.jobs < 1)
+    throw ScenarioError("jobs", "--jobs = " + std::to_string(*a.jobs) + " must be at least 1");
+  if (a.out.empty()) throw ScenarioError("out", "--out FILE.csv or --out - is required");
+  validateSweep(spec);
+  return spec;
+}
+
+// done/total, runs per second and ETA: on a terminal at most 10 times a second, else a line at
+// each 10 %.
+class Progress {
+ public:
+  Progress(bool enabled, bool tty) : enabled_(enabled), tty_(tty), t0_(Clock::now()) {}
+  void update(long done, long total) {
+    if (!enabled_ || total <= 0) return;
+    const auto now = Clock::now();
+    if (tty_) {
+      if (done < total && now - last_ < std::chrono::milliseconds(100)) return;
+      last_ = now;
+      std::fprintf(stderr, "\r  sweep %s", line(done, total, now).c_str());
+      if (done == total) std::fprintf(stderr, "\n");
+    } else {
+      const long decile = done * 10 / total;
+      if (decile <= decile_) return;
+      decile_ = decile;
+      std::fprintf(stderr, "  sweep %s\n", line(done, total, now).c_str());
+    }
+  }
+
+ private:
+  std::string line(long done, long total, Clock::time_point now) const {
+    const double s = std::chrono::duration<double>(now - t0_).count();
+    const double rate = s > 0 ? done / s : 0.0;
+    char buf[160];
+    if (rate > 0 && done < total)
+      std::snprintf(buf, sizeof buf, "%ld/%ld runs, %.1f runs/s, ETA %.0f s   ", done, total, rate,
+                    (total - done) / rate);
+    else
+      std::snprintf(buf, sizeof buf, "%ld/%ld runs, %.1f runs/s            ", done, total, rate);
+    return buf;
+  }
+  bool enabled_, tty_;
+  Clock::time_point t0_, last_{};
+  long decile_ = 0;
+};
+
+}  // namespace
+
+CLI::App* addSweepCommand(CLI::App& app, SweepArgs* a) {
+  CLI::App* c = app.add_subcommand(
+      "sweep",
+      "Run a scenario over a grid or random points of parameters; one CSV row of metrics "
+      "per run");
+  c->add_option("--scenario", a->scenario, "Built-in scenario name or a scenario .json file")
+      ->capture_default_str();
+  c->add_option("--set", a->sets, "Override a parameter of the base, KEY=VALUE (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  c->add_option("--plant", a->plant, "Plant: analytic or box2d")
+      ->check(CLI::IsMember({"analytic", "box2d"}));
+  c->add_option("--duration", a->duration, "Run length of each run [s]");
+  c->add_option("--step", a->step, "Fixed step h [s]");
+  c->add_option("--grid", a->grids,
+                "KEY=START:STOP:COUNT (linear), KEY=log:START:STOP:COUNT, KEY=[V1,V2,...]; "
+                "several make the product, the last varying fastest")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  c->add_option("--random", a->random, "N random points drawn from the grids' ranges instead");
+  c->add_option("--seed", a->seed, "Seed of --random (a whole number; default 0)");
+  c->add_option("--jobs", a->jobs, "Worker threads (default: the hardware threads)");
+  c->add_option("--shard", a->shard, "K/N: run only the rows with run % N == K - 1");
+  c->add_flag("--quiet,-q", a->quiet, "No progress and no summary (errors are still printed)");
+  c->add_option("--out", a->out, "Output FILE.csv (its record beside it as FILE.json) or -");
+  return c;
+}
+
+CLI::App* addMergeCommand(CLI::App& app, MergeArgs* a) {
+  CLI::App* c =
+      app.add_subcommand("merge", "Put the CSVs of a sharded sweep back together, in run order");
+  c->add_option("shards", a->shards, "The shards' CSV files (each with its .json beside it)")
+      ->required();
+  c->add_option("--out", a->out, "Output FILE.csv or -")->required();
+  return c;
+}
+
+int sweepCommand(const SweepArgs& a) {
+  SweepSpec spec;
+  try {
+    spec = buildSpec(a);
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
+    return kExitBadInput;
+  }
+  const bool to_stdout = a.out == "-";
+  std::unique_ptr<AtomicFile> file;
+  try {
+    if (!to_stdout) file = std::make_unique<AtomicFile>(a.out);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "impedance-lab-cli: --out: %s\n", e.what());
+    return kExitWriteFailed;
+  }
+
+  std::string buf = sweepCsvHeader(spec);
+  auto flush = [&] {
+    if (file) {
+      file->write(buf);
+    } else if (std::fwrite(buf.data(), 1, buf.size(), stdout) != buf.size()) {
+      throw std::runtime_error("cannot write to standard output");
+    }
+    buf.clear();
+  };
+  SweepOptions opts;
+  opts.jobs = a.jobs.value_or(0);
+  Progress progress(!a.quiet, ::isatty(STDERR_FILENO) != 0);
+  opts.on_row = [&](const SweepRow& row) {
+    appendSweepCsvRow(&buf, row);
+    if (buf.size() > (1 << 16)) flush();
+  };
+  opts.on_progress = [&](long done, long total) { progress.update(done, total); };
+
+  const auto t0 = Clock::now();
+  try {
+    const SweepSummary s = runSweep(spec, opts);
+    flush();
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (file) {
+      const auto record = sweepRecord(spec, s, std::filesystem::path(a.out).filename().string(),
+                                      IMPLAB_VERSION, wall);
+      // The record first: a CSV never stands without the parameters that made it.
+      writeFileAtomically(recordPathFor(a.out), record.dump(2) + "\n");
+      file->commit();
+    } else if (std::fflush(stdout) != 0) {
+      throw std::runtime_error("cannot write to standard output");
+    }
+    if (!a.quiet)
+      std::fprintf(stderr,
+                   "sweep: %ld runs (%ld ok, %ld diverged, %ld refused) in %.3f s, %.1f runs/s\n",
+                   s.done, s.ok, s.diverged, s.refused, wall, wall > 0 ? s.done / wall : 0.0);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
+    return kExitWriteFailed;
+  }
+  return kExitOk;
+}
+
+int mergeCommand(const MergeArgs& a) {
+  try {
+    mergeSweepShards(a.shards, a.out, IMPLAB_VERSION);
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
+    return kExitWriteFailed;
+  }
+  return kExitOk;
+}
+
+}  // namespace implab::cli

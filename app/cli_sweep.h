@@ -1,0 +1,36 @@
+// `impedance-lab-cli sweep` and `merge`: many runs of a scenario reduced to their metrics, one CSV
+// row per run (core/include/implab/sweep.h does the work; this is the command line around it).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace implab::cli {
+
+struct SweepArgs {
+  std::string scenario = "paper";
+  std::vector<std::string> sets;
+  std::string plant;
+  std::optional<double> duration, step;
+  std::vector<std::string> grids;
+  std::optional<long> random;
+  std::optional<std::string> seed;
+  std::optional<int> jobs;
+  std::string shard;
+  bool quiet = false;
+  std::string out;
+};
+
+struct MergeArgs {
+  std::vector<std::string> shards;
+  std::string out;
+};
+
+CLI::App* addSweepCommand(CLI::App& app, SweepArgs* a);
+CLI::App* addMergeCommand(CLI::App& app, MergeArgs* a);
+int sweepCommand(const SweepArgs& a);
+int mergeCommand(const MergeArgs& a);
+
+}  // namespace implab::cli

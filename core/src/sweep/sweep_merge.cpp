@@ -1,0 +1,200 @@
+// `merge`: shard CSVs back into one, in run order, streaming (two passes: check, then write).
+#include <charconv>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "implab/atomic_file.h"
+#include "implab/run_log.h"
+#include "implab/sweep.h"
+
+namespace implab {
+
+namespace {
+
+[[noreturn]] void refuse(const std::string& msg) { throw ScenarioError("merge", "merge: " + msg); }
+
+// One CSV record per call (RFC 4180: a quoted field may hold line breaks), without its newline.
+bool readRecord(std::istream& in, std::string* rec) {
+  rec->clear();
+  std::string line;
+  if (!std::getline(in, line)) return false;
+  *rec = line;
+  auto quotes = [](const std::string& s) {
+    size_t n = 0;
+    for (char c : s) n += c == '"';
+    return n;
+  };
+  size_t q = quotes(line);
+  while (q % 2 == 1 && std::getline(in, line)) {
+    *rec += '\n';
+    *rec += line;
+    q += quotes(line);
+  }
+  return true;
+}
+
+long runOf(const std::string& rec, const std::string& file) {
+  long r = -1;
+  const auto comma = rec.find(',');
+  const auto res = std::from_chars(
+      rec.data(), rec.data() + (comma == std::string::npos ? rec.size() : comma), r);
+  if (res.ec != std::errc() || r < 0)
+    refuse("'" + file + "': a row does not start with a run index");
+  return r;
+}
+
+struct Shard {
+  std::string path;
+  std::unique_ptr<std::ifstream> in;
+  std::string head;  // the current record
+  long run = -1;     // its run index; -1 at the end
+  void advance() { run = readRecord(*in, &head) ? runOf(head, path) : -1; }
+};
+
+std::vector<Shard> openShards(const std::vector<std::string>& paths, std::string* header) {
+  std::vector<Shard> shards;
+  for (const auto& p : paths) {
+    Shard s;
+    s.path = p;
+    s.in = std::make_unique<std::ifstream>(p, std::ios::binary);
+    if (!*s.in) refuse("cannot read '" + p + "'");
+    std::string h;
+    if (!readRecord(*s.in, &h)) refuse("'" + p + "' is empty");
+    if (header->empty()) *header = h;
+    if (h != *header)
+      refuse("'" + p + "' has other columns than '" + paths.front() + "': not the same sweep");
+    s.advance();
+    shards.push_back(std::move(s));
+  }
+  return shards;
+}
+
+// Walks the shards in run order, calling emit for each record; refuses a gap or a duplicate.
+template <class Emit>
+void walk(std::vector<Shard>& shards, long runs, Emit emit) {
+  for (long r = 0; r < runs; ++r) {
+    Shard* from = nullptr;
+    for (auto& s : shards) {
+      if (s.run >= 0 && s.run < r)
+        refuse("'" + s.path + "': row " + std::to_string(s.run) + " is duplicated or out of order");
+      if (s.run == r) {
+        if (from)
+          refuse("row " + std::to_string(r) + " is in both '" + from->path + "' and '" + s.path +
+                 "'");
+        from = &s;
+      }
+    }
+    if (!from)
+      refuse("row " + std::to_string(r) + " of " + std::to_string(runs) +
+             " is missing (a shard not given, or cut short?)");
+    emit(from->head);
+    from->advance();
+  }
+  for (auto& s : shards)
+    if (s.run >= 0)
+      refuse("'" + s.path + "': row " + std::to_string(s.run) + " is beyond the sweep's " +
+             std::to_string(runs) + " runs or repeated");
+}
+
+}  // namespace
+
+MergeSummary mergeSweepShards(const std::vector<std::string>& paths, const std::string& out,
+                              const std::string& version) {
+  if (paths.empty()) refuse("no shard given");
+  // The records: one sweep (same identity), one shard count, each shard once.
+  nlohmann::ordered_json identity;
+  long shard_n = 0;
+  double wall = 0.0;
+  std::vector<long> seen;
+  nlohmann::ordered_json sources = nlohmann::ordered_json::array();
+  for (const auto& p : paths) {
+    const std::string rp = recordPathFor(p);
+    std::ifstream in(rp, std::ios::binary);
+    if (!in)
+      refuse("'" + p + "' has no record '" + rp + "' beside it: cannot tell which sweep it is");
+    nlohmann::ordered_json rec;
+    try {
+      rec = nlohmann::ordered_json::parse(in);
+    } catch (const std::exception& e) {
+      refuse("'" + rp + "' is not a sweep record: " + e.what());
+    }
+    if (!rec.contains("sweep") || !rec.contains("output") || !rec["output"].contains("shard"))
+      refuse("'" + rp + "' is not a sweep record");
+    if (identity.is_null()) identity = rec["sweep"];
+    if (rec["sweep"] != identity)
+      refuse("'" + p + "' is from another sweep than '" + paths.front() +
+             "' (base scenario, grid, random, seed or version of the columns differ)");
+    long k = 0, n = 0;
+    try {
+      parseShard(rec["output"]["shard"].get<std::string>(), &k, &n);
+    } catch (const std::exception&) {
+      refuse("'" + rp + "' has no valid shard K/N");
+    }
+    if (shard_n == 0) shard_n = n;
+    if (n != shard_n)
+      refuse("'" + p + "' is shard " + std::to_string(k) + "/" + std::to_string(n) +
+             ", the others are of " + std::to_string(shard_n));
+    for (long s : seen)
+      if (s == k)
+        refuse("shard " + std::to_string(k) + "/" + std::to_string(n) + " is given twice");
+    seen.push_back(k);
+    if (rec["output"].contains("wall_clock_s") && rec["output"]["wall_clock_s"].is_number())
+      wall += rec["output"]["wall_clock_s"].get<double>();
+    sources.push_back(std::filesystem::path(p).filename().string());
+  }
+  if (!identity.contains("runs") || !identity["runs"].is_number_integer())
+    refuse("the records do not say how many runs the sweep has");
+  const long runs = identity["runs"].get<long>();
+
+  // Pass 1: check every row is there once, before anything is written.
+  std::string header;
+  {
+    auto shards = openShards(paths, &header);
+    walk(shards, runs, [](const std::string&) {});
+  }
+  // Pass 2: write.
+  MergeSummary summary;
+  std::string h2;
+  auto shards = openShards(paths, &h2);
+  const bool to_stdout = out == "-";
+  std::unique_ptr<AtomicFile> file;
+  if (!to_stdout) file = std::make_unique<AtomicFile>(out);
+  std::string buf = header + "\n";
+  auto flush = [&] {
+    if (file) {
+      file->write(buf);
+    } else if (std::fwrite(buf.data(), 1, buf.size(), stdout) != buf.size()) {
+      throw std::runtime_error("cannot write to standard output");
+    }
+    buf.clear();
+  };
+  walk(shards, runs, [&](const std::string& rec) {
+    buf += rec;
+    buf += '\n';
+    ++summary.rows;
+    if (buf.size() > (1 << 16)) flush();
+  });
+  flush();
+  nlohmann::ordered_json record;
+  record["sweep"] = identity;
+  nlohmann::ordered_json o;
+  o["shard"] = "1/1";
+  o["csv"] = to_stdout ? "-" : std::filesystem::path(out).filename().string();
+  o["rows"] = summary.rows;
+  o["merged_from"] = sources;
+  o["version"] = version;
+  o["wall_clock_s"] = wall;  // the shards' sum
+  record["output"] = o;
+  summary.record = record;
+  if (file) {
+    writeFileAtomically(recordPathFor(out), record.dump(2) + "\n");
+    file->commit();
+  } else if (std::fflush(stdout) != 0) {
+    throw std::runtime_error("cannot write to standard output");
+  }
+  return summary;
+}
+
+}  // namespace implab
