@@ -319,7 +319,7 @@ std::vector<Row> parseCsv(const std::string& csv) {
   return rows;
 }
 
-void bruteForce(const Scenario& sc) {
+void bruteForce(const Scenario& sc, RunMetrics* out = nullptr) {
   const double h = sc.sim.step;
   RunResult r;
   const std::vector<Snapshot> snaps = test::runRows(sc, h, &r);
@@ -372,6 +372,7 @@ void bruteForce(const Scenario& sc) {
     }
   }
   const RunMetrics& m = r.metrics;
+  if (out) *out = m;
   EXPECT_EQ(m.first_contact_s.has_value(), first >= 0);
   if (first >= 0) {
     EXPECT_EQ(*m.first_contact_s, rows[first].t);
@@ -393,12 +394,15 @@ void bruteForce(const Scenario& sc) {
 }
 
 TEST(Metrics, BruteForceOverThePaperRun) {
-  // The paper's loop with the ramp starting 1 cm from the wall: contact at ≈ 0.7 s, the impact
-  // and the settling within a short run.
+  // The paper's loop with the ramp starting 1 cm from the wall: contact at ≈ 0.7 s and the impact
+  // within a short run. The ramp keeps pushing, so ||f| − f_pred| stays above the band: unsettled.
   Scenario sc = builtinScenario("paper");
   sc.trajectory.x0 = 0.19;
-  sc.sim.duration = 3.0;
-  bruteForce(sc);
+  sc.sim.duration = 2.0;
+  RunMetrics m;
+  bruteForce(sc, &m);
+  EXPECT_TRUE(m.first_contact_s.has_value());
+  EXPECT_FALSE(m.settling_time_s.has_value());
 }
 
 TEST(Metrics, BruteForceOverAStiffBouncyWall) {
@@ -408,7 +412,10 @@ TEST(Metrics, BruteForceOverAStiffBouncyWall) {
   sc.wall.be = 0.0;
   sc.impedance.dt = Eigen::Vector2d(0.5, 0.5);
   sc.sim.duration = 2.0;
-  bruteForce(sc);
+  RunMetrics m;
+  bruteForce(sc, &m);
+  EXPECT_GT(m.contact_losses, 0);              // the cases are exercised: bounces,
+  EXPECT_TRUE(m.settling_time_s.has_value());  // and a settled force
 }
 
 TEST(Metrics, BruteForceOutOfReach) {
