@@ -9,7 +9,7 @@ add_custom_target(implab_version
   COMMENT "Version header (git describe)"
   VERBATIM)
 
-add_executable(impedance-lab-cli cli_main.cpp cli.cpp)
+add_executable(impedance-lab-cli cli_main.cpp cli.cpp cli_sweep.cpp)
 target_link_libraries(impedance-lab-cli PRIVATE implab_core CLI11::CLI11 implab_warnings)
 target_include_directories(impedance-lab-cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(impedance-lab-cli implab_version)

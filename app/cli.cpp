@@ -10,6 +10,7 @@
 #include <iostream>
 #include <optional>
 
+#include "cli_sweep.h"
 #include "implab/atomic_file.h"
 #ifdef IMPLAB_WITH_UI
 #include <QApplication>
@@ -82,19 +83,17 @@ Scenario buildScenario(const RunArgs& a) {
 }
 
 void printSummary(const Scenario& sc, const RunResult& r, double wall_s) {
-  const RunStats& s = r.stats;
   std::fprintf(stderr, "%s on the %s plant: %ld steps of %g s, t = 0 to %.6g s%s\n",
                sc.name.c_str(), plantDescription(sc).c_str(), r.steps, sc.sim.step, r.t_end,
                r.diverged ? " (DIVERGED)" : "");
-  if (s.first_contact_t >= 0.0)
-    std::fprintf(stderr, "  first contact      %.4f s\n", s.first_contact_t);
-  else
-    std::fprintf(stderr, "  first contact      none\n");
-  std::fprintf(stderr, "  peak |f|           %.4f N\n", s.peak_force);
-  std::fprintf(stderr, "  final |f|          %.4f N\n", s.final_force);
-  std::fprintf(stderr, "  peak penetration   %.4f mm\n", 1e3 * s.peak_penetration);
-  std::fprintf(stderr, "  out of reach       %.4f s\n", s.time_out_of_reach);
-  std::fprintf(stderr, "  wall clock         %.3f s (real-time factor %.1fx)\n", wall_s,
+  for (const auto& c : metricColumns()) {
+    const double v = *metricValue(r.metrics, c.name);
+    if (std::isnan(v))
+      std::fprintf(stderr, "  %-22s none\n", c.name);
+    else
+      std::fprintf(stderr, "  %-22s %.6g %s\n", c.name, v, c.unit);
+  }
+  std::fprintf(stderr, "  wall clock             %.3f s (real-time factor %.1fx)\n", wall_s,
                wall_s > 0 ? r.t_end / wall_s : 0.0);
   if (r.diverged) std::fprintf(stderr, "%s\n", r.message.c_str());
 }
@@ -239,7 +238,7 @@ int runCommand(const RunArgs& a) {
                                    : to_stdout   ? "-"
                                                  : std::filesystem::path(a.csv).filename().string();
       nlohmann::ordered_json record =
-          runRecord(sc, r.diverged, r.message, r.steps, r.t_end, a.sample, csv_name, r.stats);
+          runRecord(sc, r.diverged, r.message, r.steps, r.t_end, a.sample, csv_name, r.metrics);
       record["run"]["wall_clock_s"] = wall_s;
       record["run"]["real_time_factor"] = wall_s > 0 ? r.t_end / wall_s : 0.0;
       if (comparison) record["compare"] = comparisonJson(*comparison, a);
@@ -462,6 +461,11 @@ int main(int argc, char** argv) {
       ->required();
   figure->add_option("--out", figure_out, "Output FILE.png or FILE.svg")->required();
 
+  SweepArgs sa;
+  CLI::App* sweep = addSweepCommand(app, &sa);
+  MergeArgs ma;
+  CLI::App* merge = addMergeCommand(app, &ma);
+
   CLI::App* list = app.add_subcommand(
       "list", "List the built-in scenarios and every key with its default, unit and range");
 
@@ -474,6 +478,8 @@ int main(int argc, char** argv) {
   if (*run) return runCommand(ra);
   if (*measure) return measureCommand(ma);
   if (*list) return listCommand();
+  if (*sweep) return sweepCommand(sa);
+  if (*merge) return mergeCommand(ma);
   if (*figure) return figureCommand(figure_name, figure_out);
   return kExitBadInput;
 }

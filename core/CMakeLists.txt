@@ -31,6 +31,11 @@ add_library(implab_core STATIC
   src/sim_runner.cpp
   src/simulator.cpp
   src/stability.cpp
+  src/sweep/metrics.cpp
+  src/sweep/run_sweep.cpp
+  src/sweep/sweep_csv.cpp
+  src/sweep/sweep_merge.cpp
+  src/sweep/sweep_spec.cpp
   src/trajectory.cpp
   src/wall.cpp
   src/compare/reference_curve.cpp

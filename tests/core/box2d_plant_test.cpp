@@ -198,7 +198,7 @@ TEST(Box2DPlant, RigidWallHoldsTheFaceAndTheTargetSpringSetsTheForce) {
   };
   Simulator sim(sc);
   const RunResult r = runToEnd(sim, opts);
-  EXPECT_NEAR(r.stats.first_contact_t, 5.0, 0.01);
+  EXPECT_NEAR(r.metrics.first_contact_s.value_or(-1.0), 5.0, 0.01);
   EXPECT_GT(double(touching) / double(samples), 0.99) << touching << " of " << samples;
   EXPECT_LT(double(after_dropout), 0.05 * double(checked + after_dropout));
 }
