@@ -31,6 +31,7 @@ add_library(implab_core STATIC
   src/sim_runner.cpp
   src/simulator.cpp
   src/stability.cpp
+  src/sweep/stability_map.cpp
   src/trajectory.cpp
   src/wall.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)

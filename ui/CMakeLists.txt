@@ -11,6 +11,7 @@ qt_add_library(implab_ui STATIC
   parameter_panel.cpp parameter_panel.h
   plot_panel.cpp plot_panel.h
   stability_panel.cpp stability_panel.h
+  sweep_map_view.cpp sweep_map_view.h
   view_transform.h)
 target_include_directories(implab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(implab_ui PUBLIC implab_core Qt6::Widgets Qt6::Charts Qt6::Svg
