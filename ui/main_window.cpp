@@ -37,6 +37,7 @@
 #include "parameter_panel.h"
 #include "plot_panel.h"
 #include "stability_panel.h"
+#include "sweep_panel.h"
 
 namespace implab::ui {
 
@@ -129,6 +130,15 @@ void MainWindow::buildLayout() {
   dock->setWidget(scroll);
   dock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
   addDockWidget(Qt::LeftDockWidgetArea, dock);
+
+  // The sweep panel: a dock of its own, closed until asked for (View > Sweep, Ctrl+M).
+  sweep_ = new SweepPanel(this);
+  sweep_dock_ = new QDockWidget(tr("Sweep"), this);
+  sweep_dock_->setObjectName("sweep");
+  sweep_dock_->setWidget(sweep_);
+  addDockWidget(Qt::RightDockWidgetArea, sweep_dock_);
+  sweep_dock_->hide();
+  connect(sweep_, &SweepPanel::pointChosen, this, &MainWindow::apply);
 
   st_time_ = new QLabel(this);
   st_rtf_ = new QLabel(this);
@@ -224,6 +234,11 @@ void MainWindow::buildActions() {
   }
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->addAction(fit);
+  QAction* sweep = sweep_dock_->toggleViewAction();
+  sweep->setText(tr("Sweep map"));
+  sweep->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_M));
+  addAction(sweep);
+  view->addAction(sweep);
   view->addAction(dark_action_);
   QMenu* helpm = menuBar()->addMenu(tr("&Help"));
   helpm->addAction(help);
@@ -249,6 +264,7 @@ void MainWindow::showScenario(const Scenario& sc) {
   view_->setScenario(sc);
   plots_->setScenario(sc);
   stability_->setScenario(sc);
+  sweep_->setLiveScenario(sc);
 }
 
 bool MainWindow::apply(const Scenario& sc) {

@@ -12,6 +12,7 @@
 #include "implab/sim_runner.h"
 
 class QAction;
+class QDockWidget;
 class QLabel;
 class QTimer;
 
@@ -22,6 +23,7 @@ class HelpOverlay;
 class ParameterPanel;
 class PlotPanel;
 class StabilityPanel;
+class SweepPanel;
 
 struct ExportRequest {
   QString folder, name;  // files are <folder>/<name>.csv, <name>.json, <name>-plots.png, ...
@@ -59,6 +61,7 @@ class MainWindow : public QMainWindow {
   ParameterPanel* parameters() const { return params_; }
   PlotPanel* plots() const { return plots_; }
   StabilityPanel* stability() const { return stability_; }
+  SweepPanel* sweep() const { return sweep_; }
   const std::deque<Snapshot>& recorded() const { return record_; }
   const std::vector<double>& frameMilliseconds() const { return frame_ms_; }
   bool bannerVisible() const;
@@ -84,6 +87,8 @@ class MainWindow : public QMainWindow {
   ArmView* view_ = nullptr;
   ParameterPanel* params_ = nullptr;
   StabilityPanel* stability_ = nullptr;
+  SweepPanel* sweep_ = nullptr;
+  QDockWidget* sweep_dock_ = nullptr;
   PlotPanel* plots_ = nullptr;
   HelpOverlay* help_ = nullptr;
   QWidget* banner_ = nullptr;

@@ -1,0 +1,188 @@
+// The sweep panel as a user drives it: a small map fills in with the same numbers as the
+// single-run path, its CSV export is the CLI's sweep output byte for byte, a click loads the
+// cell's point into the live run, Cancel stops a long sweep, the figure exports decode.
+#include "sweep_panel.h"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <QApplication>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QElapsedTimer>
+#include <QFile>
+#include <QImage>
+#include <QLineEdit>
+#include <QSpinBox>
+#include <QSvgRenderer>
+#include <QTemporaryDir>
+#include <QThread>
+#include <functional>
+
+#include "implab/scenario_io.h"
+#include "main_window.h"
+#include "sweep_map_view.h"
+
+namespace implab::ui {
+namespace {
+
+bool waitUntil(const std::function<bool()>& pred, int timeout_ms = 60000) {
+  QElapsedTimer t;
+  t.start();
+  while (!pred()) {
+    if (t.elapsed() > timeout_ms) return false;
+    QApplication::processEvents(QEventLoop::AllEvents, 5);
+    QThread::msleep(2);
+  }
+  return true;
+}
+
+void setAxis(const SweepPanel::AxisControls& a, const QString& key, const QString& from,
+             const QString& to, bool log, int count) {
+  a.key->setCurrentIndex(a.key->findText(key));
+  a.start->setText(from);
+  a.stop->setText(to);
+  a.scale->setCurrentIndex(log ? 1 : 0);
+  a.count->setValue(count);
+}
+
+// A 3 × 2 map of short runs: Kt (X, log) × Ke (Y, linear).
+void smallSweep(SweepPanel& p) {
+  setAxis(p.xControls(), "impedance.kt", "30", "300", true, 3);
+  setAxis(p.yControls(), "wall.ke", "1000", "5000", false, 2);
+  p.duration()->setValue(0.3);
+}
+
+std::string readFile(const QString& path) {
+  QFile f(path);
+  if (!f.open(QIODevice::ReadOnly)) return {};
+  return f.readAll().toStdString();
+}
+
+TEST(SweepPanel, MapFillsWithTheSingleRunPathsNumbers) {
+  SweepPanel p;
+  Scenario live = builtinScenario("paper");
+  live.trajectory.x0 = 0.199;  // starts 1 mm from the wall, so 0.3 s runs touch it
+  p.setLiveScenario(live);
+  smallSweep(p);
+  ASSERT_TRUE(p.startSweep());
+  ASSERT_TRUE(waitUntil([&] { return !p.running(); }));
+  p.poll();
+  ASSERT_EQ(p.rows().size(), 6u);
+  EXPECT_EQ(p.map()->cellsDone(), 6);
+  const double kts[] = {30, std::sqrt(30.0 * 300.0), 300}, kes[] = {1000, 5000};
+  for (int iy = 0; iy < 2; ++iy) {
+    for (int ix = 0; ix < 3; ++ix) {
+      const auto& row = p.rows()[size_t(iy * 3 + ix)];
+      ASSERT_TRUE(row.has_value());
+      // The second path: the scenario built by hand and run alone.
+      Scenario sc = live;
+      sc.sim.duration = 0.3;
+      sc.impedance.kt = Eigen::Vector2d::Constant(kts[ix]);
+      sc.wall.ke = kes[iy];
+      const RunMetrics alone = runMetrics(sc);
+      EXPECT_NEAR(row->metrics.peak_force_n, alone.peak_force_n, 1e-9 * (1 + alone.peak_force_n));
+      EXPECT_EQ(row->metrics.status, RunStatus::kOk);
+      ASSERT_TRUE(row->metrics.first_contact_s.has_value());
+    }
+  }
+}
+
+TEST(SweepPanel, CsvExportIsTheClisSweepByteForByte) {
+  SweepPanel p;
+  p.setLiveScenario(builtinScenario("paper"));
+  smallSweep(p);
+  ASSERT_TRUE(p.startSweep());
+  ASSERT_TRUE(waitUntil([&] { return !p.running(); }));
+  p.poll();
+  QTemporaryDir dir;
+  const QString gui = dir.filePath("gui.csv"), cli = dir.filePath("cli.csv");
+  p.exportCsv(gui);
+  // The map's Y axis is the first grid (slowest), X the last (fastest).
+  const std::string cmd = std::string(IMPLAB_CLI) +
+                          " sweep -q --scenario paper --duration 0.3 --grid wall.ke=1000:5000:2"
+                          " --grid impedance.kt=log:30:300:3 --out " +
+                          cli.toStdString();
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << cmd;
+  const std::string a = readFile(gui), b = readFile(cli);
+  ASSERT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+}
+
+TEST(SweepPanel, ClickingACellLoadsItsPointIntoTheLiveRun) {
+  MainWindow::Options o;
+  o.scenario = builtinScenario("paper");
+  o.use_settings = false;
+  o.start_paused = true;
+  MainWindow w(o);
+  w.resize(1600, 1000);
+  w.show();
+  SweepPanel& p = *w.sweep();
+  smallSweep(p);
+  ASSERT_TRUE(p.startSweep());
+  ASSERT_TRUE(waitUntil([&] { return !p.running(); }));
+  p.poll();
+  // The cell's centre on screen, from the map's own geometry: X index 2, Y index 1.
+  SweepMapView* map = p.map();
+  map->resize(600, 500);
+  std::optional<QPoint> target;
+  for (int y = 0; y < map->height() && !target; y += 2)
+    for (int x = 0; x < map->width() && !target; x += 2)
+      if (map->cellAt(QPointF(x, y)) == QPoint(2, 1)) target = QPoint(x + 6, y + 6);
+  ASSERT_TRUE(target.has_value());
+  QMouseEvent press(QEvent::MouseButtonPress, QPointF(*target), map->mapToGlobal(QPointF(*target)),
+                    Qt::LeftButton, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(map, &press);
+  w.runner().sync();
+  const Scenario applied = w.runner().appliedScenario();
+  EXPECT_DOUBLE_EQ(applied.impedance.kt(0), 300.0);
+  EXPECT_DOUBLE_EQ(applied.impedance.kt(1), 300.0);
+  EXPECT_DOUBLE_EQ(applied.wall.ke, 5000.0);
+  EXPECT_DOUBLE_EQ(applied.impedance.dt(0), 2.0);  // the rest is the live run's
+}
+
+TEST(SweepPanel, CancelStopsALongSweepSoon) {
+  SweepPanel p;
+  p.setLiveScenario(builtinScenario("paper"));
+  setAxis(p.xControls(), "impedance.kt", "10", "1000", true, 40);
+  setAxis(p.yControls(), "wall.ke", "100", "100000", true, 40);
+  p.duration()->setValue(15.0);
+  ASSERT_TRUE(p.startSweep());
+  ASSERT_TRUE(p.running());
+  p.cancelSweep();
+  // A liveness bound, not a speed figure: one chunk in flight per worker at most.
+  ASSERT_TRUE(waitUntil([&] { return !p.running(); }, 60000));
+  p.poll();
+  long done = 0;
+  for (const auto& r : p.rows()) done += r.has_value();
+  EXPECT_LT(done, 1600);
+}
+
+TEST(SweepPanel, BadRangeIsRefusedAndNothingRuns) {
+  SweepPanel p;
+  p.setLiveScenario(builtinScenario("paper"));
+  setAxis(p.xControls(), "impedance.kt", "-5", "100", true, 4);  // log of a negative start
+  EXPECT_FALSE(p.startSweep());
+  EXPECT_FALSE(p.running());
+  EXPECT_EQ(p.spec(), nullptr);
+}
+
+TEST(SweepPanel, FigureExportsDecode) {
+  SweepPanel p;
+  p.setLiveScenario(builtinScenario("paper"));
+  smallSweep(p);
+  ASSERT_TRUE(p.startSweep());
+  ASSERT_TRUE(waitUntil([&] { return !p.running(); }));
+  p.poll();
+  QTemporaryDir dir;
+  p.exportFigure(dir.filePath("map.png"));
+  p.exportFigure(dir.filePath("map.svg"));
+  QImage img(dir.filePath("map.png"));
+  EXPECT_EQ(img.size(), QSize(1100, 900));
+  QSvgRenderer svg(dir.filePath("map.svg"));
+  EXPECT_TRUE(svg.isValid());
+}
+
+}  // namespace
+}  // namespace implab::ui
