@@ -35,17 +35,6 @@ struct RunArgs {
   bool quiet = false;
 };
 
-#ifdef IMPLAB_WITH_UI
-// Charts need a QApplication; headless, on the offscreen platform unless one is chosen.
-std::unique_ptr<QApplication> headlessApp() {
-  static int argc = 1;
-  static char name[] = "impedance-lab-cli";
-  static char* argv[] = {name, nullptr};
-  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-  return std::make_unique<QApplication>(argc, argv);
-}
-#endif
-
 bool figurePathOk(const std::string& path) {
   const auto ext = std::filesystem::path(path).extension();
   return ext == ".png" || ext == ".svg";
@@ -154,7 +143,7 @@ int runCommand(const RunArgs& a) {
     }
 #ifdef IMPLAB_WITH_UI
     if (!a.plot.empty()) {
-      auto qapp = headlessApp();
+      auto qapp = ui::headlessApplication();
       ui::writeRunFigure(QString::fromStdString(a.plot), sc, plot_rows);
     }
 #endif
@@ -178,7 +167,7 @@ int figureCommand(const std::string& which, const std::string& out) {
   }
 #ifdef IMPLAB_WITH_UI
   try {
-    auto qapp = headlessApp();
+    auto qapp = ui::headlessApplication();
     ui::writePaperFigure(QString::fromStdString(out));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());

@@ -14,6 +14,11 @@
 #include "implab/run_log.h"
 #include "implab/scenario_io.h"
 #include "implab/sweep.h"
+#ifdef IMPLAB_WITH_UI
+#include <QApplication>
+
+#include "figure.h"
+#endif
 
 #ifndef IMPLAB_VERSION
 #define IMPLAB_VERSION "unknown"
@@ -24,6 +29,34 @@ namespace implab::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// --plot --map: two swept keys give a heatmap, one a line; anything else is refused up front.
+void checkPlot(const SweepArgs& a, const SweepSpec& spec) {
+  if (a.plot.empty() && a.map.empty()) return;
+  if (a.plot.empty()) throw ScenarioError("map", "--map needs --plot FILE.png|FILE.svg");
+  const auto ext = std::filesystem::path(a.plot).extension();
+  if (ext != ".png" && ext != ".svg")
+    throw ScenarioError("plot", "--plot = '" + a.plot + "' must end in .png or .svg");
+  std::string names;
+  for (const MetricColumn& c : metricColumns())
+    names += std::string(names.empty() ? "" : ", ") + c.name;
+  if (a.map.empty()) throw ScenarioError("map", "--plot needs --map METRIC, one of " + names);
+  if (!metricValue(RunMetrics{}, a.map))
+    throw ScenarioError("map", "--map = '" + a.map + "' is not a metric: use one of " + names);
+  if (spec.random)
+    throw ScenarioError("plot", "--plot draws a grid; --random points have no map (drop --plot)");
+  if (spec.axes.size() > 2)
+    throw ScenarioError("plot", "--plot draws one swept key (a line) or two (a heatmap), not " +
+                                    std::to_string(spec.axes.size()));
+  for (const SweepAxis& ax : spec.axes)
+    for (long i = 0; i < ax.size(); ++i)
+      if (!ax.value(i).is_number())
+        throw ScenarioError("plot", "--plot needs numeric values; " + ax.key + " has '" +
+                                        sweepValueText(ax.value(i)) + "'");
+#ifndef IMPLAB_WITH_UI
+  throw ScenarioError("plot", "--plot needs the Qt build (this one was built without Qt)");
+#endif
+}
 
 // Everything from the command line, checked before any file is touched; throws ScenarioError.
 SweepSpec buildSpec(const SweepArgs& a) {
@@ -51,6 +84,7 @@ SweepSpec buildSpec(const SweepArgs& a) {
     throw ScenarioError("jobs", "--jobs = " + std::to_string(*a.jobs) + " must be at least 1");
   if (a.out.empty()) throw ScenarioError("out", "--out FILE.csv or --out - is required");
   validateSweep(spec);
+  checkPlot(a, spec);
   return spec;
 }
 
@@ -119,6 +153,8 @@ CLI::App* addSweepCommand(CLI::App& app, SweepArgs* a) {
   c->add_option("--shard", a->shard, "K/N: run only the rows with run % N == K - 1");
   c->add_flag("--quiet,-q", a->quiet, "No progress and no summary (errors are still printed)");
   c->add_option("--out", a->out, "Output FILE.csv (its record beside it as FILE.json) or -");
+  c->add_option("--plot", a->plot, "Draw the map to FILE.png or FILE.svg (needs --map)");
+  c->add_option("--map", a->map, "The metric --plot draws, e.g. impact_peak_n");
   return c;
 }
 
@@ -160,7 +196,9 @@ int sweepCommand(const SweepArgs& a) {
   SweepOptions opts;
   opts.jobs = a.jobs.value_or(0);
   Progress progress(!a.quiet, ::isatty(STDERR_FILENO) != 0);
+  std::vector<SweepRow> plot_rows;  // kept only for --plot: a grid of one or two keys
   opts.on_row = [&](const SweepRow& row) {
+    if (!a.plot.empty()) plot_rows.push_back(row);
     appendSweepCsvRow(&buf, row);
     if (buf.size() > (1 << 16)) flush();
   };
@@ -180,6 +218,12 @@ int sweepCommand(const SweepArgs& a) {
     } else if (std::fflush(stdout) != 0) {
       throw std::runtime_error("cannot write to standard output");
     }
+#ifdef IMPLAB_WITH_UI
+    if (!a.plot.empty()) {
+      auto qapp = ui::headlessApplication();
+      ui::writeSweepMap(QString::fromStdString(a.plot), spec, plot_rows, a.map);
+    }
+#endif
     if (!a.quiet)
       std::fprintf(stderr,
                    "sweep: %ld runs (%ld ok, %ld diverged, %ld refused) in %.3f s, %.1f runs/s\n",

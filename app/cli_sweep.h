@@ -21,6 +21,7 @@ struct SweepArgs {
   std::string shard;
   bool quiet = false;
   std::string out;
+  std::string plot, map;  // --plot FILE.png|FILE.svg --map METRIC
 };
 
 struct MergeArgs {

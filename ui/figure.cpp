@@ -10,6 +10,7 @@
 #include "implab/run.h"
 #include "implab/scenario_io.h"
 #include "plot_panel.h"
+#include "sweep_map_view.h"
 
 namespace implab::ui {
 
@@ -95,6 +96,25 @@ void writePaperFigure(const QString& path, QSize size) {
   cols->addWidget(staticPanel(without, run(without), opts, &page));
   lay->addLayout(cols, 1);
   write(&page, path, size, "paper figure");
+}
+
+void writeSweepMap(const QString& path, const SweepSpec& spec, const std::vector<SweepRow>& rows,
+                   const std::string& metric, QSize size) {
+  SweepMapView view;
+  showSweep(view, spec, metric);
+  for (const SweepRow& r : rows) setSweepRow(view, spec, r, metric);
+  view.setTitle(QString("%1 — %2").arg(QString::fromStdString(metric),
+                                       QString::fromStdString(spec.base.name)));
+  saveFigure(path, size, QString::fromStdString(metric),
+             [&](QPainter* p, const QRectF& r) { view.paintMap(*p, r); });
+}
+
+std::unique_ptr<QApplication> headlessApplication() {
+  static int argc = 1;
+  static char name[] = "impedance-lab-cli";
+  static char* argv[] = {name, nullptr};
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  return std::make_unique<QApplication>(argc, argv);
 }
 
 }  // namespace implab::ui

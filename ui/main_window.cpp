@@ -22,6 +22,7 @@
 #include <QSplitter>
 #include <QStatusBar>
 #include <QStyle>
+#include <QTabWidget>
 #include <QTimer>
 #include <QToolBar>
 #include <QVBoxLayout>
@@ -100,9 +101,15 @@ void MainWindow::buildLayout() {
   banner_->hide();
   connect(reset, &QPushButton::clicked, this, [this] { runner_->reset(); });
 
+  // Beside the scene: the plots, and the sweep map as a second tab (View > Sweep map, Ctrl+M),
+  // so the sliders and the scene stay in view while the map fills in.
+  sweep_ = new SweepPanel(this);
+  right_tabs_ = new QTabWidget(this);
+  right_tabs_->addTab(plots_, tr("Plots"));
+  right_tabs_->addTab(sweep_, tr("Sweep map"));
   auto* split = new QSplitter(Qt::Horizontal, this);
   split->addWidget(view_);
-  split->addWidget(plots_);
+  split->addWidget(right_tabs_);
   split->setStretchFactor(0, 5);
   split->setStretchFactor(1, 6);
   auto* central = new QWidget(this);
@@ -130,14 +137,6 @@ void MainWindow::buildLayout() {
   dock->setWidget(scroll);
   dock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
   addDockWidget(Qt::LeftDockWidgetArea, dock);
-
-  // The sweep panel: a dock of its own, closed until asked for (View > Sweep, Ctrl+M).
-  sweep_ = new SweepPanel(this);
-  sweep_dock_ = new QDockWidget(tr("Sweep"), this);
-  sweep_dock_->setObjectName("sweep");
-  sweep_dock_->setWidget(sweep_);
-  addDockWidget(Qt::RightDockWidgetArea, sweep_dock_);
-  sweep_dock_->hide();
   connect(sweep_, &SweepPanel::pointChosen, this, &MainWindow::apply);
 
   st_time_ = new QLabel(this);
@@ -234,10 +233,9 @@ void MainWindow::buildActions() {
   }
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->addAction(fit);
-  QAction* sweep = sweep_dock_->toggleViewAction();
-  sweep->setText(tr("Sweep map"));
-  sweep->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_M));
-  addAction(sweep);
+  auto* sweep = act(tr("Sweep map / plots"), QKeySequence(Qt::CTRL | Qt::Key_M), [this] {
+    right_tabs_->setCurrentIndex(right_tabs_->currentWidget() == sweep_ ? 0 : 1);
+  });
   view->addAction(sweep);
   view->addAction(dark_action_);
   QMenu* helpm = menuBar()->addMenu(tr("&Help"));
@@ -377,6 +375,8 @@ void MainWindow::updateStatus(const RunnerStatus& st, const Snapshot& s) {
   st_contact_->setText(s.contact ? tr("in contact") : tr("free"));
   st_force_->setText(tr("|f| = %1 N").arg(s.f.norm(), 0, 'f', 3));
 }
+
+void MainWindow::showSweepMap() const { right_tabs_->setCurrentWidget(sweep_); }
 
 bool MainWindow::bannerVisible() const { return !banner_->isHidden(); }
 

@@ -12,7 +12,7 @@
 #include "implab/sim_runner.h"
 
 class QAction;
-class QDockWidget;
+class QTabWidget;
 class QLabel;
 class QTimer;
 
@@ -62,6 +62,7 @@ class MainWindow : public QMainWindow {
   PlotPanel* plots() const { return plots_; }
   StabilityPanel* stability() const { return stability_; }
   SweepPanel* sweep() const { return sweep_; }
+  void showSweepMap() const;  // brings the sweep map's tab to the front
   const std::deque<Snapshot>& recorded() const { return record_; }
   const std::vector<double>& frameMilliseconds() const { return frame_ms_; }
   bool bannerVisible() const;
@@ -88,7 +89,7 @@ class MainWindow : public QMainWindow {
   ParameterPanel* params_ = nullptr;
   StabilityPanel* stability_ = nullptr;
   SweepPanel* sweep_ = nullptr;
-  QDockWidget* sweep_dock_ = nullptr;
+  QTabWidget* right_tabs_ = nullptr;  // the plots and the sweep map
   PlotPanel* plots_ = nullptr;
   HelpOverlay* help_ = nullptr;
   QWidget* banner_ = nullptr;

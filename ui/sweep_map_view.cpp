@@ -77,6 +77,17 @@ std::pair<double, double> extent(const MapAxis& a) {
 void drawText(QPainter& p, const QRectF& r, int flags, const QString& s) {
   p.drawText(r, flags, s);
 }
+// A refused cell: grey with diagonal lines, drawn as lines (SVG has no Qt pattern brushes).
+void hatch(QPainter& p, const QRectF& r) {
+  p.save();
+  p.fillRect(r, kRefused);
+  p.setClipRect(r);
+  p.setPen(QPen(QColor(120, 120, 120), 1.0));
+  const double step = std::max(4.0, std::min(r.width(), r.height()) / 3.0);
+  for (double d = -r.height(); d < r.width(); d += step)
+    p.drawLine(QPointF(r.left() + d, r.bottom()), QPointF(r.left() + d + r.height(), r.top()));
+  p.restore();
+}
 }  // namespace
 
 SweepMapView::SweepMapView(QWidget* parent) : QWidget(parent) {
@@ -175,7 +186,7 @@ void SweepMapView::rebuildImage() const {
 
 SweepMapView::Layout SweepMapView::layoutFor(const QRectF& r) const {
   Layout l;
-  const double title_h = 26, legend_h = 40, left = 72, bottom = 46, right = oneKey() ? 16 : 96;
+  const double title_h = 26, legend_h = 40, left = 88, bottom = 46, right = oneKey() ? 16 : 96;
   l.title = QRectF(r.left(), r.top(), r.width(), title_h);
   l.legend = QRectF(r.left() + 8, r.bottom() - legend_h, r.width() - 16, legend_h);
   l.plot = QRectF(r.left() + left, r.top() + title_h + 8, r.width() - left - right,
@@ -239,8 +250,7 @@ void SweepMapView::paintHeatmap(QPainter& p, const Layout& l, double lo, double 
         p.drawLine(cell.topLeft() + QPointF(m, m), cell.bottomRight() - QPointF(m, m));
         p.drawLine(cell.topRight() + QPointF(-m, m), cell.bottomLeft() + QPointF(m, -m));
       } else if (c.status == RunStatus::kRefused) {
-        p.fillRect(cell, QBrush(kRefused));
-        p.fillRect(cell, QBrush(QColor(120, 120, 120), Qt::BDiagPattern));
+        hatch(p, cell);
       } else {
         p.fillRect(cell, kNoValue);
         p.setBrush(QColor(120, 120, 120));
@@ -360,9 +370,9 @@ void SweepMapView::paintLine(QPainter& p, const Layout& l, double lo, double hi)
              label(t));
   }
   p.save();
-  p.translate(plot.left() - 60, plot.center().y());
+  p.translate(plot.left() - 74, plot.center().y());
   p.rotate(-90);
-  drawText(p, QRectF(-plot.height() / 2, -18, plot.height(), 16), Qt::AlignCenter,
+  drawText(p, QRectF(-plot.height() / 2, -8, plot.height(), 16), Qt::AlignCenter,
            QString("%1 [%2]").arg(metric_, unit_.isEmpty() ? "-" : unit_));
   p.restore();
 }
@@ -401,9 +411,9 @@ void SweepMapView::paintAxis(QPainter& p, const QRectF& plot, const MapAxis& a,
     drawText(p, QRectF(plot.left(), plot.bottom() + 22, plot.width(), 16), Qt::AlignCenter, name);
   } else {
     p.save();
-    p.translate(plot.left() - 60, plot.center().y());
+    p.translate(plot.left() - 74, plot.center().y());
     p.rotate(-90);
-    drawText(p, QRectF(-plot.height() / 2, -18, plot.height(), 16), Qt::AlignCenter, name);
+    drawText(p, QRectF(-plot.height() / 2, -8, plot.height(), 16), Qt::AlignCenter, name);
     p.restore();
   }
 }
@@ -451,10 +461,7 @@ void SweepMapView::paintLegend(QPainter& p, const QRectF& box) const {
     p.drawLine(r.topLeft() + QPointF(3, 3), r.bottomRight() - QPointF(3, 3));
     p.drawLine(r.topRight() + QPointF(-3, 3), r.bottomLeft() + QPointF(3, -3));
   });
-  item(tr("refused (%1)").arg(refused), [&](const QRectF& r) {
-    p.fillRect(r, kRefused);
-    p.fillRect(r, QBrush(QColor(120, 120, 120), Qt::BDiagPattern));
-  });
+  item(tr("refused (%1)").arg(refused), [&](const QRectF& r) { hatch(p, r); });
   item(tr("no value (%1)").arg(empty), [&](const QRectF& r) {
     p.setPen(QColor(120, 120, 120));
     p.setBrush(kNoValue);
@@ -519,6 +526,57 @@ void SweepMapView::leaveEvent(QEvent*) {
     update();
     emit cellHovered(-1, -1);
   }
+}
+
+MapAxis mapAxisOf(const SweepAxis& a) {
+  MapAxis m;
+  m.key = QString::fromStdString(a.key);
+  if (const ParamKey* k = findParameterKey(a.key)) m.unit = QString::fromUtf8(k->unit);
+  m.log = a.kind == AxisKind::kLog;
+  for (long i = 0; i < a.size(); ++i) {
+    const nlohmann::json v = a.value(i);
+    m.values.push_back(v.is_number() ? v.get<double>() : kNaN);
+  }
+  return m;
+}
+
+double axisNumber(const Scenario& sc, const std::string& key) {
+  const ParamKey* k = findParameterKey(key);
+  if (!k) return kNaN;
+  const nlohmann::json v = getParameter(sc, *k);
+  if (v.is_number()) return v.get<double>();
+  if (v.is_array() && !v.empty() && v[0].is_number()) return v[0].get<double>();
+  return kNaN;
+}
+
+namespace {
+const MetricColumn* column(const std::string& name) {
+  for (const MetricColumn& c : metricColumns())
+    if (name == c.name) return &c;
+  return nullptr;
+}
+}  // namespace
+
+void showSweep(SweepMapView& view, const SweepSpec& spec, const std::string& metric) {
+  const bool two = spec.axes.size() == 2;
+  const MapAxis x = mapAxisOf(spec.axes.back());
+  const MapAxis y = two ? mapAxisOf(spec.axes.front()) : MapAxis{};
+  view.setAxes(x, y);
+  const MetricColumn* c = column(metric);
+  view.setMetric(QString::fromStdString(metric), c ? QString::fromUtf8(c->unit) : QString());
+  const double bx = axisNumber(spec.base, spec.axes.back().key);
+  const double by = two ? axisNumber(spec.base, spec.axes.front().key) : 0.0;
+  view.setBasePoint(QPointF(bx, by));
+  view.setBoundaries(two ? theoryBoundaries(spec.base, spec.axes.back().key, x.values,
+                                            spec.axes.front().key, y.values, x.log, y.log)
+                         : std::vector<TheoryBoundary>{});
+}
+
+void setSweepRow(SweepMapView& view, const SweepSpec& spec, const SweepRow& row,
+                 const std::string& metric) {
+  const long nx = spec.axes.back().size();
+  const auto v = metricValue(row.metrics, metric);
+  view.setCell(int(row.run % nx), int(row.run / nx), row.metrics.status, v ? *v : kNaN);
 }
 
 }  // namespace implab::ui

@@ -17,6 +17,7 @@
 
 #include "implab/metrics.h"
 #include "implab/stability_map.h"
+#include "implab/sweep.h"
 
 namespace implab::ui {
 
@@ -49,7 +50,7 @@ class SweepMapView : public QWidget {
   int cellsDone() const { return done_; }
   // The cell under a widget position, if any.
   std::optional<QPoint> cellAt(QPointF pos) const;
-  QSize sizeHint() const override { return {620, 520}; }
+  QSize sizeHint() const override { return {440, 420}; }
 
  signals:
   void cellHovered(int ix, int iy);  // −1, −1 when leaving the map
@@ -95,5 +96,16 @@ class SweepMapView : public QWidget {
   mutable bool image_valid_ = false;
   std::optional<QPoint> hover_;
 };
+
+// A key's value in a scenario as one number (a per-axis key: its X value); NaN for a word.
+double axisNumber(const Scenario& sc, const std::string& key);
+// The map's axis of a sweep axis (numeric values only: a listed word has no place on an axis).
+MapAxis mapAxisOf(const SweepAxis& a);
+// Sets up a map for a grid sweep of one or two keys (the last varies fastest: X), with the base
+// scenario's point and the theory's lines; rows may follow with setSweepRow.
+void showSweep(SweepMapView& view, const SweepSpec& spec, const std::string& metric);
+// One finished row into the map, coloured by `metric`.
+void setSweepRow(SweepMapView& view, const SweepSpec& spec, const SweepRow& row,
+                 const std::string& metric);
 
 }  // namespace implab::ui

@@ -23,7 +23,6 @@
 #include "app_settings.h"
 #include "export.h"
 #include "implab/atomic_file.h"
-#include "implab/stability_map.h"
 #include "implab/sweep_job.h"
 #include "sweep_map_view.h"
 
@@ -33,16 +32,8 @@ namespace {
 constexpr int kPollMs = 50;
 const char* const kNone = "(none)";
 
-bool numericKey(const ParamKey& k) { return k.type == KeyType::kNumber || k.type == KeyType::kAxes; }
-
-// A key's value as one number (a per-axis key: its X value).
-double numberOf(const Scenario& sc, const std::string& key) {
-  const ParamKey* k = findParameterKey(key);
-  if (!k) return std::nan("");
-  const nlohmann::json v = getParameter(sc, *k);
-  if (v.is_number()) return v.get<double>();
-  if (v.is_array() && !v.empty() && v[0].is_number()) return v[0].get<double>();
-  return std::nan("");
+bool numericKey(const ParamKey& k) {
+  return k.type == KeyType::kNumber || k.type == KeyType::kAxes;
 }
 
 QString fmt(double v) { return QString::number(v, 'g', 5); }
@@ -58,13 +49,8 @@ SweepPanel::SweepPanel(QWidget* parent) : QWidget(parent), clock_(new QElapsedTi
   auto* root = new QVBoxLayout(this);
   root->setContentsMargins(6, 6, 6, 6);
   auto* grid = new QGridLayout;
-  grid->setHorizontalSpacing(6);
-  grid->addWidget(new QLabel(tr("parameter")), 0, 1);
-  grid->addWidget(new QLabel(tr("from")), 0, 2);
-  grid->addWidget(new QLabel(tr("to")), 0, 3);
-  grid->addWidget(new QLabel(tr("scale")), 0, 5);
-  grid->addWidget(new QLabel(tr("values")), 0, 6);
-  x_ = buildAxis(tr("X"), false, grid, 1);
+  grid->setHorizontalSpacing(4);
+  x_ = buildAxis(tr("X"), false, grid, 0);
   y_ = buildAxis(tr("Y"), true, grid, 2);
   root->addLayout(grid);
 
@@ -127,8 +113,10 @@ SweepPanel::SweepPanel(QWidget* parent) : QWidget(parent), clock_(new QElapsedTi
   connect(map_, &SweepMapView::cellClicked, this, [this](int ix, int iy) {
     if (const auto sc = cellScenario(ix, iy)) emit pointChosen(*sc);
   });
-  connect(png, &QPushButton::clicked, this, [this] { exportDialog(tr("PNG images (*.png)"), "png"); });
-  connect(svg, &QPushButton::clicked, this, [this] { exportDialog(tr("SVG drawings (*.svg)"), "svg"); });
+  connect(png, &QPushButton::clicked, this,
+          [this] { exportDialog(tr("PNG images (*.png)"), "png"); });
+  connect(svg, &QPushButton::clicked, this,
+          [this] { exportDialog(tr("SVG drawings (*.svg)"), "svg"); });
   connect(csv, &QPushButton::clicked, this, [this] { exportDialog(tr("CSV (*.csv)"), "csv"); });
 
   // Kt × Ke by default: the question the map answers first.
@@ -164,13 +152,18 @@ SweepPanel::AxisControls SweepPanel::buildAxis(const QString& title, bool option
   a.count = new QSpinBox(this);
   a.count->setRange(1, 400);
   a.count->setValue(24);
+  // Two lines per axis, so the panel fits a narrow dock: the key, then its range.
   grid->addWidget(new QLabel(title), row, 0);
-  grid->addWidget(a.key, row, 1);
-  grid->addWidget(a.start, row, 2);
-  grid->addWidget(a.stop, row, 3);
-  grid->addWidget(a.unit, row, 4);
-  grid->addWidget(a.scale, row, 5);
-  grid->addWidget(a.count, row, 6);
+  grid->addWidget(a.key, row, 1, 1, 6);
+  grid->addWidget(new QLabel(tr("from")), row + 1, 0);
+  grid->addWidget(a.start, row + 1, 1);
+  grid->addWidget(new QLabel(tr("to")), row + 1, 2);
+  grid->addWidget(a.stop, row + 1, 3);
+  grid->addWidget(a.unit, row + 1, 4);
+  grid->addWidget(a.scale, row + 1, 5);
+  grid->addWidget(a.count, row + 1, 6);
+  a.count->setSuffix(tr(" values"));
+  a.count->setToolTip(tr("Number of values along this axis, both ends included"));
   AxisControls* self = optional ? &y_ : &x_;
   connect(a.key, &QComboBox::currentIndexChanged, this, [this, self] { keyChosen(*self); });
   return a;
@@ -185,7 +178,7 @@ void SweepPanel::keyChosen(AxisControls& a) {
   a.unit->setText(on ? QString::fromUtf8(k->unit) : QString());
   if (!on) return;
   // A range around the live value: a decade each way for gains, ±50% otherwise.
-  const double v = numberOf(live_, key);
+  const double v = axisNumber(live_, key);
   const bool positive = std::isfinite(v) && v > 0.0 && k->min >= 0.0;
   const double lo = positive ? std::max(k->min, v / 10) : std::max(k->min, v - 0.5 * std::abs(v));
   const double hi = positive ? std::min(k->max, v * 10) : std::min(k->max, v + 0.5 * std::abs(v));
@@ -212,8 +205,8 @@ void SweepPanel::updateLive() {
   if (!spec_ || spec_->axes.empty()) return map_->setLivePoint(std::nullopt);
   const bool two = spec_->axes.size() == 2;
   const std::string& xk = spec_->axes.back().key;
-  const double x = numberOf(live_, xk);
-  const double y = two ? numberOf(live_, spec_->axes.front().key) : 0.0;
+  const double x = axisNumber(live_, xk);
+  const double y = two ? axisNumber(live_, spec_->axes.front().key) : 0.0;
   map_->setLivePoint(std::isfinite(x) && std::isfinite(y) ? std::optional<QPointF>(QPointF(x, y))
                                                           : std::nullopt);
 }
@@ -240,27 +233,11 @@ bool SweepPanel::startSweep() {
   }
   showError({});
   // The map's axes from the grid itself, so cells sit on the values that ran.
-  auto axisOf = [](const SweepAxis& a) {
-    MapAxis m;
-    m.key = QString::fromStdString(a.key);
-    if (const ParamKey* k = findParameterKey(a.key)) m.unit = QString::fromUtf8(k->unit);
-    m.log = a.kind == AxisKind::kLog;
-    for (long i = 0; i < a.size(); ++i) m.values.push_back(a.value(i).get<double>());
-    return m;
-  };
-  const bool two = spec->axes.size() == 2;
-  const MapAxis mx = axisOf(spec->axes.back());
-  const MapAxis my = two ? axisOf(spec->axes.front()) : MapAxis{};
-  map_->setAxes(mx, my);
-  nx_ = int(mx.values.size());
-  ny_ = two ? int(my.values.size()) : 1;
+  const std::string metric = metric_->currentData().toString().toStdString();
+  showSweep(*map_, *spec, metric);
+  nx_ = int(spec->axes.back().size());
+  ny_ = spec->axes.size() == 2 ? int(spec->axes.front().size()) : 1;
   rows_.assign(size_t(nx_) * size_t(ny_), std::nullopt);
-  const double bx = numberOf(spec->base, spec->axes.back().key);
-  const double by = two ? numberOf(spec->base, spec->axes.front().key) : 0.0;
-  map_->setBasePoint(QPointF(bx, by));
-  map_->setBoundaries(two ? theoryBoundaries(spec->base, spec->axes.back().key, mx.values,
-                                             spec->axes.front().key, my.values, mx.log, my.log)
-                          : std::vector<TheoryBoundary>{});
   recolour();
 
   SweepOptions opts;
@@ -294,9 +271,7 @@ void SweepPanel::poll() {
   const int metric = metric_->currentIndex();
   const MetricColumn& col = metricColumns()[size_t(std::max(0, metric))];
   for (SweepRow& r : job_->drain()) {
-    const int ix = int(r.run % nx_), iy = int(r.run / nx_);
-    const auto v = metricValue(r.metrics, col.name);
-    map_->setCell(ix, iy, r.metrics.status, v ? *v : std::nan(""));
+    setSweepRow(*map_, *spec_, r, col.name);
     if (size_t(r.run) < rows_.size()) rows_[size_t(r.run)] = std::move(r);
   }
   const long done = job_->done(), total = job_->total();
@@ -307,9 +282,10 @@ void SweepPanel::poll() {
     timer_->stop();
     const QString err = QString::fromStdString(job_->error());
     if (!err.isEmpty()) showError(err);
-    status_->setText(job_->cancelled()
-                         ? tr("cancelled after %1 of %2 runs (%3 s)").arg(done).arg(total).arg(s, 0, 'f', 1)
-                         : tr("%1 runs in %2 s (%3 runs/s)").arg(done).arg(s, 0, 'f', 1).arg(rate, 0, 'f', 1));
+    status_->setText(
+        job_->cancelled()
+            ? tr("cancelled after %1 of %2 runs (%3 s)").arg(done).arg(total).arg(s, 0, 'f', 1)
+            : tr("%1 runs in %2 s (%3 runs/s)").arg(done).arg(s, 0, 'f', 1).arg(rate, 0, 'f', 1));
     job_.reset();
     run_->setEnabled(true);
     cancel_->setEnabled(false);
@@ -328,11 +304,8 @@ void SweepPanel::recolour() {
   if (metric < 0) return;
   const MetricColumn& col = metricColumns()[size_t(metric)];
   map_->setMetric(QString::fromUtf8(col.name), QString::fromUtf8(col.unit));
-  for (const auto& r : rows_) {
-    if (!r) continue;
-    const auto v = metricValue(r->metrics, col.name);
-    map_->setCell(int(r->run % nx_), int(r->run / nx_), r->metrics.status, v ? *v : std::nan(""));
-  }
+  for (const auto& r : rows_)
+    if (r && spec_) setSweepRow(*map_, *spec_, *r, col.name);
 }
 
 std::optional<Scenario> SweepPanel::cellScenario(int ix, int iy) const {
@@ -355,9 +328,10 @@ void SweepPanel::hover(int ix, int iy) {
   QString text;
   for (size_t a = values.size(); a-- > 0;) {
     const ParamKey* k = findParameterKey(spec_->axes[a].key);
+    const QString v = values[a].is_number() ? fmt(values[a].get<double>())
+                                            : QString::fromStdString(sweepValueText(values[a]));
     text += QString("%1 = %2 %3\n")
-                .arg(QString::fromStdString(spec_->axes[a].key),
-                     QString::fromStdString(sweepValueText(values[a])), k ? k->unit : "");
+                .arg(QString::fromStdString(spec_->axes[a].key), v, k ? k->unit : "");
   }
   const auto& r = size_t(run) < rows_.size() ? rows_[size_t(run)] : std::nullopt;
   if (!r) {

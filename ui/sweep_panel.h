@@ -18,6 +18,7 @@
 class QComboBox;
 class QDoubleSpinBox;
 class QElapsedTimer;
+class QGridLayout;
 class QLabel;
 class QLineEdit;
 class QProgressBar;
@@ -74,7 +75,7 @@ class SweepPanel : public QWidget {
   void pointChosen(const implab::Scenario& sc);
 
  private:
-  AxisControls buildAxis(const QString& title, bool optional, class QGridLayout* grid, int row);
+  AxisControls buildAxis(const QString& title, bool optional, QGridLayout* grid, int row);
   void keyChosen(AxisControls& a);
   std::string gridSpec(const AxisControls& a) const;  // e.g. "impedance.kt=log:10:1000:24"
   void showError(const QString& text);

@@ -8,11 +8,13 @@
 
 #include <QApplication>
 #include <QComboBox>
+#include <QDir>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QFile>
 #include <QImage>
 #include <QLineEdit>
+#include <QMouseEvent>
 #include <QSpinBox>
 #include <QSvgRenderer>
 #include <QTemporaryDir>
@@ -182,6 +184,46 @@ TEST(SweepPanel, FigureExportsDecode) {
   EXPECT_EQ(img.size(), QSize(1100, 900));
   QSvgRenderer svg(dir.filePath("map.svg"));
   EXPECT_TRUE(svg.isValid());
+}
+
+int cli(const std::string& args) {
+  const int rc = std::system((std::string(IMPLAB_CLI) + " " + args).c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+TEST(SweepPlot, HeatmapAndLineAreDrawnAtTheirSize) {
+  QTemporaryDir dir;
+  const std::string d = dir.path().toStdString();
+  ASSERT_EQ(
+      cli("sweep -q --duration 0.2 --grid impedance.kt=log:30:300:3 --grid wall.ke=1000:5000:2"
+          " --out " +
+          d + "/two.csv --plot " + d + "/two.png --map peak_force_n"),
+      0);
+  EXPECT_EQ(QImage(dir.filePath("two.png")).size(), QSize(1100, 900));
+  ASSERT_EQ(cli("sweep -q --duration 0.2 --grid impedance.kt=30:300:4 --out " + d +
+                "/one.csv --plot " + d + "/one.svg --map final_force_n"),
+            0);
+  EXPECT_TRUE(QSvgRenderer(dir.filePath("one.svg")).isValid());
+}
+
+TEST(SweepPlot, MapsItCannotDrawAreRefusedBeforeAnythingRuns) {
+  QTemporaryDir dir;
+  const std::string d = dir.path().toStdString();
+  const std::string three =
+      " --grid impedance.kt=30:300:2 --grid wall.ke=1000:5000:2 --grid impedance.dt=1:5:2";
+  EXPECT_EQ(cli("sweep -q --duration 0.2" + three + " --out " + d + "/a.csv --plot " + d +
+                "/a.png --map peak_force_n 2>/dev/null"),
+            2);
+  EXPECT_EQ(cli("sweep -q --duration 0.2 --grid impedance.kt=30:300:2 --random 5 --out " + d +
+                "/b.csv --plot " + d + "/b.png --map peak_force_n 2>/dev/null"),
+            2);
+  EXPECT_EQ(cli("sweep -q --duration 0.2 --grid impedance.kt=30:300:2 --out " + d +
+                "/c.csv --plot " + d + "/c.png --map no_such_metric 2>/dev/null"),
+            2);
+  EXPECT_EQ(cli("sweep -q --duration 0.2 --grid impedance.kt=30:300:2 --out " + d +
+                "/e.csv --plot " + d + "/e.jpg --map peak_force_n 2>/dev/null"),
+            2);
+  EXPECT_TRUE(QDir(dir.path()).entryList(QDir::Files).isEmpty()) << "nothing may be written";
 }
 
 }  // namespace

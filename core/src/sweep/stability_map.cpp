@@ -14,16 +14,16 @@ constexpr int kFineNodes = 121;  // per axis: a boundary is placed to about 1% o
 double coord(double v, bool log) { return log ? std::log(v) : v; }
 double uncoord(double c, bool log) { return log ? std::exp(c) : c; }
 
-// Nodes spanning [lo, hi], evenly in the coordinate the map draws.
+// Nodes spanning the map's extent, [lo, hi] and half a grid cell beyond each end, evenly in the
+// coordinate the map draws.
 std::vector<double> fineNodes(const std::vector<double>& values, bool log) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (double v : values) lo = std::min(lo, v), hi = std::max(hi, v);
   if (!(hi > lo) || (log && lo <= 0.0)) return {};
+  const double half = 0.5 * (coord(hi, log) - coord(lo, log)) / double(values.size() - 1);
+  const double a = coord(lo, log) - half, b = coord(hi, log) + half;
   std::vector<double> out(kFineNodes);
-  const double a = coord(lo, log), b = coord(hi, log);
-  for (int i = 0; i < kFineNodes; ++i)
-    out[i] = i == kFineNodes - 1 ? hi : uncoord(a + (b - a) * i / (kFineNodes - 1), log);
-  out[0] = lo;
+  for (int i = 0; i < kFineNodes; ++i) out[i] = uncoord(a + (b - a) * i / (kFineNodes - 1), log);
   return out;
 }
 }  // namespace
