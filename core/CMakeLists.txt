@@ -31,6 +31,8 @@ add_library(implab_core STATIC
   src/sim_runner.cpp
   src/simulator.cpp
   src/stability.cpp
+  src/sweep/stability_map.cpp
+  src/sweep/sweep_job.cpp
   src/sweep/metrics.cpp
   src/sweep/run_sweep.cpp
   src/sweep/sweep_csv.cpp
