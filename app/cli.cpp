@@ -300,7 +300,7 @@ int measureCommand(MeasureArgs a) {
     writeFileAtomically(a.out, bodeCsv(m));
 #ifdef IMPLAB_WITH_UI
     if (!a.plot.empty()) {
-      auto qapp = headlessApp();
+      auto qapp = ui::headlessApplication();
       ui::writeBodeFigure(QString::fromStdString(a.plot), m);
     }
 #endif
