@@ -33,6 +33,9 @@ add_library(implab_core STATIC
   src/stability.cpp
   src/trajectory.cpp
   src/wall.cpp
+  src/output/output_target.cpp
+  src/video/ffmpeg_encoder.cpp
+  src/video/video_settings.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
 target_include_directories(implab_core PUBLIC include)
 target_compile_features(implab_core PUBLIC cxx_std_20)

@@ -30,9 +30,13 @@ RunResult runToEnd(Simulator& sim, const RunOptions& opts) {
   auto emit = [&](const Snapshot& s) {
     if (opts.on_row) opts.on_row(s);
   };
+  auto stop = [&](const Snapshot& s) {
+    r.stopped = opts.on_step && !opts.on_step(s);
+    return r.stopped;
+  };
   r.stats.add(sim.snapshot(), 0.0);
-  emit(sim.snapshot());
-  for (long k = 1; k <= n; ++k) {
+  if (!stop(sim.snapshot())) emit(sim.snapshot());
+  for (long k = 1; k <= n && !r.stopped; ++k) {
     const bool ok = sim.step();
     const Snapshot& s = sim.snapshot();
     r.stats.add(s, h);
@@ -41,6 +45,7 @@ RunResult runToEnd(Simulator& sim, const RunOptions& opts) {
       r.message = sim.statusMessage();
       break;
     }
+    if (stop(s)) break;
     if (k % stride == 0 || k == n) emit(s);
     if (opts.on_progress && k % progress_every == 0) opts.on_progress(double(k) / double(n));
   }

@@ -14,11 +14,15 @@ struct RunOptions {
   double sample = 1e-3;                              // row interval [s], a multiple of sim.step
   std::function<void(const Snapshot&)> on_row;       // each emitted row
   std::function<void(double fraction)> on_progress;  // now and then, 0..1
+  // Every step's snapshot, from k = 0, before its row (video frames); returning false stops the
+  // run there (a cancelled export).
+  std::function<bool(const Snapshot&)> on_step;
 };
 
 struct RunResult {
   bool diverged = false;
-  std::string message;  // the divergence, when there is one
+  bool stopped = false;  // on_step asked to stop
+  std::string message;   // the divergence, when there is one
   long steps = 0;
   double t_end = 0.0;  // [s]
   RunStats stats;
