@@ -5,12 +5,15 @@ qt_add_library(implab_ui STATIC
   chart_style.cpp chart_style.h
   export.cpp export.h
   figure.cpp figure.h
+  frame_renderer.cpp frame_renderer.h
   help_overlay.cpp help_overlay.h
   labeled_slider.cpp labeled_slider.h
   main_window.cpp main_window.h
   parameter_panel.cpp parameter_panel.h
   plot_panel.cpp plot_panel.h
   stability_panel.cpp stability_panel.h
+  video_export_dialog.cpp video_export_dialog.h
+  video_recorder.cpp video_recorder.h
   view_transform.h)
 target_include_directories(implab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(implab_ui PUBLIC implab_core Qt6::Widgets Qt6::Charts Qt6::Svg

@@ -129,15 +129,19 @@ void ArmView::paintBackground(QPainter& p) {
 }
 
 void ArmView::paintEvent(QPaintEvent*) {
-  const qreal dpr = devicePixelRatioF();
-  if (!background_valid_ || background_.size() != size() * dpr) {
+  QPainter p(this);
+  paintScene(p, devicePixelRatioF());
+}
+
+void ArmView::paintScene(QPainter& p, qreal dpr) {
+  if (!background_valid_ || background_.size() != size() * dpr ||
+      background_.devicePixelRatio() != dpr) {
     background_ = QPixmap(size() * dpr);
     background_.setDevicePixelRatio(dpr);
     QPainter bp(&background_);
     paintBackground(bp);
     background_valid_ = true;
   }
-  QPainter p(this);
   p.drawPixmap(0, 0, background_);
   p.setRenderHint(QPainter::Antialiasing);
   // Trails of Pd and Pr.

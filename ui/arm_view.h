@@ -47,6 +47,10 @@ class ArmView : public QWidget {
 
   QSize sizeHint() const override { return {760, 640}; }
 
+  // The whole scene at the widget's size, into any painter: paintEvent uses it, and so do video
+  // frames (offscreen, into a QImage; dpr is the pixels per widget pixel of that painter).
+  void paintScene(QPainter& p, qreal dpr);
+
  signals:
   void wallMoved(double x, double y);   // new point on the face [m]
   void wallRotated(double normal_deg);  // new normal direction [deg]

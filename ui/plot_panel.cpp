@@ -233,6 +233,11 @@ void PlotPanel::setWindowSeconds(double s) {
   refresh();
 }
 
+void PlotPanel::setTimeRange(double t0, double t1) {
+  fixed_t0_ = t0;
+  fixed_t1_ = t1;
+}
+
 void PlotPanel::setDark(bool dark) {
   dark_ = dark;
   for (QChart* c : charts_) applyChartTheme(c, dark);
@@ -250,6 +255,13 @@ QChartView* PlotPanel::refreshNext() {
 void PlotPanel::refreshCharts(int only) {
   // While paused the user may have zoomed: leave the axes alone then.
   if (paused_ && !views_.isEmpty() && charts_.front()->isZoomed()) return;
+  if (fixed_t1_ > fixed_t0_) {
+    // The full-rate buffer while it still reaches back to t0, else the whole run's.
+    const bool recent = !recent_.empty() && recent_.front().t <= fixed_t0_ + 1e-9;
+    const std::deque<Point>& pts = recent || whole_.empty() ? recent_ : whole_;
+    if (!pts.empty()) fill(pts, fixed_t0_, fixed_t1_, only);
+    return;
+  }
   const std::deque<Point>& pts = (whole_run_ && !whole_.empty()) ? whole_ : recent_;
   if (pts.empty()) return;
   const double t1 = pts.back().t;

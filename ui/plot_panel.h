@@ -49,6 +49,9 @@ class PlotPanel : public QWidget {
   void setPaused(bool paused);
   void setWholeRun(bool whole);
   void setWindowSeconds(double s);
+  // The time axis held at [t0, t1] whatever the data (a video: the curves grow across it);
+  // t1 <= t0 follows the data again.
+  void setTimeRange(double t0, double t1);
   double windowSeconds() const { return window_s_; }
   void setDark(bool dark);
   // The charts drawn into a painter over a rectangle, stacked (PNG or SVG export).
@@ -72,6 +75,7 @@ class PlotPanel : public QWidget {
   std::deque<Point> recent_, whole_;
   double whole_period_ = 0.01;  // [s] between whole-run points
   double window_s_ = 10.0;
+  double fixed_t0_ = 0.0, fixed_t1_ = 0.0;  // [s], the held time axis when t1 > t0
   bool whole_run_ = false, paused_ = false, dark_ = false;
   QList<QChartView*> views_;
   QList<QChart*> charts_;

@@ -1,0 +1,71 @@
+// A run's video while it is simulated: every step's snapshot goes in (add), and each step of the
+// frame grid inside [t0, t1) becomes a frame, drawn by FrameRenderer and piped to ffmpeg by
+// FfmpegEncoder. Rendering is offline: as fast as the machine draws, never paced by the clock.
+// Shared by `impedance-lab-cli run --video` and the desktop program's Export video, which replays
+// the run headless (recordReplay).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "frame_renderer.h"
+#include "implab/ffmpeg_encoder.h"
+#include "implab/run.h"
+#include "implab/video.h"
+
+namespace implab::ui {
+
+class VideoRecorder {
+ public:
+  // Starts ffmpeg (ffmpeg: its path); throws std::runtime_error if the target is refused or
+  // ffmpeg does not start, ScenarioError if the settings are invalid for this scenario.
+  VideoRecorder(const VideoSettings& v, const Scenario& sc, double t0, double t1,
+                const std::string& ffmpeg);
+  ~VideoRecorder();  // aborts (no file) unless finished
+
+  // Returns true when this snapshot made a frame. Throws std::runtime_error if ffmpeg fails.
+  bool add(const Snapshot& s);
+  void setScenario(const Scenario& sc) { renderer_.setScenario(sc); }
+
+  long frames() const { return frames_; }
+  long frameTotal() const { return range_.count; }
+  bool complete() const { return frames_ >= range_.count; }
+  double drawSeconds() const { return draw_s_; }  // [s] spent drawing frames
+
+  void finish();          // the file appears; throws std::runtime_error with ffmpeg's last lines
+  void abort() noexcept;  // no file, no temporary
+
+ private:
+  VideoSettings settings_;
+  long stride_;
+  FrameRange range_;
+  FrameRenderer renderer_;
+  FfmpegEncoder encoder_;
+  long frames_ = 0;
+  double draw_s_ = 0.0;
+};
+
+// ---------------------------------------------------------------------------------------------
+// The desktop program's replay
+
+// What a replay runs from: the scenario at t = 0. (The timeline's events join it here: this is
+// the one place a replayed run's inputs come from.)
+struct Replay {
+  Scenario scenario;
+};
+
+struct ReplayResult {
+  bool written = false;  // false: cancelled, nothing left behind
+  long frames = 0;
+  double seconds = 0.0;  // [s] of wall clock
+};
+
+// Replays `r` headless with its own Simulator from t = 0 to t1 and records [t0, t1).
+// progress(frames done, frames in all) after each frame; returning false cancels. Throws
+// ScenarioError for bad settings, std::runtime_error when the file cannot be written.
+ReplayResult recordReplay(const Replay& r, const VideoSettings& v, double t0, double t1,
+                          const std::string& ffmpeg,
+                          const std::function<bool(long done, long total)>& progress);
+
+}  // namespace implab::ui
