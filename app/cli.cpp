@@ -14,9 +14,12 @@
 #include <QApplication>
 
 #include "figure.h"
+#include "video_recorder.h"
 #endif
+#include "implab/ffmpeg_encoder.h"
 #include "implab/run.h"
 #include "implab/scenario_io.h"
+#include "implab/video.h"
 
 namespace implab::cli {
 
@@ -30,6 +33,8 @@ struct RunArgs {
   double sample = 1e-3;
   std::string csv;
   std::string plot;
+  std::string video, size = "1280x720", layout = "scene+plots";
+  int fps = 50;
   bool quiet = false;
 };
 
@@ -62,6 +67,24 @@ Scenario buildScenario(const RunArgs& a) {
   return sc;
 }
 
+// --video, --fps, --size, --layout: checked before anything runs, ffmpeg found on PATH.
+VideoSettings videoSettings(const RunArgs& a, const Scenario& sc, std::string* ffmpeg) {
+  VideoSettings v;
+  v.path = a.video;
+  v.format = videoFormatForPath(a.video);
+  parseVideoSize(a.size, &v.width, &v.height);
+  v.layout = parseVideoLayout(a.layout);
+  v.fps = a.fps;
+  validate(v, sc.sim.step, frameRange(0.0, sc.sim.duration, v.fps, sc.sim.step).count);
+#ifndef IMPLAB_WITH_UI
+  throw ScenarioError("video", "--video needs the Qt build (this one was built without Qt)");
+#endif
+  const std::string missing = ffmpegMissingReason();
+  if (!missing.empty()) throw ScenarioError("video", missing);
+  *ffmpeg = *findOnPath("ffmpeg");
+  return v;
+}
+
 void printSummary(const Scenario& sc, const RunResult& r, double wall_s) {
   const RunStats& s = r.stats;
   std::fprintf(stderr, "%s on the %s plant: %ld steps of %g s, t = 0 to %.6g s%s\n",
@@ -83,6 +106,8 @@ void printSummary(const Scenario& sc, const RunResult& r, double wall_s) {
 int runCommand(const RunArgs& a) {
   Scenario sc;
   std::unique_ptr<Simulator> sim;
+  VideoSettings video;
+  std::string ffmpeg;
   try {
     sc = buildScenario(a);
     sampleStride(a.sample, sc.sim.step);  // refuses a --sample that is not a multiple of the step
@@ -92,6 +117,7 @@ int runCommand(const RunArgs& a) {
     if (!a.plot.empty())
       throw ScenarioError("plot", "--plot needs the Qt build (this one was built without Qt)");
 #endif
+    if (!a.video.empty()) video = videoSettings(a, sc, &ffmpeg);
     sim = std::make_unique<Simulator>(sc);
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
@@ -106,6 +132,21 @@ int runCommand(const RunArgs& a) {
     std::fprintf(stderr, "impedance-lab-cli: --csv: %s\n", e.what());
     return kExitBadInput;
   }
+
+#ifdef IMPLAB_WITH_UI
+  // The QApplication before the recorder's widgets, and gone after them.
+  std::unique_ptr<QApplication> qapp;
+  if (!a.plot.empty() || !a.video.empty()) qapp = headlessApp();
+  std::unique_ptr<ui::VideoRecorder> recorder;
+  if (!a.video.empty()) {
+    try {
+      recorder = std::make_unique<ui::VideoRecorder>(video, sc, 0.0, sc.sim.duration, ffmpeg);
+    } catch (const std::exception& e) {  // a refused target (a folder, no folder), no ffmpeg
+      std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
+      return kExitWriteFailed;
+    }
+  }
+#endif
 
   std::string buf;
   buf.reserve(1 << 17);
@@ -131,6 +172,13 @@ int runCommand(const RunArgs& a) {
       if (buf.size() > (1 << 16)) flush();
     };
   }
+#ifdef IMPLAB_WITH_UI
+  if (recorder)
+    opts.on_step = [&](const Snapshot& s) {
+      recorder->add(s);
+      return true;
+    };
+#endif
   if (show_progress)
     opts.on_progress = [](double f) { std::fprintf(stderr, "\r  running %3.0f%%", 100.0 * f); };
 
@@ -140,6 +188,9 @@ int runCommand(const RunArgs& a) {
     r = runToEnd(*sim, opts);
     flush();
     if (show_progress) std::fprintf(stderr, "\r               \r");
+#ifdef IMPLAB_WITH_UI
+    if (recorder) recorder->finish();  // before the CSV: a failed video leaves no files at all
+#endif
     const double wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (csv_file) {
@@ -153,12 +204,19 @@ int runCommand(const RunArgs& a) {
       csv_file->commit();
     }
 #ifdef IMPLAB_WITH_UI
-    if (!a.plot.empty()) {
-      auto qapp = headlessApp();
-      ui::writeRunFigure(QString::fromStdString(a.plot), sc, plot_rows);
-    }
+    if (!a.plot.empty()) ui::writeRunFigure(QString::fromStdString(a.plot), sc, plot_rows);
 #endif
     if (!a.quiet || r.diverged) printSummary(sc, r, wall_s);
+#ifdef IMPLAB_WITH_UI
+    if (recorder && !a.quiet)
+      std::fprintf(stderr,
+                   "  video              %s: %ld frames of %dx%d at %d fps (%s, %s), drawn at "
+                   "%.1f frames/s, %.1f frames/s with the run and the encoding\n",
+                   a.video.c_str(), recorder->frames(), video.width, video.height, video.fps,
+                   videoFormatName(video.format), videoLayoutName(video.layout),
+                   recorder->drawSeconds() > 0 ? recorder->frames() / recorder->drawSeconds() : 0.0,
+                   wall_s > 0 ? recorder->frames() / wall_s : 0.0);
+#endif
   } catch (const std::exception& e) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
     return kExitWriteFailed;
@@ -240,6 +298,18 @@ int main(int argc, char** argv) {
   run->add_option("--csv", ra.csv,
                   "Write rows to FILE (parameters to FILE.json beside it), or - for stdout");
   run->add_option("--plot", ra.plot, "Draw X, Y and force of the run to FILE.png or FILE.svg");
+  CLI::Option* video = run->add_option(
+      "--video", ra.video,
+      "Render the run to FILE.mp4 (H.264), FILE.webm (VP9) or FILE.gif, with ffmpeg");
+  run->add_option("--fps", ra.fps, "Video frame rate [frames/s]; must divide the step rate")
+      ->capture_default_str()
+      ->needs(video);
+  run->add_option("--size", ra.size, "Video frame size WIDTHxHEIGHT [px]")
+      ->capture_default_str()
+      ->needs(video);
+  run->add_option("--layout", ra.layout, "Video layout: scene or scene+plots")
+      ->capture_default_str()
+      ->needs(video);
   run->add_flag("--quiet,-q", ra.quiet, "No summary (errors are still printed)");
 
   std::string figure_name, figure_out;

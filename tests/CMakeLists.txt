@@ -35,9 +35,21 @@ gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
 
 # The widgets, on the offscreen platform.
 if(IMPLAB_BUILD_UI)
+  # `run --video` draws with the widgets: the Qt build only.
+  add_executable(video_test app/video_test.cpp)
+  target_link_libraries(video_test PRIVATE GTest::gtest GTest::gtest_main
+    nlohmann_json::nlohmann_json implab_warnings)
+  target_include_directories(video_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_features(video_test PRIVATE cxx_std_20)
+  target_compile_definitions(video_test PRIVATE IMPLAB_CLI="$<TARGET_FILE:impedance-lab-cli>")
+  add_dependencies(video_test impedance-lab-cli)
+  gtest_discover_tests(video_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
+
   find_package(Qt6 REQUIRED COMPONENTS Test)
-  add_executable(ui_test ui/ui_test_main.cpp ui/main_window_test.cpp ui/long_run_test.cpp)
+  add_executable(ui_test ui/ui_test_main.cpp ui/main_window_test.cpp ui/long_run_test.cpp
+    ui/video_export_test.cpp)
   target_link_libraries(ui_test PRIVATE implab_ui Qt6::Test GTest::gtest implab_warnings)
+  target_include_directories(ui_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(ui_test PRIVATE IMPLAB_CLI="$<TARGET_FILE:impedance-lab-cli>")
   add_dependencies(ui_test impedance-lab-cli)
   gtest_discover_tests(ui_test DISCOVERY_TIMEOUT 60

@@ -37,6 +37,7 @@
 #include "parameter_panel.h"
 #include "plot_panel.h"
 #include "stability_panel.h"
+#include "video_export_dialog.h"
 
 namespace implab::ui {
 
@@ -198,6 +199,8 @@ void MainWindow::buildActions() {
       st->standardIcon(QStyle::SP_DialogSaveButton));
   auto* exp = act(tr("Export plots and data…"), QKeySequence(Qt::CTRL | Qt::Key_E),
                   [this] { exportDialog(); });
+  auto* video = act(tr("Export video…"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_E),
+                    [this] { exportVideoDialog(); });
   auto* shot =
       act(tr("Screenshot…"), QKeySequence(Qt::CTRL | Qt::Key_P), [this] { screenshotDialog(); });
   auto* help = act(tr("Keys (F1)"), Qt::Key_F1, [this] { help_->toggle(); });
@@ -209,7 +212,7 @@ void MainWindow::buildActions() {
   dark_action_->setCheckable(true);
 
   QMenu* file = menuBar()->addMenu(tr("&File"));
-  for (QAction* a : {open, save, exp, shot}) file->addAction(a);
+  for (QAction* a : {open, save, exp, video, shot}) file->addAction(a);
   file->addSeparator();
   file->addAction(quit);
   QMenu* run = menuBar()->addMenu(tr("&Run"));
@@ -236,7 +239,7 @@ void MainWindow::buildActions() {
   bar->addAction(slower);
   bar->addAction(faster);
   bar->addSeparator();
-  for (QAction* a : {open, save, exp, shot}) bar->addAction(a);
+  for (QAction* a : {open, save, exp, video, shot}) bar->addAction(a);
   bar->addSeparator();
   bar->addAction(help);
 }
@@ -499,6 +502,22 @@ void MainWindow::exportDialog() {
   } catch (const std::exception& e) {
     QMessageBox::warning(this, tr("Export failed"), QString::fromStdString(e.what()));
   }
+}
+
+Replay MainWindow::videoReplay() const { return Replay{runner_->scenario()}; }
+
+void MainWindow::exportVideoDialog() {
+  AppSettings settings;
+  VideoExportDialog dlg(videoReplay(), runner_->latest().t, this);
+  dlg.setPath(
+      settings.lastFolder() +
+      QStringLiteral("/run-%1.mp4").arg(QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss")));
+  if (dlg.exec() != QDialog::Accepted) return;
+  settings.setLastFolder(QFileInfo(QString::fromStdString(dlg.settings().path)).path());
+  statusBar()->showMessage(tr("Video written to %1 in %2 s")
+                               .arg(QString::fromStdString(dlg.settings().path))
+                               .arg(dlg.lastSeconds(), 0, 'f', 1),
+                           8000);
 }
 
 void MainWindow::saveScreenshot(const QString& path) {

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "implab/sim_runner.h"
+#include "video_recorder.h"
 
 class QAction;
 class QLabel;
@@ -51,6 +52,9 @@ class MainWindow : public QMainWindow {
   // Writes the requested files; throws std::runtime_error. Returns the paths written.
   QStringList exportRun(const ExportRequest& req);
   void saveScreenshot(const QString& path);
+  // What Export video replays: the one place a replay's inputs come from (today the running
+  // scenario from t = 0; the timeline adds the run's events here).
+  Replay videoReplay() const;
   void setDark(bool dark);
   void setGhost(bool on);
 
@@ -75,6 +79,7 @@ class MainWindow : public QMainWindow {
   void openScenario();
   void saveScenario();
   void exportDialog();
+  void exportVideoDialog();
   void screenshotDialog();
   void showScenario(const Scenario& sc);  // mirrors sc in every panel
   void updateStatus(const RunnerStatus& st, const Snapshot& s);

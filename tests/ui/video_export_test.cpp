@@ -1,0 +1,110 @@
+// File ▸ Export video… as a user drives it, offscreen: it replays the run headless and writes the
+// chosen range with range × fps frames (read back by ffprobe); Cancel in the progress dialog
+// leaves no file and no temporary; neither touches the live run (no command reaches its runner).
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QDir>
+#include <QElapsedTimer>
+#include <QProgressDialog>
+#include <QTemporaryDir>
+#include <QThread>
+#include <QTimer>
+
+#include "ffprobe.h"
+#include "implab/scenario_io.h"
+#include "main_window.h"
+#include "video_export_dialog.h"
+
+namespace implab::ui {
+namespace {
+
+std::unique_ptr<MainWindow> runningWindow(double until_t) {
+  MainWindow::Options o;
+  o.scenario = builtinScenario("paper");
+  o.use_settings = false;
+  auto w = std::make_unique<MainWindow>(o);
+  w->resize(1400, 900);
+  w->show();
+  QElapsedTimer clock;
+  clock.start();
+  while (w->runner().status().t < until_t && clock.elapsed() < 30000) {
+    QApplication::processEvents(QEventLoop::AllEvents, 5);
+    QThread::msleep(1);
+  }
+  return w;
+}
+
+QStringList filesIn(const QString& dir) {
+  return QDir(dir).entryList(QDir::Files | QDir::Dirs | QDir::NoDotAndDotDot | QDir::Hidden);
+}
+
+TEST(VideoExport, WritesTheChosenRangeWithRangeTimesFpsFrames) {
+  IMPLAB_REQUIRE_FFMPEG();
+  auto w = runningWindow(0.6);
+  ASSERT_GE(w->runner().status().t, 0.6);
+  QTemporaryDir dir;
+  const QString file = dir.filePath("range.mp4");
+  VideoExportDialog dlg(w->videoReplay(), w->runner().latest().t, w.get());
+  dlg.setPath(file);
+  dlg.setFps(25);
+  dlg.setFrameSize({320, 240});
+  dlg.setRange(0.2, 0.6);
+  const long commands = w->runner().commandsPosted();
+  ASSERT_TRUE(dlg.exportVideo()) << dlg.error().toStdString();
+  EXPECT_EQ(w->runner().commandsPosted(), commands) << "the export sent commands to the live run";
+  EXPECT_FALSE(w->runner().status().paused);
+  const test::Probe p = test::probeVideo(file.toStdString());
+  EXPECT_EQ(p.codec, "h264");
+  EXPECT_EQ(p.width, 320);
+  EXPECT_EQ(p.height, 240);
+  EXPECT_EQ(p.frames, 10);  // (0.6 − 0.2) s × 25 frames/s
+  EXPECT_EQ(filesIn(dir.path()), QStringList{"range.mp4"});
+}
+
+TEST(VideoExport, CancelLeavesNoFileAndNoTemporaryAndTheLiveRunGoesOn) {
+  IMPLAB_REQUIRE_FFMPEG();
+  auto w = runningWindow(1.0);
+  QTemporaryDir dir;
+  VideoExportDialog dlg(w->videoReplay(), 1.0, w.get());
+  dlg.setPath(dir.filePath("cancelled.mp4"));
+  dlg.setFps(25);
+  dlg.setFrameSize({320, 240});
+  dlg.setRange(0.0, 1.0);  // 25 frames; Cancel is pressed after the third
+  long seen = 0;
+  QTimer press;
+  QObject::connect(&press, &QTimer::timeout, [&] {
+    auto* progress = dlg.findChild<QProgressDialog*>();
+    if (!progress || !progress->isVisible()) return;
+    seen = std::max<long>(seen, progress->value());
+    if (progress->value() >= 3) progress->cancel();
+  });
+  press.start(1);
+  const long commands = w->runner().commandsPosted();
+  const double t_before = w->runner().status().t;
+  EXPECT_FALSE(dlg.exportVideo());
+  press.stop();
+  EXPECT_TRUE(dlg.cancelled()) << dlg.error().toStdString();
+  EXPECT_GE(seen, 3);
+  EXPECT_LT(seen, 25) << "it was not cancelled before the end";
+  EXPECT_TRUE(filesIn(dir.path()).isEmpty()) << filesIn(dir.path()).join(", ").toStdString();
+  EXPECT_EQ(w->runner().commandsPosted(), commands);
+  EXPECT_FALSE(w->runner().status().paused);
+  EXPECT_GT(w->runner().status().t, t_before);  // it kept running meanwhile
+}
+
+TEST(VideoExport, RefusesAFrameRateThatDoesNotDivideTheStepRate) {
+  auto w = runningWindow(0.1);
+  QTemporaryDir dir;
+  VideoExportDialog dlg(w->videoReplay(), 0.1, w.get());
+  dlg.setPath(dir.filePath("x.mp4"));
+  dlg.setFps(30);
+  EXPECT_FALSE(dlg.exportVideo());
+  EXPECT_FALSE(dlg.cancelled());
+  EXPECT_TRUE(dlg.error().contains("--fps = 30 does not divide the step rate"))
+      << dlg.error().toStdString();
+  EXPECT_TRUE(filesIn(dir.path()).isEmpty());
+}
+
+}  // namespace
+}  // namespace implab::ui
