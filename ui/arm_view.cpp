@@ -134,6 +134,8 @@ void ArmView::paintEvent(QPaintEvent*) {
 }
 
 void ArmView::paintScene(QPainter& p, qreal dpr) {
+  // Never fewer background pixels than widget pixels: a small frame's painter scales it down.
+  dpr = std::max<qreal>(dpr, 1.0);
   if (!background_valid_ || background_.size() != size() * dpr ||
       background_.devicePixelRatio() != dpr) {
     background_ = QPixmap(size() * dpr);
