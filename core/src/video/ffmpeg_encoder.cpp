@@ -49,7 +49,7 @@ std::vector<std::string> ffmpegArguments(const VideoSettings& v, const OutputTar
   switch (v.format) {
     case VideoFormat::kMp4:
       // yuv420p: what ordinary players (browsers, phones, QuickTime) decode.
-      add({"-c:v", "libx264", "-preset", "fast", "-crf", "20", "-tune", "animation", "-pix_fmt",
+      add({"-c:v", "libx264", "-preset", "veryfast", "-crf", "20", "-tune", "animation", "-pix_fmt",
            "yuv420p", "-movflags"});
       // A stream cannot seek back to write the index at the start: fragments instead.
       a.push_back(target.regular ? "+faststart" : "frag_keyframe+empty_moov");
