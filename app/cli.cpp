@@ -17,11 +17,14 @@
 
 #include "bode_figure.h"
 #include "figure.h"
+#include "video_recorder.h"
 #endif
+#include "implab/ffmpeg_encoder.h"
 #include "implab/impedance_measurement.h"
 #include "implab/reference_comparison.h"
 #include "implab/run.h"
 #include "implab/scenario_io.h"
+#include "implab/video.h"
 #include "implab_version.h"
 
 namespace implab::cli {
@@ -39,6 +42,8 @@ struct RunArgs {
   std::string plot;
   std::string compare;                 // reference CSV
   std::optional<double> tol_m, tol_n;  // [m], [N]
+  std::string video, size = "1280x720", layout = "scene+plots";
+  int fps = 50;
   bool quiet = false;
 };
 
@@ -69,6 +74,24 @@ Scenario buildScenario(const RunArgs& a) {
   if (a.step) setParameter(sc, "sim.step", *a.step);
   validate(sc);
   return sc;
+}
+
+// --video, --fps, --size, --layout: checked before anything runs, ffmpeg found on PATH.
+VideoSettings videoSettings(const RunArgs& a, const Scenario& sc, std::string* ffmpeg) {
+  VideoSettings v;
+  v.path = a.video;
+  v.format = videoFormatForPath(a.video);
+  parseVideoSize(a.size, &v.width, &v.height);
+  v.layout = parseVideoLayout(a.layout);
+  v.fps = a.fps;
+  validate(v, sc.sim.step, frameRange(0.0, sc.sim.duration, v.fps, sc.sim.step).count);
+#ifndef IMPLAB_WITH_UI
+  throw ScenarioError("video", "--video needs the Qt build (this one was built without Qt)");
+#endif
+  const std::string missing = ffmpegMissingReason();
+  if (!missing.empty()) throw ScenarioError("video", missing);
+  *ffmpeg = *findOnPath("ffmpeg");
+  return v;
 }
 
 void printSummary(const Scenario& sc, const RunResult& r, double wall_s) {
@@ -132,6 +155,8 @@ int runCommand(const RunArgs& a) {
   Scenario sc;
   std::unique_ptr<Simulator> sim;
   std::optional<ReferenceComparison> comparison;
+  VideoSettings video;
+  std::string ffmpeg;
   try {
     sc = buildScenario(a);
     sampleStride(a.sample, sc.sim.step);  // refuses a --sample that is not a multiple of the step
@@ -155,6 +180,7 @@ int runCommand(const RunArgs& a) {
       checkOverlap(ref, 0.0, double(stepCount(sc.sim.duration, sc.sim.step)) * sc.sim.step);
       comparison.emplace(std::move(ref));
     }
+    if (!a.video.empty()) video = videoSettings(a, sc, &ffmpeg);
     sim = std::make_unique<Simulator>(sc);
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
@@ -186,6 +212,21 @@ int runCommand(const RunArgs& a) {
     return kExitWriteFailed;
   }
 
+#ifdef IMPLAB_WITH_UI
+  // The QApplication before the recorder's widgets, and gone after them.
+  std::unique_ptr<QApplication> qapp;
+  if (!a.plot.empty() || !a.video.empty()) qapp = ui::headlessApplication();
+  std::unique_ptr<ui::VideoRecorder> recorder;
+  if (!a.video.empty()) {
+    try {
+      recorder = std::make_unique<ui::VideoRecorder>(video, sc, 0.0, sc.sim.duration, ffmpeg);
+    } catch (const std::exception& e) {  // a refused target (a folder, no folder), no ffmpeg
+      std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
+      return kExitWriteFailed;
+    }
+  }
+#endif
+
   std::string buf;
   buf.reserve(1 << 17);
   auto flush = [&] {
@@ -210,9 +251,19 @@ int runCommand(const RunArgs& a) {
       if (buf.size() > (1 << 16)) flush();
     };
   }
+#ifdef IMPLAB_WITH_UI
+#endif
+  // Every step: the reference comparison and the video's frames, each when asked for.
+  if (comparison || !a.video.empty())
+    opts.on_step = [&](const Snapshot& s) {
+      if (comparison) comparison->add(s);
+#ifdef IMPLAB_WITH_UI
+      if (recorder) recorder->add(s);
+#endif
+      return true;
+    };
   if (show_progress)
     opts.on_progress = [](double f) { std::fprintf(stderr, "\r  running %3.0f%%", 100.0 * f); };
-  if (comparison) opts.on_step = [&](const Snapshot& s) { comparison->add(s); };
 
   const auto t0 = std::chrono::steady_clock::now();
   RunResult r;
@@ -220,6 +271,9 @@ int runCommand(const RunArgs& a) {
     r = runToEnd(*sim, opts);
     flush();
     if (show_progress) std::fprintf(stderr, "\r               \r");
+#ifdef IMPLAB_WITH_UI
+    if (recorder) recorder->finish();  // before the CSV: a failed video leaves no files at all
+#endif
     const double wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!record_path.empty()) {
@@ -240,12 +294,19 @@ int runCommand(const RunArgs& a) {
     }
     if (csv_file) csv_file->commit();
 #ifdef IMPLAB_WITH_UI
-    if (!a.plot.empty()) {
-      auto qapp = ui::headlessApplication();
-      ui::writeRunFigure(QString::fromStdString(a.plot), sc, plot_rows);
-    }
+    if (!a.plot.empty()) ui::writeRunFigure(QString::fromStdString(a.plot), sc, plot_rows);
 #endif
     if (!a.quiet || r.diverged) printSummary(sc, r, wall_s);
+#ifdef IMPLAB_WITH_UI
+    if (recorder && !a.quiet)
+      std::fprintf(stderr,
+                   "  video              %s: %ld frames of %dx%d at %d fps (%s, %s), drawn at "
+                   "%.1f frames/s, %.1f frames/s with the run and the encoding\n",
+                   a.video.c_str(), recorder->frames(), video.width, video.height, video.fps,
+                   videoFormatName(video.format), videoLayoutName(video.layout),
+                   recorder->drawSeconds() > 0 ? recorder->frames() / recorder->drawSeconds() : 0.0,
+                   wall_s > 0 ? recorder->frames() / wall_s : 0.0);
+#endif
   } catch (const std::exception& e) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
     return kExitWriteFailed;
@@ -411,6 +472,18 @@ int main(int argc, char** argv) {
                   "With --compare: exit 5 when a position's max error exceeds this [m]");
   run->add_option("--tolerance-n", ra.tol_n,
                   "With --compare: exit 5 when a force's max error exceeds this [N]");
+  CLI::Option* video = run->add_option(
+      "--video", ra.video,
+      "Render the run to FILE.mp4 (H.264), FILE.webm (VP9) or FILE.gif, with ffmpeg");
+  run->add_option("--fps", ra.fps, "Video frame rate [frames/s]; must divide the step rate")
+      ->capture_default_str()
+      ->needs(video);
+  run->add_option("--size", ra.size, "Video frame size WIDTHxHEIGHT [px]")
+      ->capture_default_str()
+      ->needs(video);
+  run->add_option("--layout", ra.layout, "Video layout: scene or scene+plots")
+      ->capture_default_str()
+      ->needs(video);
   run->add_flag("--quiet,-q", ra.quiet, "No summary (errors are still printed)");
 
   MeasureArgs ma;

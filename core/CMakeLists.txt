@@ -47,6 +47,8 @@ add_library(implab_core STATIC
   src/measure/impedance_fit.cpp
   src/measure/impedance_measurement.cpp
   src/measure/measurement_record.cpp
+  src/video/ffmpeg_encoder.cpp
+  src/video/video_settings.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
 target_include_directories(implab_core PUBLIC include)
 target_compile_features(implab_core PUBLIC cxx_std_20)

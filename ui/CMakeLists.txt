@@ -6,6 +6,7 @@ qt_add_library(implab_ui STATIC
   chart_style.cpp chart_style.h
   export.cpp export.h
   figure.cpp figure.h
+  frame_renderer.cpp frame_renderer.h
   help_overlay.cpp help_overlay.h
   labeled_slider.cpp labeled_slider.h
   main_window.cpp main_window.h
@@ -14,6 +15,8 @@ qt_add_library(implab_ui STATIC
   stability_panel.cpp stability_panel.h
   sweep_map_view.cpp sweep_map_view.h
   sweep_panel.cpp sweep_panel.h
+  video_export_dialog.cpp video_export_dialog.h
+  video_recorder.cpp video_recorder.h
   view_transform.h)
 target_include_directories(implab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(implab_ui PUBLIC implab_core Qt6::Widgets Qt6::Charts Qt6::Svg

@@ -129,15 +129,21 @@ void ArmView::paintBackground(QPainter& p) {
 }
 
 void ArmView::paintEvent(QPaintEvent*) {
-  const qreal dpr = devicePixelRatioF();
-  if (!background_valid_ || background_.size() != size() * dpr) {
+  QPainter p(this);
+  paintScene(p, devicePixelRatioF());
+}
+
+void ArmView::paintScene(QPainter& p, qreal dpr) {
+  // Never fewer background pixels than widget pixels: a small frame's painter scales it down.
+  dpr = std::max<qreal>(dpr, 1.0);
+  if (!background_valid_ || background_.size() != size() * dpr ||
+      background_.devicePixelRatio() != dpr) {
     background_ = QPixmap(size() * dpr);
     background_.setDevicePixelRatio(dpr);
     QPainter bp(&background_);
     paintBackground(bp);
     background_valid_ = true;
   }
-  QPainter p(this);
   p.drawPixmap(0, 0, background_);
   p.setRenderHint(QPainter::Antialiasing);
   // Trails of Pd and Pr.

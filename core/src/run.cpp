@@ -31,10 +31,13 @@ RunResult runToEnd(Simulator& sim, const RunOptions& opts) {
     if (opts.on_row) opts.on_row(s);
   };
   MetricsAccumulator acc(sim.scenario());
+  auto stop = [&](const Snapshot& s) {
+    r.stopped = opts.on_step && !opts.on_step(s);
+    return r.stopped;
+  };
   acc.add(metricSample(sim.snapshot()));
-  if (opts.on_step) opts.on_step(sim.snapshot());
-  emit(sim.snapshot());
-  for (long k = 1; k <= n; ++k) {
+  if (!stop(sim.snapshot())) emit(sim.snapshot());
+  for (long k = 1; k <= n && !r.stopped; ++k) {
     const bool ok = sim.step();
     const Snapshot& s = sim.snapshot();
     if (!ok) {  // the diverged state is not written: the data stays finite up to there
@@ -43,7 +46,7 @@ RunResult runToEnd(Simulator& sim, const RunOptions& opts) {
       break;
     }
     acc.add(metricSample(s));
-    if (opts.on_step) opts.on_step(s);
+    if (stop(s)) break;
     if (k % stride == 0 || k == n) emit(s);
     if (opts.cancel && k % 1024 == 0 && opts.cancel->load(std::memory_order_relaxed)) {
       r.cancelled = true;

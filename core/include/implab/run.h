@@ -15,15 +15,19 @@ namespace implab {
 struct RunOptions {
   double sample = 1e-3;                              // row interval [s], a multiple of sim.step
   std::function<void(const Snapshot&)> on_row;       // each emitted row
-  std::function<void(const Snapshot&)> on_step;      // every step, k = 0 included
   std::function<void(double fraction)> on_progress;  // now and then, 0..1
-  const std::atomic<bool>* cancel = nullptr;         // polled every 1024 steps: stops the run
+  // Every step's snapshot, from k = 0, before its row (comparisons, video frames); returning
+  // false stops the run there (a cancelled export).
+  std::function<bool(const Snapshot&)> on_step;
+  const std::atomic<bool>* cancel = nullptr;  // polled every 1024 steps: stops the run
 };
 
 struct RunResult {
   bool diverged = false;
-  bool cancelled = false;  // stopped by RunOptions::cancel: the metrics cover only a part
-  std::string message;     // the divergence, when there is one
+  // Every step's snapshot, from k = 0, before its row (comparisons, video frames); returning
+  // false stops the run there (a cancelled export).
+  std::function<bool(const Snapshot&)> on_step;
+  const std::atomic<bool>* cancel = nullptr;  // polled every 1024 steps: stops the run
   long steps = 0;
   double t_end = 0.0;  // [s]
   RunMetrics metrics;  // status kOk or kDiverged (with the message)
