@@ -24,10 +24,9 @@ struct RunOptions {
 
 struct RunResult {
   bool diverged = false;
-  // Every step's snapshot, from k = 0, before its row (comparisons, video frames); returning
-  // false stops the run there (a cancelled export).
-  std::function<bool(const Snapshot&)> on_step;
-  const std::atomic<bool>* cancel = nullptr;  // polled every 1024 steps: stops the run
+  bool cancelled = false;  // stopped by RunOptions::cancel: the metrics cover only a part
+  bool stopped = false;    // on_step asked to stop
+  std::string message;     // the divergence, when there is one
   long steps = 0;
   double t_end = 0.0;  // [s]
   RunMetrics metrics;  // status kOk or kDiverged (with the message)
