@@ -525,8 +525,8 @@ int main(int argc, char** argv) {
 
   SweepArgs sa;
   CLI::App* sweep = addSweepCommand(app, &sa);
-  MergeArgs ma;
-  CLI::App* merge = addMergeCommand(app, &ma);
+  MergeArgs mg;
+  CLI::App* merge = addMergeCommand(app, &mg);
 
   CLI::App* list = app.add_subcommand(
       "list", "List the built-in scenarios and every key with its default, unit and range");
@@ -541,7 +541,7 @@ int main(int argc, char** argv) {
   if (*measure) return measureCommand(ma);
   if (*list) return listCommand();
   if (*sweep) return sweepCommand(sa);
-  if (*merge) return mergeCommand(ma);
+  if (*merge) return mergeCommand(mg);
   if (*figure) return figureCommand(figure_name, figure_out);
   return kExitBadInput;
 }

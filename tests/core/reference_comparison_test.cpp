@@ -44,7 +44,10 @@ TEST(ReferenceComparison, OffsetAndRampAtTheRunsOwnTimes) {
   ASSERT_EQ(cmp.reference().quantities.size(), 3u);
   Simulator sim(shortRun(6.0));
   RunOptions opts;
-  opts.on_step = [&](const Snapshot& s) { cmp.add(s); };
+  opts.on_step = [&](const Snapshot& s) {
+    cmp.add(s);
+    return true;
+  };
   runToEnd(sim, opts);
 
   const auto e = cmp.errors();
