@@ -8,10 +8,6 @@
 namespace implab {
 
 namespace {
-// Beyond these the state is not a physical arm any more: stop before NaN spreads.
-constexpr double kMaxJointSpeed = 1e4;    // [rad/s]
-constexpr double kMaxFilterOffset = 1e3;  // |e| [m]
-
 std::string when(double t) {
   std::ostringstream os;
   os.precision(6);
@@ -121,25 +117,32 @@ bool Simulator::step() {
   return status_ == SimStatus::kRunning;
 }
 
-void Simulator::checkDivergence() {
-  const Snapshot& s = snap_;
+std::string divergenceMessage(double t, const JointState& joints, const Eigen::Vector2d& e,
+                              const Eigen::Vector2d& u, const Eigen::Vector2d& f) {
   std::string why;
-  if (!s.joints.q.allFinite() || !s.joints.qd.allFinite()) {
+  if (!joints.q.allFinite() || !joints.qd.allFinite()) {
     why = "the joint state is no longer finite (NaN or Inf)";
-  } else if (s.joints.qd.cwiseAbs().maxCoeff() > kMaxJointSpeed) {
+  } else if (joints.qd.cwiseAbs().maxCoeff() > kMaxJointSpeed) {
     std::ostringstream os;
-    os << "a joint speed reached " << s.joints.qd.cwiseAbs().maxCoeff() << " rad/s (limit "
+    os << "a joint speed reached " << joints.qd.cwiseAbs().maxCoeff() << " rad/s (limit "
        << kMaxJointSpeed << " rad/s)";
     why = os.str();
-  } else if (!filter_.e.allFinite() || filter_.e.cwiseAbs().maxCoeff() > kMaxFilterOffset) {
+  } else if (!e.allFinite() || e.cwiseAbs().maxCoeff() > kMaxFilterOffset) {
     why = "the impedance filter's offset e ran away (|e| > 1000 m or not finite)";
-  } else if (!s.u.allFinite() || !s.f.allFinite()) {
+  } else if (!u.allFinite() || !f.allFinite()) {
     why = "the torque or the contact force is no longer finite";
   }
-  if (why.empty()) return;
+  if (why.empty()) return why;
+  return "simulation diverged at " + when(t) + ": " + why +
+         "; lower sim.step or stiffen less (check the stability figures)";
+}
+
+void Simulator::checkDivergence() {
+  const Snapshot& s = snap_;
+  std::string message = divergenceMessage(s.t, s.joints, filter_.e, s.u, s.f);
+  if (message.empty()) return;
   status_ = SimStatus::kDiverged;
-  message_ = "simulation diverged at " + when(s.t) + ": " + why +
-             "; lower sim.step or stiffen less (check the stability figures)";
+  message_ = std::move(message);
 }
 
 }  // namespace implab

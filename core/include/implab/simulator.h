@@ -48,6 +48,16 @@ struct Snapshot {
 
 enum class SimStatus { kRunning, kDiverged };
 
+// Beyond these the state is not a physical arm any more: a run stops before NaN spreads.
+constexpr double kMaxJointSpeed = 1e4;    // |θ̇| [rad/s]
+constexpr double kMaxFilterOffset = 1e3;  // |e| [m]
+
+// The message a run stops with when the state at t (θ, θ̇, the filter's e, the torque u and the
+// sensed force f) is no longer finite or has run away; empty when the state is fine. The one text
+// of a divergence, used by the Simulator and by the batch engine.
+std::string divergenceMessage(double t, const JointState& joints, const Eigen::Vector2d& e,
+                              const Eigen::Vector2d& u, const Eigen::Vector2d& f);
+
 class Simulator {
  public:
   // Validates (throws ScenarioError) and starts at the scenario's initial state, t = 0.
