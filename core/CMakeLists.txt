@@ -17,11 +17,15 @@ add_library(implab_core STATIC
   src/analytic_plant.cpp
   src/arm_model.cpp
   src/atomic_file.cpp
+  src/batch/batch_engine.cpp
+  src/batch/lane_kernel.cpp
+  src/batch/lane_loader.cpp
   src/box2d_plant.cpp
   src/computed_torque.cpp
   src/environment.cpp
   src/impedance_filter.cpp
   src/inverse_kinematics.cpp
+  src/math/reproducible_math.cpp
   src/plant.cpp
   src/plant_factory.cpp
   src/run.cpp
@@ -34,10 +38,17 @@ add_library(implab_core STATIC
   src/trajectory.cpp
   src/wall.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
-target_include_directories(implab_core PUBLIC include)
+target_include_directories(implab_core PUBLIC include PRIVATE src)
+# The batch engine's SIMD kernel: Highway compiles it once per x86 target and dispatches at run
+# time (no -march in the shipped binary). No target may contract a*b+c into an FMA on its own,
+# so that every target gives the same bits.
+find_package(hwy 1.0 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SLEEF REQUIRED IMPORTED_TARGET GLOBAL sleef>=3.5)
+set_source_files_properties(src/batch/lane_kernel.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_compile_features(implab_core PUBLIC cxx_std_20)
 find_package(Threads REQUIRED)
 target_link_libraries(implab_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE box2d::box2d implab_warnings)
+  PRIVATE box2d::box2d hwy::hwy PkgConfig::SLEEF implab_warnings)
 set_target_properties(implab_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -2,14 +2,14 @@
 
 #include <cmath>
 
+#include "implab/reproducible_math.h"
+
 namespace implab {
 
 ArmTrig ArmTrig::of(const Eigen::Vector2d& q) {
   ArmTrig t{};
-  t.s1 = std::sin(q(0));
-  t.c1 = std::cos(q(0));
-  t.s2 = std::sin(q(1));
-  t.c2 = std::cos(q(1));
+  reproducibleSinCos(q(0), &t.s1, &t.c1);
+  reproducibleSinCos(q(1), &t.s2, &t.c2);
   // Angle addition instead of a third sincos: the step's cost is dominated by trigonometry.
   t.s12 = t.s1 * t.c2 + t.c1 * t.s2;
   t.c12 = t.c1 * t.c2 - t.s1 * t.s2;
@@ -28,8 +28,7 @@ inline void smallSinCos(double d, double* s, double* c) {
     *s = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
     *c = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
   } else {
-    *s = std::sin(d);
-    *c = std::cos(d);
+    reproducibleSinCos(d, s, c);
   }
 }
 }  // namespace

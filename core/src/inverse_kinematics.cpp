@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "implab/reproducible_math.h"
+
 namespace implab {
 
 namespace {
@@ -32,8 +34,8 @@ Eigen::Vector2d ikAngles(const ArmParams& arm, const Eigen::Vector2d& p, ArmTrig
   D = std::clamp(D, -1.0, 1.0);              // guards round-off at the clamped limits only
   const double s2 = std::sqrt(1.0 - D * D);  // sin θ2 ≥ 0: the elbow branch; cos θ2 = D
   const double k1 = arm.l1 + arm.l2 * D, k2 = arm.l2 * s2;
-  const double q2 = std::atan2(s2, D);
-  const double q1 = std::atan2(p(1), p(0)) - std::atan2(k2, k1);
+  const double q2 = reproducibleAtan2(s2, D);
+  const double q1 = reproducibleAtan2(p(1), p(0)) - reproducibleAtan2(k2, k1);
   if (trig)
     *trig = ArmTrig::fromParts((p(1) * k1 - p(0) * k2) / r2, (p(0) * k1 + p(1) * k2) / r2, s2, D);
   return {q1, q2};

@@ -5,6 +5,8 @@
 #include <limits>
 #include <sstream>
 
+#include "implab/reproducible_math.h"
+
 namespace implab {
 
 namespace {
@@ -107,7 +109,8 @@ CartesianSample Trajectory::sample(double t) const {
     case TrajectoryKind::kCircle: {
       const double w = 2.0 * M_PI / p_.period;
       const double a = w * t + p_.phase_deg * (M_PI / 180.0);
-      const double c = std::cos(a), s = std::sin(a);
+      double c, s;
+      reproducibleSinCos(a, &s, &c);
       CartesianSample out;
       out.p = Eigen::Vector2d(p_.cx, p_.cy) + p_.radius * Eigen::Vector2d(c, s);
       out.v = p_.radius * w * Eigen::Vector2d(-s, c);

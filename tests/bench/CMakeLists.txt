@@ -1,3 +1,5 @@
 find_package(benchmark REQUIRED)
 add_executable(implab_bench step_bench.cpp)
 target_link_libraries(implab_bench PRIVATE implab_core benchmark::benchmark implab_warnings)
+add_executable(implab_batch_bench batch_bench.cpp)
+target_link_libraries(implab_batch_bench PRIVATE implab_core benchmark::benchmark implab_warnings)

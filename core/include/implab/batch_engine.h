@@ -4,6 +4,8 @@
 // lands in. Runs it cannot take (batchEligible() false) go through the Simulator instead.
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -19,5 +21,32 @@ bool batchEligible(const Scenario& sc, std::string* why = nullptr);
 // same sequence of samples as runToEnd (k = 0 .. n), each fed to its own MetricsAccumulator.
 // Single-threaded: the caller spreads calls over threads. Returns the metrics, in order.
 std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs);
+
+// One sample of one run as the batch engine computed it: what the metrics read, and the joint
+// state, the filter's e and the torque u (for comparing with the Simulator's Snapshot).
+struct BatchSample {
+  MetricSample metric;
+  JointState joints;
+  Eigen::Vector2d e = Eigen::Vector2d::Zero();  // [m]
+  Eigen::Vector2d u = Eigen::Vector2d::Zero();  // [N·m]
+};
+
+struct BatchOptions {
+  // Called for every sample of every run (k = 0 .. n, the diverged one excluded), with the run's
+  // index in `runs`; the samples of one run come in order, those of different runs interleave.
+  std::function<void(std::size_t run, const BatchSample&)> on_sample;
+  bool metrics = true;  // false: no MetricsAccumulator, only status and message are filled in
+};
+std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchOptions& opts);
+
+// Runs advanced together (the lanes of one batch; a multiple of every SIMD width).
+std::size_t batchLanes();
+// The SIMD target the engine dispatches to on this CPU, e.g. "AVX3" or "AVX2".
+std::string batchTarget();
+// The SIMD targets this CPU supports among those compiled in, best first.
+std::vector<std::string> batchTargetsAvailable();
+// Restricts the dispatch to the named target (for tests comparing targets); "" restores the
+// default. Returns false, changing nothing, when the target is not available. Not thread-safe.
+bool forceBatchTarget(const std::string& name);
 
 }  // namespace implab

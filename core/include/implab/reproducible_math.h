@@ -1,0 +1,12 @@
+// The transcendental functions of the simulation step (sin, cos, atan2), the same bits on every
+// x86-64 CPU, scalar or SIMD: SLEEF's deterministic ("cinz": consistent, no FMA) functions, 1 ulp.
+// The Simulator (through arm_model, inverse_kinematics and trajectory) and the batch engine's
+// vector lanes both use them, so a run gives the same bits in either, whatever the SIMD width.
+#pragma once
+
+namespace implab {
+
+void reproducibleSinCos(double x, double* s, double* c);  // sin x, cos x
+double reproducibleAtan2(double y, double x);             // atan2(y, x) in [−π, π]
+
+}  // namespace implab

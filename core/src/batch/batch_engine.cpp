@@ -1,0 +1,122 @@
+// The batch engine's driver: a pool of lanes, each running one scenario from k = 0 to its own n;
+// a lane that finishes or diverges takes the next run at once, so the lanes stay busy and a run's
+// result does not depend on which runs share its batch (every lane is computed on its own).
+#include "implab/batch_engine.h"
+
+#include <optional>
+
+#include "batch/lane_arrays.h"
+#include "batch/lane_loader.h"
+#include "implab/run.h"
+#include "implab/simulator.h"
+
+namespace implab {
+
+namespace {
+constexpr std::size_t kLanes = 32;  // 4 AVX-512 vectors, 8 AVX2 vectors
+
+Eigen::Vector2d pair(const batch::LaneArrays& a, batch::Field f1, batch::Field f2, std::size_t i) {
+  return {a.at(f1, i), a.at(f2, i)};
+}
+
+BatchSample laneSample(const batch::LaneArrays& a, std::size_t i) {
+  using namespace batch;
+  BatchSample s;
+  MetricSample& m = s.metric;
+  m.step = static_cast<long>(a.at(kK, i));
+  m.t = a.at(kK, i) * a.at(kH, i);
+  m.x = pair(a, kX1, kX2, i);
+  m.pd = pair(a, kPd1, kPd2, i);
+  m.pr = pair(a, kPr1, kPr2, i);
+  m.f = pair(a, kF1, kF2, i);
+  m.penetration = a.at(kPen, i);
+  m.contact = a.at(kContact, i) != 0.0;
+  m.out_of_reach = a.at(kOutOfReach, i) != 0.0;
+  s.joints.q = pair(a, kQ1, kQ2, i);
+  s.joints.qd = pair(a, kQd1, kQd2, i);
+  s.e = pair(a, kE1, kE2, i);
+  s.u = pair(a, kU1, kU2, i);
+  return s;
+}
+}  // namespace
+
+bool batchEligible(const Scenario& sc, std::string* why) {
+  const char* lack = nullptr;
+  if (sc.sim.plant != PlantKind::kAnalytic)
+    lack = "the batch engine runs the analytic plant only (sim.plant = analytic)";
+  else if (sc.wall.rigid)
+    lack = "the batch engine has no rigid wall (wall.rigid = false)";
+  else if (sc.trajectory.kind == TrajectoryKind::kWaypoints)
+    lack = "the batch engine has no waypoint trajectory (trajectory.type = waypoints)";
+  if (lack && why) *why = lack;
+  return lack == nullptr;
+}
+
+std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs) {
+  return runBatch(runs, BatchOptions{});
+}
+
+std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchOptions& opts) {
+  using namespace batch;
+  std::vector<RunMetrics> out(runs.size());
+  if (runs.empty()) return out;
+  LaneArrays a(kLanes);
+  std::vector<long> run_of(kLanes, -1), steps(kLanes, 0);
+  std::vector<std::optional<MetricsAccumulator>> acc(kLanes);
+  std::size_t next = 0, busy = 0;
+  auto take = [&](std::size_t lane) {
+    if (next == runs.size()) {
+      run_of[lane] = -1;
+      clearLane(a, lane);
+      return;
+    }
+    const Scenario& sc = runs[next];
+    loadLane(a, lane, sc);
+    run_of[lane] = static_cast<long>(next);
+    steps[lane] = stepCount(sc.sim.duration, sc.sim.step);
+    if (opts.metrics) acc[lane].emplace(sc);
+    ++next, ++busy;
+  };
+  auto finish = [&](std::size_t lane, RunStatus status, std::string message) {
+    RunMetrics& m = out[static_cast<std::size_t>(run_of[lane])];
+    if (opts.metrics) {
+      m = acc[lane]->finish(status, std::move(message));
+    } else {
+      m.status = status;
+      m.message = std::move(message);
+    }
+    --busy;
+    take(lane);
+  };
+  // Padding lanes hold a finite copy of the first run, inactive.
+  for (std::size_t lane = 0; lane < kLanes; ++lane) {
+    loadLane(a, lane, runs.front());
+    clearLane(a, lane);
+  }
+  for (std::size_t lane = 0; lane < kLanes; ++lane) take(lane);
+  while (busy > 0) {
+    stepLanes(a);
+    for (std::size_t lane = 0; lane < kLanes; ++lane) {
+      if (run_of[lane] < 0) continue;
+      const BatchSample s = laneSample(a, lane);
+      if (s.metric.step > 0 && a.at(kSuspect, lane) != 0.0) {
+        std::string message = divergenceMessage(s.metric.t, s.joints, s.e, s.u, s.metric.f);
+        if (!message.empty()) {  // the diverged sample is not fed, as in runToEnd
+          finish(lane, RunStatus::kDiverged, std::move(message));
+          continue;
+        }
+      }
+      if (opts.metrics) acc[lane]->add(s.metric);
+      if (opts.on_sample) opts.on_sample(static_cast<std::size_t>(run_of[lane]), s);
+      if (s.metric.step >= steps[lane]) finish(lane, RunStatus::kOk, {});
+    }
+  }
+  return out;
+}
+
+std::size_t batchLanes() { return kLanes; }
+std::string batchTarget() { return batch::laneTargetName(); }
+std::vector<std::string> batchTargetsAvailable() { return batch::laneTargets(); }
+bool forceBatchTarget(const std::string& name) { return batch::forceLaneTarget(name); }
+
+}  // namespace implab

@@ -1,0 +1,123 @@
+// The batch engine's structure-of-arrays: one array of doubles per quantity, one element per lane
+// (a run), so that a SIMD vector holds the same quantity of several runs. Internal to core.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace implab::batch {
+
+// Every per-lane quantity: parameters (set once per run), state, and the outputs of the last
+// evaluation. Flags are stored as 0.0 / 1.0.
+enum Field : int {
+  // Arm, gains, filter, wall, step.
+  kL1,
+  kL2,
+  kM1,
+  kM2,
+  kG,
+  kKp,
+  kKv,
+  kMt1,
+  kMt2,
+  kDt1,
+  kDt2,
+  kKt1,
+  kKt2,
+  kImpOn,
+  kWallOn,
+  kWx,
+  kWy,
+  kN1,
+  kN2,
+  kKe,
+  kBe,
+  kH,
+  kRMax,
+  kRMin,  // the reach annulus, l1 + l2 − ε and |l1 − l2| + ε
+  // Trajectory: linear (ramp, hold, segment) p = a + v t on (0, dur), a before, b after; or circle.
+  kCircle,
+  kTa1,
+  kTa2,
+  kTb1,
+  kTb2,
+  kTv1,
+  kTv2,
+  kTDur,
+  kCx,
+  kCy,
+  kRadius,
+  kOmega,
+  kPhase,
+  // Lane control: active (advancing), fresh (just loaded: evaluate at k = 0, do not advance).
+  kActive,
+  kFresh,
+  // State at t_k = k h.
+  kK,
+  kQ1,
+  kQ2,
+  kQd1,
+  kQd2,
+  kE1,
+  kE2,
+  kEd1,
+  kEd2,
+  // Evaluated at the state: sines and cosines of θ, ë_k, u_k and the sample's outputs.
+  kS1,
+  kC1,
+  kS2,
+  kC2,
+  kEdd1,
+  kEdd2,
+  kU1,
+  kU2,
+  kX1,
+  kX2,
+  kPd1,
+  kPd2,
+  kPr1,
+  kPr2,
+  kF1,
+  kF2,
+  kPen,
+  kContact,
+  kOutOfReach,
+  kSuspect,  // the divergence check must look at this lane
+  kFieldCount
+};
+
+class LaneArrays {
+ public:
+  // `lanes` must be a multiple of kLaneAlign.
+  explicit LaneArrays(std::size_t lanes)
+      : lanes_(lanes), data_(lanes * kFieldCount + kLaneAlign, 0.0) {
+    // Align every field's start to 64 bytes (lanes is a multiple of 8 doubles).
+    const auto addr = reinterpret_cast<std::size_t>(data_.data());
+    offset_ = ((64 - addr % 64) % 64) / sizeof(double);
+  }
+  static constexpr std::size_t kLaneAlign = 8;
+  std::size_t lanes() const { return lanes_; }
+  double* operator[](Field f) { return data_.data() + offset_ + std::size_t(f) * lanes_; }
+  const double* operator[](Field f) const {
+    return data_.data() + offset_ + std::size_t(f) * lanes_;
+  }
+  double& at(Field f, std::size_t lane) { return (*this)[f][lane]; }
+  double at(Field f, std::size_t lane) const { return (*this)[f][lane]; }
+
+ private:
+  std::size_t lanes_;
+  std::vector<double> data_;
+  std::size_t offset_ = 0;
+};
+
+// Advances every active lane one step (fresh lanes are only evaluated), runtime-dispatched to the
+// best SIMD target of the CPU. Lanes are independent: a lane's result never depends on the others.
+void stepLanes(LaneArrays& a);
+// The SIMD target stepLanes dispatches to, e.g. "AVX3".
+const char* laneTargetName();
+// The compiled targets this CPU supports, best first; restrict the dispatch to one ("" undoes).
+std::vector<std::string> laneTargets();
+bool forceLaneTarget(const std::string& name);
+
+}  // namespace implab::batch

@@ -1,0 +1,371 @@
+// The batch engine against a second implementation, the single-run Simulator: every sample of
+// every eligible built-in scenario and of an extremes grid (each numeric key at its minimum,
+// middle and maximum) within 1e-9 m, 1e-9 rad and 1e-6 N, the same divergences with the same
+// messages, the same metrics; and the same bits whatever the grouping, the order, the lane and the
+// SIMD target (the lanes even give the Simulator's own bits: the same reproducible sin, cos and
+// atan2 on both sides).
+#include "implab/batch_engine.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <map>
+
+#include "implab/run.h"
+#include "implab/scenario_io.h"
+
+namespace implab {
+namespace {
+
+constexpr double kTolM = 1e-9;    // positions [m]
+constexpr double kTolRad = 1e-9;  // joint angles [rad]
+constexpr double kTolN = 1e-6;    // forces [N]
+
+// What the Simulator gives for one run: every sample (k = 0 .. n, the diverged one excluded).
+struct Reference {
+  std::vector<BatchSample> samples;
+  RunMetrics metrics;
+};
+
+Reference simulate(const Scenario& sc) {
+  Simulator sim(sc);
+  Reference ref;
+  MetricsAccumulator acc(sc);
+  RunOptions opts;
+  opts.sample = sc.sim.step;
+  opts.on_row = [&](const Snapshot& s) {
+    BatchSample b;
+    b.metric = metricSample(s);
+    b.joints = s.joints;
+    b.e = s.e;
+    b.u = s.u;
+    ref.samples.push_back(b);
+    acc.add(b.metric);
+  };
+  const RunResult r = runToEnd(sim, opts);
+  ref.metrics = r.diverged ? acc.finish(RunStatus::kDiverged, r.message) : acc.finish();
+  return ref;
+}
+
+bool sameBits(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return std::memcmp(a.data(), b.data(), 2 * sizeof(double)) == 0;
+}
+bool sameBits(const BatchSample& a, const BatchSample& b) {
+  return sameBits(a.metric.x, b.metric.x) && sameBits(a.metric.pd, b.metric.pd) &&
+         sameBits(a.metric.pr, b.metric.pr) && sameBits(a.metric.f, b.metric.f) &&
+         sameBits(a.joints.q, b.joints.q) && sameBits(a.joints.qd, b.joints.qd) &&
+         sameBits(a.e, b.e) && sameBits(a.u, b.u) &&
+         std::memcmp(&a.metric.penetration, &b.metric.penetration, sizeof(double)) == 0 &&
+         a.metric.contact == b.metric.contact && a.metric.out_of_reach == b.metric.out_of_reach;
+}
+
+double dist(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a - b).cwiseAbs().maxCoeff();
+}
+
+// Runs the scenarios through the batch engine and compares them with the Simulator, sample by
+// sample.
+void expectMatchesSimulatorAll(const std::vector<Scenario>& runs, const std::string& what) {
+  std::vector<std::vector<BatchSample>> got(runs.size());
+  BatchOptions opts;
+  opts.on_sample = [&](std::size_t run, const BatchSample& s) { got[run].push_back(s); };
+  const std::vector<RunMetrics> metrics = runBatch(runs, opts);
+  ASSERT_EQ(metrics.size(), runs.size());
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const Reference ref = simulate(runs[r]);
+    SCOPED_TRACE(what + " run " + std::to_string(r) + " (" + runs[r].description + ")");
+    ASSERT_EQ(got[r].size(), ref.samples.size())
+        << metrics[r].message << " vs " << ref.metrics.message;
+    double worst_m = 0.0, worst_rad = 0.0, worst_n = 0.0;
+    long bitwise_different = 0;
+    for (std::size_t k = 0; k < got[r].size(); ++k) {
+      const BatchSample& b = got[r][k];
+      const BatchSample& s = ref.samples[k];
+      bitwise_different += !sameBits(b, s);
+      ASSERT_EQ(b.metric.step, s.metric.step);
+      ASSERT_EQ(b.metric.t, s.metric.t);
+      worst_m = std::max({worst_m, dist(b.metric.x, s.metric.x), dist(b.metric.pd, s.metric.pd),
+                          dist(b.metric.pr, s.metric.pr),
+                          std::abs(b.metric.penetration - s.metric.penetration)});
+      worst_rad = std::max(worst_rad, dist(b.joints.q, s.joints.q));
+      worst_n = std::max(worst_n, dist(b.metric.f, s.metric.f));
+      // Contact and the reach clamp are thresholds: they may only differ where the reference
+      // sits on the threshold to within the tolerance.
+      if (b.metric.contact != s.metric.contact) {
+        EXPECT_LT(std::abs(s.metric.penetration), kTolM) << "contact differs at k = " << k;
+      }
+      if (b.metric.out_of_reach != s.metric.out_of_reach) {
+        ADD_FAILURE() << "out_of_reach differs at k = " << k;
+      }
+    }
+    EXPECT_LE(worst_m, kTolM);
+    EXPECT_LE(worst_rad, kTolRad);
+    EXPECT_LE(worst_n, kTolN);
+    // Stronger than the tolerances: both use the same reproducible sin, cos and atan2 and the
+    // same order of operations, so the lanes give the Simulator's own bits.
+    EXPECT_EQ(bitwise_different, 0) << "samples not bit-identical to the Simulator's";
+    // The metrics: status and message identical, numbers within the tolerances.
+    const RunMetrics& m = metrics[r];
+    const RunMetrics& e = ref.metrics;
+    EXPECT_EQ(m.status, e.status);
+    EXPECT_EQ(m.message, e.message);
+    EXPECT_EQ(m.first_contact_s.has_value(), e.first_contact_s.has_value());
+    if (m.first_contact_s && e.first_contact_s) {
+      EXPECT_EQ(*m.first_contact_s, *e.first_contact_s);
+    }
+    EXPECT_NEAR(m.peak_force_n, e.peak_force_n, kTolN);
+    EXPECT_NEAR(m.impact_peak_n, e.impact_peak_n, kTolN);
+    EXPECT_NEAR(m.final_force_n, e.final_force_n, kTolN);
+    EXPECT_NEAR(m.predicted_force_n, e.predicted_force_n, kTolN);
+    EXPECT_NEAR(m.final_error_n, e.final_error_n, kTolN);
+    EXPECT_NEAR(m.overshoot_n, e.overshoot_n, kTolN);
+    EXPECT_EQ(m.settling_time_s.has_value(), e.settling_time_s.has_value());
+    if (m.settling_time_s && e.settling_time_s) {
+      EXPECT_NEAR(*m.settling_time_s, *e.settling_time_s, 1e-12);
+    }
+    EXPECT_EQ(m.contact_losses, e.contact_losses);
+    EXPECT_NEAR(m.max_penetration_m, e.max_penetration_m, kTolM);
+    EXPECT_NEAR(m.out_of_reach_s, e.out_of_reach_s, 1e-12);
+    EXPECT_NEAR(m.max_tracking_error_m, e.max_tracking_error_m, kTolM);
+  }
+}
+
+// In calls of 40 runs, so that the samples kept for comparing stay a few megabytes.
+void expectMatchesSimulator(const std::vector<Scenario>& runs, const std::string& what) {
+  for (std::size_t start = 0; start < runs.size(); start += 40) {
+    const std::vector<Scenario> part(runs.begin() + long(start),
+                                     runs.begin() + long(std::min(start + 40, runs.size())));
+    expectMatchesSimulatorAll(part, what);
+  }
+}
+
+// Short runs for the grids: at most 0.3 s and 3000 steps each (the tests also run under ASan).
+Scenario shortened(Scenario sc, double seconds = 0.3) {
+  sc.sim.duration = std::min({sc.sim.duration, seconds, 3000.0 * sc.sim.step});
+  return sc;
+}
+
+bool runnable(const Scenario& sc) {
+  try {
+    validate(sc);
+  } catch (const ScenarioError&) {
+    return false;
+  }
+  return batchEligible(sc);
+}
+
+TEST(BatchEngine, EligibleBuiltinsMatchTheSimulatorAtEverySample) {
+  std::vector<Scenario> runs;
+  for (const BuiltinScenario& b : builtinScenarios()) {
+    Scenario sc = builtinScenario(b.name);
+    if (!batchEligible(sc)) continue;
+    sc.description = b.name;
+    sc.sim.duration = std::min(sc.sim.duration, 6.0);  // the paper's contact begins near 5 s
+    runs.push_back(sc);
+  }
+  ASSERT_GE(runs.size(), 4u);  // paper, paper-no-impedance, paper-no-wall, circle
+  expectMatchesSimulator(runs, "built-in");
+}
+
+// The grid of tests/reliability/numerical_faults_test.cpp, from several bases so that every
+// trajectory kind and contact from the first step are covered.
+std::vector<Scenario> extremesGrid() {
+  std::vector<Scenario> bases;
+  bases.push_back(builtinScenario("paper"));
+  bases.push_back(builtinScenario("paper"));
+  bases.back().trajectory.x0 = 0.195;  // at the wall: in contact within the short run
+  bases.push_back(builtinScenario("circle"));
+  bases.push_back(builtinScenario("paper"));
+  bases.back().trajectory.kind = TrajectoryKind::kHold;
+  bases.back().trajectory.x0 = 0.205;  // held inside the wall
+  bases.push_back(builtinScenario("paper-no-wall"));
+  bases.back().trajectory.kind = TrajectoryKind::kSegment;
+  bases.back().trajectory.speed = 0.5;
+  std::vector<Scenario> runs;
+  for (std::size_t b = 0; b < bases.size(); ++b) {
+    for (const ParamKey& k : parameterKeys()) {
+      if (k.type != KeyType::kNumber && k.type != KeyType::kAxes) continue;
+      for (double v : {k.min, 0.5 * (k.min + k.max), k.max}) {
+        Scenario sc = bases[b];
+        setParameter(sc, k.key, v);
+        sc = shortened(sc);
+        sc.description = "base " + std::to_string(b) + ", " + k.key + " = " + std::to_string(v);
+        if (runnable(sc)) runs.push_back(sc);
+      }
+    }
+  }
+  return runs;
+}
+
+TEST(BatchEngine, ExtremesGridMatchesTheSimulatorAtEverySample) {
+  const std::vector<Scenario> runs = extremesGrid();
+  ASSERT_GT(runs.size(), 200u);
+  expectMatchesSimulator(runs, "extremes");
+}
+
+TEST(BatchEngine, DivergenceStopsAtTheSimulatorsStepWithItsMessage) {
+  // A stiff wall met by a very light target inertia at a coarse step: the filter runs away.
+  std::vector<Scenario> runs;
+  for (double h : {5e-4, 2e-4}) {
+    Scenario sc = builtinScenario("paper");
+    sc.trajectory.x0 = 0.205;
+    sc.sim.step = h;
+    sc.impedance.mt.setConstant(1e-3);
+    sc.impedance.dt.setConstant(0.0);
+    sc.wall.ke = 1e6;
+    sc.control.kp = 400, sc.control.kv = 40;
+    sc = shortened(sc, 0.5);
+    sc.description = "runaway at h = " + std::to_string(h);
+    runs.push_back(sc);
+  }
+  const std::vector<RunMetrics> m = runBatch(runs, BatchOptions{});
+  int diverged = 0;
+  for (const RunMetrics& r : m) diverged += r.status == RunStatus::kDiverged;
+  ASSERT_GE(diverged, 1) << "the runaway case did not diverge; pick a harsher one";
+  expectMatchesSimulator(runs, "divergence");
+}
+
+// Bits of every sample of every run, for comparing groupings, orders and targets.
+struct Bits {
+  std::vector<std::uint64_t> hash;  // per run, over all samples
+  std::vector<RunMetrics> metrics;
+};
+void mix(std::uint64_t* h, double v) {
+  std::uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  *h = (*h ^ b) * 1099511628211ull;
+}
+Bits bitsOf(const std::vector<Scenario>& runs) {
+  Bits bits;
+  bits.hash.assign(runs.size(), 14695981039346656037ull);
+  BatchOptions opts;
+  opts.on_sample = [&](std::size_t run, const BatchSample& s) {
+    std::uint64_t* h = &bits.hash[run];
+    for (double v : {s.metric.t, s.metric.x(0), s.metric.x(1), s.metric.pr(0), s.metric.pr(1),
+                     s.metric.f(0), s.metric.f(1), s.metric.penetration, s.joints.q(0),
+                     s.joints.q(1), s.joints.qd(0), s.joints.qd(1), s.e(0), s.e(1), s.u(0), s.u(1)})
+      mix(h, v);
+  };
+  bits.metrics = runBatch(runs, opts);
+  return bits;
+}
+
+void expectSameBits(const RunMetrics& a, const RunMetrics& b) {
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.message, b.message);
+  for (const MetricColumn& c : metricColumns()) {
+    const double x = *metricValue(a, c.name), y = *metricValue(b, c.name);
+    EXPECT_TRUE(std::memcmp(&x, &y, sizeof x) == 0 || (std::isnan(x) && std::isnan(y))) << c.name;
+  }
+}
+
+// Runs of different lengths and kinds, more than one batch's worth, so that runs land in other
+// lanes and next to other runs in every arrangement.
+std::vector<Scenario> mixedRuns() {
+  const std::vector<Scenario> grid = extremesGrid();
+  std::vector<Scenario> runs;
+  for (std::size_t i = 0; i < grid.size() && runs.size() < batchLanes() + 13; i += 3)
+    runs.push_back(shortened(grid[i], 0.05 + 0.01 * double(runs.size() % 7)));
+  return runs;
+}
+
+TEST(BatchEngine, SameBitsForAnyOrderGroupingAndLane) {
+  const std::vector<Scenario> runs = mixedRuns();
+  const Bits all = bitsOf(runs);
+  // Reversed order.
+  std::vector<Scenario> reversed(runs.rbegin(), runs.rend());
+  const Bits rev = bitsOf(reversed);
+  // One at a time (each alone in a padded batch), and in groups of 5.
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    SCOPED_TRACE(runs[i].description);
+    const std::size_t j = runs.size() - 1 - i;
+    EXPECT_EQ(all.hash[i], rev.hash[j]);
+    expectSameBits(all.metrics[i], rev.metrics[j]);
+    if (i % 4 == 0) {  // the single runs are the slow part: a quarter of them
+      const Bits one = bitsOf({runs[i]});
+      EXPECT_EQ(all.hash[i], one.hash[0]);
+      expectSameBits(all.metrics[i], one.metrics[0]);
+    }
+  }
+  for (std::size_t start = 0; start < runs.size(); start += 5) {
+    const std::vector<Scenario> group(runs.begin() + long(start),
+                                      runs.begin() + long(std::min(start + 5, runs.size())));
+    const Bits g = bitsOf(group);
+    for (std::size_t i = 0; i < group.size(); ++i) EXPECT_EQ(g.hash[i], all.hash[start + i]);
+  }
+  // The same run twice in one call: the same bits.
+  const Bits twice = bitsOf({runs[3], runs[3]});
+  EXPECT_EQ(twice.hash[0], twice.hash[1]);
+}
+
+TEST(BatchEngine, SameBitsOnEverySimdTarget) {
+  const std::vector<std::string> targets = batchTargetsAvailable();
+  ASSERT_FALSE(targets.empty());
+  const std::string best = batchTarget();
+  EXPECT_EQ(best, targets.front());
+  const std::vector<Scenario> runs = mixedRuns();
+  const Bits reference = bitsOf(runs);
+  std::printf("batch engine targets:");
+  for (const std::string& t : targets) std::printf(" %s", t.c_str());
+  std::printf(" (default %s)\n", best.c_str());
+  for (const std::string& t : targets) {
+    SCOPED_TRACE(t);
+    ASSERT_TRUE(forceBatchTarget(t));
+    EXPECT_EQ(batchTarget(), t);
+    const Bits b = bitsOf(runs);
+    // SLEEF's deterministic functions and no contracted FMA: every target gives the same bits.
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      EXPECT_EQ(b.hash[i], reference.hash[i]) << runs[i].description;
+      expectSameBits(b.metrics[i], reference.metrics[i]);
+    }
+  }
+  EXPECT_TRUE(forceBatchTarget(""));
+  EXPECT_EQ(batchTarget(), best);
+  EXPECT_FALSE(forceBatchTarget("NO_SUCH_TARGET"));
+}
+
+TEST(BatchEngine, EveryTargetMatchesTheSimulator) {
+  std::vector<Scenario> runs = mixedRuns();
+  runs.resize(12);
+  for (const std::string& t : batchTargetsAvailable()) {
+    ASSERT_TRUE(forceBatchTarget(t));
+    expectMatchesSimulator(runs, t);
+  }
+  forceBatchTarget("");
+}
+
+TEST(BatchEngine, EligibilityNamesWhatIsMissing) {
+  std::string why;
+  EXPECT_TRUE(batchEligible(builtinScenario("paper"), &why));
+  Scenario sc = builtinScenario("paper");
+  sc.sim.plant = PlantKind::kBox2D;
+  EXPECT_FALSE(batchEligible(sc, &why));
+  EXPECT_NE(why.find("sim.plant"), std::string::npos) << why;
+  sc.wall.rigid = true;
+  EXPECT_FALSE(batchEligible(sc, &why));
+  sc = builtinScenario("waypoints-wall");
+  EXPECT_FALSE(batchEligible(sc, &why));
+  EXPECT_NE(why.find("waypoints"), std::string::npos) << why;
+}
+
+TEST(BatchEngine, EmptyAndZeroLengthRuns) {
+  EXPECT_TRUE(runBatch({}).empty());
+  Scenario sc = builtinScenario("paper");
+  sc.sim.duration = 0.0;
+  std::size_t samples = 0;
+  BatchOptions opts;
+  opts.on_sample = [&](std::size_t, const BatchSample& s) {
+    EXPECT_EQ(s.metric.step, 0);
+    ++samples;
+  };
+  const std::vector<RunMetrics> m = runBatch({sc}, opts);
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_EQ(m[0].status, RunStatus::kOk);
+  EXPECT_EQ(samples, 1u);
+}
+
+}  // namespace
+}  // namespace implab
