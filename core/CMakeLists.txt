@@ -40,13 +40,14 @@ add_library(implab_core STATIC
   src/wall.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
 target_include_directories(implab_core PUBLIC include PRIVATE src)
-# The batch engine's SIMD kernel: Highway compiles it once per x86 target and dispatches at run
-# time (no -march in the shipped binary). No target may contract a*b+c into an FMA on its own,
-# so that every target gives the same bits.
+# The batch engine's SIMD kernel (src/batch/lane_kernel.cpp): Highway compiles it once per x86
+# target and dispatches at run time (no -march in the shipped binary). It gives the Simulator's
+# bits on every target, so no compiler may contract a*b+c into an FMA on its own, in the kernel
+# or in the scalar code (GCC's gnu++ default is -ffp-contract=fast, Clang's is on).
+target_compile_options(implab_core PRIVATE -ffp-contract=off)
 find_package(hwy 1.0 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SLEEF REQUIRED IMPORTED_TARGET GLOBAL sleef>=3.5)
-set_source_files_properties(src/batch/lane_kernel.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_compile_features(implab_core PUBLIC cxx_std_20)
 find_package(Threads REQUIRED)
 target_link_libraries(implab_core

@@ -22,11 +22,15 @@ ArmTrig ArmTrig::fromParts(double s1, double c1, double s2, double c2) {
 
 namespace {
 // sin and cos of a small angle: for |d| < 0.01 the first omitted Taylor terms are below 1e-24.
+// Products with the reciprocals, not divisions (a division costs several multiplications); the
+// batch engine's lanes (core/src/batch/lane_kernel.cpp) evaluate the same expressions.
 inline void smallSinCos(double d, double* s, double* c) {
   if (std::abs(d) < 1e-2) {
     const double d2 = d * d;
-    *s = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
-    *c = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+    *s = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
+    *c =
+        1.0 - d2 * 0.5 *
+                  (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
   } else {
     reproducibleSinCos(d, s, c);
   }

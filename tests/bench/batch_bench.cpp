@@ -50,12 +50,12 @@ void batch(benchmark::State& state, bool in_contact, bool metrics) {
 }
 
 void BM_BatchInContact(benchmark::State& s) { batch(s, true, true); }
-BENCHMARK(BM_BatchInContact)->Arg(64)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BatchInContact)->Arg(64)->Unit(benchmark::kMillisecond);
 void BM_BatchInContactNoMetrics(benchmark::State& s) { batch(s, true, false); }
-BENCHMARK(BM_BatchInContactNoMetrics)->Arg(64)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BatchInContactNoMetrics)->Arg(64)->Unit(benchmark::kMillisecond);
 // The sweep's own runs: 15 s from t = 0, free motion for the first 5 s, then contact.
 void BM_BatchPaper15s(benchmark::State& s) { batch(s, false, true); }
-BENCHMARK(BM_BatchPaper15s)->Arg(64)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BatchPaper15s)->Arg(64)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace implab

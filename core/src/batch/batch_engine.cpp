@@ -19,12 +19,11 @@ Eigen::Vector2d pair(const batch::LaneArrays& a, batch::Field f1, batch::Field f
   return {a.at(f1, i), a.at(f2, i)};
 }
 
-BatchSample laneSample(const batch::LaneArrays& a, std::size_t i) {
+MetricSample metricSampleOf(const batch::LaneArrays& a, std::size_t i) {
   using namespace batch;
-  BatchSample s;
-  MetricSample& m = s.metric;
+  MetricSample m;
   m.step = static_cast<long>(a.at(kK, i));
-  m.t = a.at(kK, i) * a.at(kH, i);
+  m.t = a.at(kK, i) * a.at(kH, i);  // as the kernel and Simulator::evaluate compute t_k
   m.x = pair(a, kX1, kX2, i);
   m.pd = pair(a, kPd1, kPd2, i);
   m.pr = pair(a, kPr1, kPr2, i);
@@ -32,6 +31,13 @@ BatchSample laneSample(const batch::LaneArrays& a, std::size_t i) {
   m.penetration = a.at(kPen, i);
   m.contact = a.at(kContact, i) != 0.0;
   m.out_of_reach = a.at(kOutOfReach, i) != 0.0;
+  return m;
+}
+
+BatchSample batchSampleOf(const batch::LaneArrays& a, std::size_t i, const MetricSample& m) {
+  using namespace batch;
+  BatchSample s;
+  s.metric = m;
   s.joints.q = pair(a, kQ1, kQ2, i);
   s.joints.qd = pair(a, kQd1, kQd2, i);
   s.e = pair(a, kE1, kE2, i);
@@ -98,17 +104,19 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchO
     stepLanes(a);
     for (std::size_t lane = 0; lane < kLanes; ++lane) {
       if (run_of[lane] < 0) continue;
-      const BatchSample s = laneSample(a, lane);
-      if (s.metric.step > 0 && a.at(kSuspect, lane) != 0.0) {
-        std::string message = divergenceMessage(s.metric.t, s.joints, s.e, s.u, s.metric.f);
+      const MetricSample m = metricSampleOf(a, lane);
+      if (m.step > 0 && a.at(kSuspect, lane) != 0.0) {
+        const BatchSample s = batchSampleOf(a, lane, m);
+        std::string message = divergenceMessage(m.t, s.joints, s.e, s.u, m.f);
         if (!message.empty()) {  // the diverged sample is not fed, as in runToEnd
           finish(lane, RunStatus::kDiverged, std::move(message));
           continue;
         }
       }
-      if (opts.metrics) acc[lane]->add(s.metric);
-      if (opts.on_sample) opts.on_sample(static_cast<std::size_t>(run_of[lane]), s);
-      if (s.metric.step >= steps[lane]) finish(lane, RunStatus::kOk, {});
+      if (opts.metrics) acc[lane]->add(m);
+      if (opts.on_sample)
+        opts.on_sample(static_cast<std::size_t>(run_of[lane]), batchSampleOf(a, lane, m));
+      if (m.step >= steps[lane]) finish(lane, RunStatus::kOk, {});
     }
   }
   return out;

@@ -6,7 +6,7 @@
 // on both sides (reproducible_math.h): a lane gives the Simulator's bits. The rare angle error
 // outside (−π, π] takes the scalar wrapAngle per lane.
 //
-// This file is compiled with -ffp-contract=off: no target may fuse a multiply and an add on its
+// implab_core is compiled with -ffp-contract=off: no target may fuse a multiply and an add on its
 // own (the scalar code, built for baseline x86-64, has no FMA), so every target gives the same
 // bits as the Simulator.
 #undef HWY_TARGET_INCLUDE
@@ -44,27 +44,27 @@ extern "C" {
 struct SleefD8x2 {
   __m512d x, y;
 };
-SleefD8x2 Sleef_cinz_sincosd8_u10avx512fnofma(__m512d);
-__m512d Sleef_cinz_atan2d8_u10avx512fnofma(__m512d, __m512d);
+SleefD8x2 Sleef_cinz_sincosd8_u35avx512fnofma(__m512d);
+__m512d Sleef_cinz_atan2d8_u35avx512fnofma(__m512d, __m512d);
 }
 HWY_INLINE void sinCos(D, V x, V* s, V* c) {
-  const SleefD8x2 r = Sleef_cinz_sincosd8_u10avx512fnofma(x.raw);
+  const SleefD8x2 r = Sleef_cinz_sincosd8_u35avx512fnofma(x.raw);
   *s = V{r.x}, *c = V{r.y};
 }
-HWY_INLINE V atan2(D, V y, V x) { return V{Sleef_cinz_atan2d8_u10avx512fnofma(y.raw, x.raw)}; }
+HWY_INLINE V atan2(D, V y, V x) { return V{Sleef_cinz_atan2d8_u35avx512fnofma(y.raw, x.raw)}; }
 #elif HWY_TARGET == HWY_AVX2
 extern "C" {
 struct SleefD4x2 {
   __m256d x, y;
 };
-SleefD4x2 Sleef_cinz_sincosd4_u10avx(__m256d);
-__m256d Sleef_cinz_atan2d4_u10avx(__m256d, __m256d);
+SleefD4x2 Sleef_cinz_sincosd4_u35avx(__m256d);
+__m256d Sleef_cinz_atan2d4_u35avx(__m256d, __m256d);
 }
 HWY_INLINE void sinCos(D, V x, V* s, V* c) {
-  const SleefD4x2 r = Sleef_cinz_sincosd4_u10avx(x.raw);
+  const SleefD4x2 r = Sleef_cinz_sincosd4_u35avx(x.raw);
   *s = V{r.x}, *c = V{r.y};
 }
-HWY_INLINE V atan2(D, V y, V x) { return V{Sleef_cinz_atan2d4_u10avx(y.raw, x.raw)}; }
+HWY_INLINE V atan2(D, V y, V x) { return V{Sleef_cinz_atan2d4_u35avx(y.raw, x.raw)}; }
 #else
 // Other targets (SSE4, SSSE3, scalar): the scalar functions lane by lane.
 HWY_INLINE void sinCos(D d, V x, V* s, V* c) {
@@ -96,11 +96,12 @@ HWY_INLINE Trig fromParts(V s1, V c1, V s2, V c2) {
 HWY_INLINE void smallSinCos(D d, V x, M active, V* s, V* c) {
   const V one = hn::Set(d, 1.0);
   const V x2 = x * x;
-  *s = x *
-       (one - x2 / hn::Set(d, 6.0) * (one - x2 / hn::Set(d, 20.0) * (one - x2 / hn::Set(d, 42.0))));
-  *c = one - x2 / hn::Set(d, 2.0) *
-                 (one - x2 / hn::Set(d, 12.0) *
-                            (one - x2 / hn::Set(d, 30.0) * (one - x2 / hn::Set(d, 56.0))));
+  *s = x * (one - x2 * hn::Set(d, 1.0 / 6.0) *
+                      (one - x2 * hn::Set(d, 1.0 / 20.0) * (one - x2 * hn::Set(d, 1.0 / 42.0))));
+  *c = one -
+       x2 * hn::Set(d, 0.5) *
+           (one - x2 * hn::Set(d, 1.0 / 12.0) *
+                      (one - x2 * hn::Set(d, 1.0 / 30.0) * (one - x2 * hn::Set(d, 1.0 / 56.0))));
   const M big = hn::Not(hn::Lt(hn::Abs(x), hn::Set(d, 1e-2)));
   if (HWY_LIKELY(hn::AllFalse(d, hn::And(active, big)))) return;
   V sb, cb;
