@@ -100,11 +100,17 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchO
     clearLane(a, lane);
   }
   for (std::size_t lane = 0; lane < kLanes; ++lane) take(lane);
+  // The samples of one step, gathered for every lane before any is read: the accumulator's
+  // packed loads of a sample then find it in the cache instead of stalling on the scalar stores
+  // that built it a moment earlier (store-to-load forwarding fails across store sizes).
+  std::vector<MetricSample> samples(kLanes);
   while (busy > 0) {
     stepLanes(a);
+    for (std::size_t lane = 0; lane < kLanes; ++lane)
+      if (run_of[lane] >= 0) samples[lane] = metricSampleOf(a, lane);
     for (std::size_t lane = 0; lane < kLanes; ++lane) {
       if (run_of[lane] < 0) continue;
-      const MetricSample m = metricSampleOf(a, lane);
+      const MetricSample& m = samples[lane];
       if (m.step > 0 && a.at(kSuspect, lane) != 0.0) {
         const BatchSample s = batchSampleOf(a, lane, m);
         std::string message = divergenceMessage(m.t, s.joints, s.e, s.u, m.f);
