@@ -50,6 +50,13 @@ void batch(benchmark::State& state, bool in_contact, bool metrics) {
 }
 
 void BM_BatchInContact(benchmark::State& s) { batch(s, true, true); }
+// The same on the AVX2 target (where the CPU has AVX-512 too): the gain of the wider vectors.
+void BM_BatchInContactAVX2(benchmark::State& s) {
+  if (!forceBatchTarget("AVX2")) return s.SkipWithError("no AVX2 on this CPU");
+  batch(s, true, true);
+  forceBatchTarget("");
+}
+BENCHMARK(BM_BatchInContactAVX2)->Arg(64)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BatchInContact)->Arg(64)->Unit(benchmark::kMillisecond);
 void BM_BatchInContactNoMetrics(benchmark::State& s) { batch(s, true, false); }
 BENCHMARK(BM_BatchInContactNoMetrics)->Arg(64)->Unit(benchmark::kMillisecond);
