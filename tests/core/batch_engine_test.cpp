@@ -207,24 +207,35 @@ TEST(BatchEngine, ExtremesGridMatchesTheSimulatorAtEverySample) {
 }
 
 TEST(BatchEngine, DivergenceStopsAtTheSimulatorsStepWithItsMessage) {
-  // A stiff wall met by a very light target inertia at a coarse step: the filter runs away.
+  // A 1 g target inertia without damping pressed on a stiff wall, with soft gains at h = 0.2 ms:
+  // the loop runs away some 2000 steps in, at a different step for each Ke (measured: t = 0.40,
+  // 0.41, 0.44 s); beside them a soft wall that stays finite and runs on after they stopped.
   std::vector<Scenario> runs;
-  for (double h : {5e-4, 2e-4}) {
+  for (double ke : {1e6, 3e5, 1e5, 2e3}) {
     Scenario sc = builtinScenario("paper");
-    sc.trajectory.x0 = 0.205;
-    sc.sim.step = h;
+    sc.trajectory.x0 = 0.195;
     sc.impedance.mt.setConstant(1e-3);
     sc.impedance.dt.setConstant(0.0);
-    sc.wall.ke = 1e6;
+    sc.wall.ke = ke;
+    sc.sim.step = 2e-4;
     sc.control.kp = 400, sc.control.kv = 40;
-    sc = shortened(sc, 0.5);
-    sc.description = "runaway at h = " + std::to_string(h);
+    sc.sim.duration = 0.5;
+    sc.description = "Ke = " + std::to_string(ke) + ", Mt = 1e-3";
     runs.push_back(sc);
   }
-  const std::vector<RunMetrics> m = runBatch(runs, BatchOptions{});
+  std::vector<long> samples(runs.size(), 0);
+  BatchOptions opts;
+  opts.on_sample = [&](std::size_t run, const BatchSample&) { ++samples[run]; };
+  const std::vector<RunMetrics> m = runBatch(runs, opts);
   int diverged = 0;
-  for (const RunMetrics& r : m) diverged += r.status == RunStatus::kDiverged;
-  ASSERT_GE(diverged, 1) << "the runaway case did not diverge; pick a harsher one";
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    diverged += m[i].status == RunStatus::kDiverged;
+    if (m[i].status == RunStatus::kDiverged) {
+      EXPECT_GT(samples[i], 1000) << m[i].message;
+    }
+  }
+  ASSERT_EQ(diverged, 3) << "the runaway cases changed; pick others";
+  EXPECT_EQ(m[3].status, RunStatus::kOk);
   expectMatchesSimulator(runs, "divergence");
 }
 
@@ -351,20 +362,39 @@ TEST(BatchEngine, EligibilityNamesWhatIsMissing) {
   EXPECT_NE(why.find("waypoints"), std::string::npos) << why;
 }
 
-TEST(BatchEngine, EmptyAndZeroLengthRuns) {
+TEST(BatchEngine, IneligibleRunsGoThroughTheSimulatorAndInvalidOnesAreRefused) {
+  Scenario waypoints = shortened(builtinScenario("waypoints-wall"), 0.2);
+  Scenario box2d = shortened(builtinScenario("paper"), 0.2);
+  box2d.sim.plant = PlantKind::kBox2D;
+  Scenario invalid = builtinScenario("paper");
+  invalid.sim.step = 1e-3;  // the sampled inner loop's spectral radius is 1: refused
+  const Scenario paper = shortened(builtinScenario("paper"), 0.2);
+  const std::vector<Scenario> runs = {waypoints, invalid, paper, box2d};
+  const std::vector<RunMetrics> m = runBatch(runs);
+  ASSERT_EQ(m.size(), 4u);
+  EXPECT_EQ(m[1].status, RunStatus::kRefused);
+  EXPECT_NE(m[1].message.find("sim.step"), std::string::npos) << m[1].message;
+  for (std::size_t i : {0u, 2u, 3u}) {
+    SCOPED_TRACE(i);
+    expectSameBits(m[i], simulate(runs[i]).metrics);
+  }
+}
+
+TEST(BatchEngine, EmptyAndShortRuns) {
   EXPECT_TRUE(runBatch({}).empty());
+  // 2.5 steps long: runToEnd's ceil gives n = 3 steps, samples k = 0 .. 3.
   Scenario sc = builtinScenario("paper");
-  sc.sim.duration = 0.0;
-  std::size_t samples = 0;
+  sc.sim.duration = 2.5 * sc.sim.step;
+  long samples = 0;
   BatchOptions opts;
   opts.on_sample = [&](std::size_t, const BatchSample& s) {
-    EXPECT_EQ(s.metric.step, 0);
+    EXPECT_EQ(s.metric.step, samples);
     ++samples;
   };
   const std::vector<RunMetrics> m = runBatch({sc}, opts);
   ASSERT_EQ(m.size(), 1u);
   EXPECT_EQ(m[0].status, RunStatus::kOk);
-  EXPECT_EQ(samples, 1u);
+  EXPECT_EQ(samples, 4);
 }
 
 }  // namespace

@@ -20,6 +20,8 @@ bool batchEligible(const Scenario& sc, std::string* why = nullptr);
 // Runs every scenario (each valid and batchEligible) from t = 0 to its own sim.duration, with the
 // same sequence of samples as runToEnd (k = 0 .. n), each fed to its own MetricsAccumulator.
 // Single-threaded: the caller spreads calls over threads. Returns the metrics, in order.
+// Defensively, an invalid scenario comes back refused with validate()'s message and one that is
+// not batchEligible runs through the Simulator (same samples, same metrics).
 std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs);
 
 // One sample of one run as the batch engine computed it: what the metrics read, and the joint

@@ -44,6 +44,26 @@ BatchSample batchSampleOf(const batch::LaneArrays& a, std::size_t i, const Metri
   s.u = pair(a, kU1, kU2, i);
   return s;
 }
+// A run the lanes cannot take, through the Simulator, with the same samples and metrics.
+RunMetrics simulateOne(const Scenario& sc, std::size_t run, const BatchOptions& opts) {
+  Simulator sim(sc);
+  std::optional<MetricsAccumulator> acc;
+  if (opts.metrics) acc.emplace(sc);
+  RunOptions ro;
+  ro.sample = sc.sim.step;
+  ro.on_row = [&](const Snapshot& s) {
+    const MetricSample m = metricSample(s);
+    if (acc) acc->add(m);
+    if (opts.on_sample) opts.on_sample(run, BatchSample{m, s.joints, s.e, s.u});
+  };
+  const RunResult r = runToEnd(sim, ro);
+  const RunStatus status = r.diverged ? RunStatus::kDiverged : RunStatus::kOk;
+  if (acc) return acc->finish(status, r.message);
+  RunMetrics m;
+  m.status = status;
+  m.message = r.message;
+  return m;
+}
 }  // namespace
 
 bool batchEligible(const Scenario& sc, std::string* why) {
@@ -65,20 +85,36 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs) {
 std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchOptions& opts) {
   using namespace batch;
   std::vector<RunMetrics> out(runs.size());
-  if (runs.empty()) return out;
+  // Runs the lanes cannot take are not an error: an invalid one is refused with validate()'s
+  // message, an ineligible one goes through the Simulator (the same numbers the lanes would give).
+  std::vector<std::size_t> lane_runs;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    try {
+      validate(runs[r]);
+    } catch (const ScenarioError& e) {
+      out[r].status = RunStatus::kRefused;
+      out[r].message = e.what();
+      continue;
+    }
+    if (batchEligible(runs[r]))
+      lane_runs.push_back(r);
+    else
+      out[r] = simulateOne(runs[r], r, opts);
+  }
+  if (lane_runs.empty()) return out;
   LaneArrays a(kLanes);
   std::vector<long> run_of(kLanes, -1), steps(kLanes, 0);
   std::vector<std::optional<MetricsAccumulator>> acc(kLanes);
   std::size_t next = 0, busy = 0;
   auto take = [&](std::size_t lane) {
-    if (next == runs.size()) {
+    if (next == lane_runs.size()) {
       run_of[lane] = -1;
       clearLane(a, lane);
       return;
     }
-    const Scenario& sc = runs[next];
+    const Scenario& sc = runs[lane_runs[next]];
     loadLane(a, lane, sc);
-    run_of[lane] = static_cast<long>(next);
+    run_of[lane] = static_cast<long>(lane_runs[next]);
     steps[lane] = stepCount(sc.sim.duration, sc.sim.step);
     if (opts.metrics) acc[lane].emplace(sc);
     ++next, ++busy;
@@ -96,7 +132,7 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchO
   };
   // Padding lanes hold a finite copy of the first run, inactive.
   for (std::size_t lane = 0; lane < kLanes; ++lane) {
-    loadLane(a, lane, runs.front());
+    loadLane(a, lane, runs[lane_runs.front()]);
     clearLane(a, lane);
   }
   for (std::size_t lane = 0; lane < kLanes; ++lane) take(lane);
