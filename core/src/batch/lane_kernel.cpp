@@ -39,7 +39,9 @@ using M1 = hn::Mask<D>;
 // sin and cos, atan2: SLEEF's deterministic functions at this target's width, which give the
 // same bits as the scalar reproducibleSinCos and reproducibleAtan2 (reproducible_math.h) that
 // the Simulator uses.
-#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+// Clang: the vector calls into libsleef give wrong lanes (found under the ASan build, cause not
+// yet known), so Clang builds take the scalar functions lane by lane, correct and slower.
+#if (HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL) && !defined(__clang__)
 extern "C" {
 struct SleefD8x2 {
   __m512d x, y;
@@ -54,7 +56,7 @@ HWY_INLINE void sinCos1(D, V1 x, V1* s, V1* c) {
 HWY_INLINE V1 atan2_1(D, V1 y, V1 x) {
   return V1{Sleef_cinz_atan2d8_u35avx512fnofma(y.raw, x.raw)};
 }
-#elif HWY_TARGET == HWY_AVX2
+#elif HWY_TARGET == HWY_AVX2 && !defined(__clang__)
 extern "C" {
 struct SleefD4x2 {
   __m256d x, y;
@@ -68,7 +70,7 @@ HWY_INLINE void sinCos1(D, V1 x, V1* s, V1* c) {
 }
 HWY_INLINE V1 atan2_1(D, V1 y, V1 x) { return V1{Sleef_cinz_atan2d4_u35avx(y.raw, x.raw)}; }
 #else
-// Other targets (SSE4, SSSE3, scalar): the scalar functions lane by lane.
+// Other targets (SSE4, SSSE3, scalar; all under Clang): the scalar functions lane by lane.
 HWY_INLINE void sinCos1(D d, V1 x, V1* s, V1* c) {
   HWY_ALIGN double xs[kMaxVectorLanes], ss[kMaxVectorLanes], cs[kMaxVectorLanes];
   hn::Store(x, d, xs);
