@@ -23,6 +23,7 @@
 #include "app_settings.h"
 #include "export.h"
 #include "implab/atomic_file.h"
+#include "implab/batch_engine.h"
 #include "implab/sweep_job.h"
 #include "sweep_map_view.h"
 
@@ -243,7 +244,7 @@ bool SweepPanel::startSweep() {
   SweepOptions opts;
   opts.jobs = std::max(1, int(std::thread::hardware_concurrency()) - 1);
   opts.low_priority = true;
-  opts.chunk = 4;  // small work items, so cells appear steadily and Cancel is prompt
+  opts.chunk = int(batchLanes());  // one batch of lanes a work item: cells appear steadily
   spec_ = std::move(spec);
   updateLive();
   job_ = std::make_unique<SweepJob>(*spec_, opts);

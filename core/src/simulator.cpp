@@ -10,7 +10,6 @@
 
 namespace implab {
 
-namespace {
 // Decimals of h as written in its shortest form (1e-4 → 4, 2.5e-5 → 6); −1 when it has so many
 // that the grid below would not be exact.
 int stepDecimals(double h) {
@@ -39,7 +38,6 @@ std::string when(double t) {
   os << "t = " << t << " s";
   return os.str();
 }
-}  // namespace
 
 Simulator::Simulator(const Scenario& sc) : sc_(sc) {
   validate(sc_);

@@ -53,6 +53,13 @@ struct Snapshot {
 enum class SimStatus { kRunning, kDiverged };
 
 // Beyond these the state is not a physical arm any more: a run stops before NaN spreads.
+// The time of step k: the double nearest k·h written in h's own decimals (50100 steps of 1e-4 s
+// are 5.01 s, not 5.010000000000001). stepDecimals(h) is the number of decimals of h in its
+// shortest form (1e-4 → 4), −1 when too many for an exact grid; onDecimalGrid(t, d) rounds t to d
+// decimals (t itself for d < 0). The Simulator and the batch engine both time steps this way.
+int stepDecimals(double h);
+double onDecimalGrid(double t, int decimals);
+
 constexpr double kMaxJointSpeed = 1e4;    // |θ̇| [rad/s]
 constexpr double kMaxFilterOffset = 1e3;  // |e| [m]
 

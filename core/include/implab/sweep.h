@@ -118,7 +118,7 @@ struct SweepRow {
 struct SweepOptions {
   int jobs = 0;               // worker threads; 0: std::thread::hardware_concurrency()
   long begin = 0, end = -1;   // only run indices in [begin, end); end = -1: to the last
-  int chunk = 16;             // consecutive (selected) runs per work item
+  int chunk = 64;             // consecutive (selected) runs per work item: two batches of lanes
   bool low_priority = false;  // workers lower their own priority (nice +10 on Linux): the GUI
   const std::atomic<bool>* cancel = nullptr;  // set it to stop soon; rows not finished are dropped
   // Each finished row, strictly in run order, on the thread that called runSweep. An exception

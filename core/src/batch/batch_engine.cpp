@@ -3,6 +3,7 @@
 // result does not depend on which runs share its batch (every lane is computed on its own).
 #include "implab/batch_engine.h"
 
+#include <cmath>
 #include <optional>
 
 #include "batch/lane_arrays.h"
@@ -23,7 +24,9 @@ MetricSample metricSampleOf(const batch::LaneArrays& a, std::size_t i) {
   using namespace batch;
   MetricSample m;
   m.step = static_cast<long>(a.at(kK, i));
-  m.t = a.at(kK, i) * a.at(kH, i);  // as the kernel and Simulator::evaluate compute t_k
+  // t_k as the kernel and Simulator::evaluate compute it: k h on h's decimal grid.
+  const double scale = a.at(kTScale, i), raw = a.at(kK, i) * a.at(kH, i);
+  m.t = scale > 0.0 && std::abs(raw * scale) < 1e15 ? std::round(raw * scale) / scale : raw;
   m.x = pair(a, kX1, kX2, i);
   m.pd = pair(a, kPd1, kPd2, i);
   m.pr = pair(a, kPr1, kPr2, i);

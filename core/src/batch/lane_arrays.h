@@ -34,6 +34,7 @@ enum Field : int {
   kKe,
   kBe,
   kH,
+  kTScale,  // 10^d for h's d decimals (t_k = round(k h 10^d) / 10^d), 0 when d < 0
   kRMax,
   kRMin,  // the reach annulus, l1 + l2 − ε and |l1 − l2| + ε
   // Trajectory: linear (ramp, hold, segment) p = a + v t on (0, dur), a before, b after; or circle.

@@ -321,7 +321,11 @@ HWY_INLINE void stepVector(LaneArrays& a, size_t i) {
     k = op::IfThenElse(advance, k + op::Set(d, 1.0), k);
   }
   // Simulator::evaluate. 1. Sensors at t_k.
-  const V time = k * h;
+  // t_k on h's decimal grid, as Simulator::evaluate (onDecimalGrid): round(k h 10^d) / 10^d.
+  const V raw_time = k * h, scale = load(a, kTScale, i);
+  const V scaled = raw_time * scale;
+  const M on_grid = op::And(op::Gt(scale, op::Zero(d)), op::Lt(op::Abs(scaled), op::Set(d, 1e15)));
+  const V time = op::IfThenElse(on_grid, op::Round(scaled) / scale, raw_time);
   sinCos(d, q.x, &t.s1, &t.c1);
   sinCos(d, q.y, &t.s2, &t.c2);
   t = fromParts(t.s1, t.c1, t.s2, t.c2);
@@ -339,7 +343,8 @@ HWY_INLINE void stepVector(LaneArrays& a, size_t i) {
     const V dur = load(a, kTDur, i);
     const V zero = op::Zero(d);
     const M at_end = op::Or(op::Le(dur, zero), op::Ge(time, dur));
-    const M at_start = op::AndNot(at_end, op::Le(time, zero));
+    // Only t < 0 is before the start: at t = 0 the motion has begun (trajectory.cpp).
+    const M at_start = op::AndNot(at_end, op::Lt(time, zero));
     const M moving = op::Not(op::Or(at_end, at_start));
     const V tv1 = load(a, kTv1, i), tv2 = load(a, kTv2, i);
     const V ta1 = load(a, kTa1, i), ta2 = load(a, kTa2, i);

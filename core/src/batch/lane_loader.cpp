@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "implab/inverse_kinematics.h"
+#include "implab/simulator.h"
 #include "implab/wall.h"
 
 namespace implab::batch {
@@ -20,10 +21,14 @@ void loadLane(LaneArrays& a, std::size_t lane, const Scenario& sc) {
   set(kWallOn, sc.wall.enabled ? 1.0 : 0.0), set(kWx, sc.wall.x), set(kWy, sc.wall.y);
   set(kN1, n(0)), set(kN2, n(1)), set(kKe, sc.wall.ke), set(kBe, sc.wall.be);
   set(kH, sc.sim.step);
+  const int decimals = stepDecimals(sc.sim.step);  // t_k on h's decimal grid, as the Simulator's
+  double scale = 1.0;  // 10^d, exact (a product of exact powers of ten below 1e22)
+  for (int j = 0; j < decimals; ++j) scale *= 10.0;
+  set(kTScale, decimals < 0 ? 0.0 : scale);
   set(kRMax, arm.l1 + arm.l2 - kReachMargin), set(kRMin, std::abs(arm.l1 - arm.l2) + kReachMargin);
 
   // The trajectory as Trajectory::sample computes it (trajectory.cpp): a linear move a → b over
-  // (0, dur) at v = (b − a) / dur, or the circle.
+  // [0, dur) at v = (b − a) / dur, or the circle.
   const TrajectoryParams& tp = sc.trajectory;
   const Eigen::Vector2d p0(tp.x0, tp.y0), p1(tp.x1, tp.y1);
   Eigen::Vector2d b = p1;

@@ -6,6 +6,7 @@
 #include <mutex>
 #include <thread>
 
+#include "implab/batch_engine.h"
 #include "implab/run.h"
 #include "implab/simulator.h"
 #include "implab/sweep.h"
@@ -54,15 +55,12 @@ RunMetrics runMetrics(const Scenario& sc, const std::atomic<bool>* cancel) {
 
 std::vector<RunMetrics> runChunk(const std::vector<Scenario>& runs,
                                  const std::atomic<bool>* cancel) {
-  // The batch engine's place: runs with batchEligible() could go to runBatch() together here.
-  std::vector<RunMetrics> out;
-  out.reserve(runs.size());
-  for (const Scenario& sc : runs) {
-    if (cancel && cancel->load(std::memory_order_relaxed)) break;
-    out.push_back(runMetrics(sc, cancel));
-  }
-  out.resize(runs.size());  // cancelled: the rest are dropped by the caller anyway
-  return out;
+  // The batch engine takes the chunk: its lanes give the Simulator's bits for the runs it can
+  // take, and it sends the others (Box2D, waypoints) through the Simulator itself. A cancel is
+  // seen between chunks (a chunk of batch lanes lasts well under a second at sweep sizes).
+  if (cancel && cancel->load(std::memory_order_relaxed))
+    return std::vector<RunMetrics>(runs.size());
+  return runBatch(runs);
 }
 
 SweepSummary runSweep(const SweepSpec& spec, const SweepOptions& opts) {
