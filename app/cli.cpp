@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "implab/atomic_file.h"
+#include "implab/event.h"
 #ifdef IMPLAB_WITH_UI
 #include <QApplication>
 
@@ -49,9 +50,11 @@ bool figurePathOk(const std::string& path) {
   return ext == ".png" || ext == ".svg";
 }
 
-// --scenario, then every --set in order, then the shorthand flags, which win.
-Scenario buildScenario(const RunArgs& a) {
-  Scenario sc = loadScenario(a.scenario);
+// --scenario, then every --set in order, then the shorthand flags, which win; the scenario's (or
+// record's) events are validated against the result.
+Experiment buildExperiment(const RunArgs& a) {
+  const ExperimentSource src = loadExperimentSource(a.scenario);
+  Scenario sc = src.scenario;
   for (const auto& s : a.sets) applyOverride(sc, s);
   if (!a.impedance.empty()) setParameter(sc, "impedance.enabled", a.impedance);
   if (!a.wall.empty()) setParameter(sc, "wall.enabled", a.wall);
@@ -59,7 +62,7 @@ Scenario buildScenario(const RunArgs& a) {
   if (a.duration) setParameter(sc, "sim.duration", *a.duration);
   if (a.step) setParameter(sc, "sim.step", *a.step);
   validate(sc);
-  return sc;
+  return {sc, eventsFromJson(src.events, sc)};
 }
 
 void printSummary(const Scenario& sc, const RunResult& r, double wall_s) {
@@ -82,9 +85,11 @@ void printSummary(const Scenario& sc, const RunResult& r, double wall_s) {
 
 int runCommand(const RunArgs& a) {
   Scenario sc;
+  Experiment exp;
   std::unique_ptr<Simulator> sim;
   try {
-    sc = buildScenario(a);
+    exp = buildExperiment(a);
+    sc = exp.scenario;
     sampleStride(a.sample, sc.sim.step);  // refuses a --sample that is not a multiple of the step
     if (!a.plot.empty() && !figurePathOk(a.plot))
       throw ScenarioError("plot", "--plot = '" + a.plot + "' must end in .png or .svg");
@@ -123,6 +128,7 @@ int runCommand(const RunArgs& a) {
   const bool show_progress = !a.quiet && ::isatty(STDERR_FILENO);
   RunOptions opts;
   opts.sample = a.sample;
+  opts.events = &exp.events;
   if (write_rows || !a.plot.empty()) {
     opts.on_row = [&](const Snapshot& s) {
       if (!a.plot.empty()) plot_rows.push_back(s);
@@ -148,6 +154,7 @@ int runCommand(const RunArgs& a) {
                     std::filesystem::path(a.csv).filename().string(), r.stats);
       side["run"]["wall_clock_s"] = wall_s;
       side["run"]["real_time_factor"] = wall_s > 0 ? r.t_end / wall_s : 0.0;
+      side["events"] = eventsToJson(exp.events);  // with the scenario at t = 0: the experiment
       // The sidecar first: a CSV never stands without the parameters that made it.
       writeFileAtomically(recordPathFor(a.csv), side.dump(2) + "\n");
       csv_file->commit();

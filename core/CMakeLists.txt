@@ -14,6 +14,8 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${scenario_files}
 configure_file(src/builtin_scenarios.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp @ONLY)
 
 add_library(implab_core STATIC
+  src/timeline/event.cpp
+  src/timeline/history.cpp
   src/analytic_plant.cpp
   src/arm_model.cpp
   src/atomic_file.cpp

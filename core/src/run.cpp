@@ -1,5 +1,6 @@
 #include "implab/run.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -18,7 +19,10 @@ long sampleStride(double sample, double step) {
 }
 
 long stepCount(double duration, double step) {
-  return static_cast<long>(std::ceil(duration / step - 1e-9));
+  const double ratio = duration / step;
+  const double nearest = std::round(ratio);
+  if (std::abs(ratio - nearest) <= 1e-9 * std::max(1.0, nearest)) return static_cast<long>(nearest);
+  return static_cast<long>(std::ceil(ratio));
 }
 
 RunResult runToEnd(Simulator& sim, const RunOptions& opts) {
@@ -30,8 +34,18 @@ RunResult runToEnd(Simulator& sim, const RunOptions& opts) {
   auto emit = [&](const Snapshot& s) {
     if (opts.on_row) opts.on_row(s);
   };
+  static const std::vector<Event> kNone;
+  const std::vector<Event>& events = opts.events ? *opts.events : kNone;
+  size_t next = 0;
+  auto applyEventsAt = [&](long k) {  // after row k, before step k + 1
+    for (; next < events.size() && events[next].step <= k; ++next) {
+      applyEvent(sim, events[next]);
+      if (events[next].kind == Event::Kind::kReset) emit(sim.snapshot());
+    }
+  };
   r.stats.add(sim.snapshot(), 0.0);
   emit(sim.snapshot());
+  applyEventsAt(0);
   for (long k = 1; k <= n; ++k) {
     const bool ok = sim.step();
     const Snapshot& s = sim.snapshot();
@@ -41,7 +55,8 @@ RunResult runToEnd(Simulator& sim, const RunOptions& opts) {
       r.message = sim.statusMessage();
       break;
     }
-    if (k % stride == 0 || k == n) emit(s);
+    if (s.step % stride == 0 || k == n) emit(s);
+    applyEventsAt(k);
     if (opts.on_progress && k % progress_every == 0) opts.on_progress(double(k) / double(n));
   }
   r.steps = sim.snapshot().step;

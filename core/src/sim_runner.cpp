@@ -36,8 +36,18 @@ SimRunner::SimRunner(const Scenario& sc, bool start_paused)
   latest_ = sim_->snapshot();
   status_.paused = paused_;
   status_.plant = plantDescription(sc);
-  samples_.push_back({latest_, false, {}});
+  samples_.push_back({latest_, false, {}, 0});
+  beginHistory();
   thread_ = std::thread([this] { loop(); });
+}
+
+Experiment Timeline::experiment(long end_k) const {
+  Experiment e;
+  e.scenario = initial;
+  e.scenario.sim.duration = static_cast<double>(end_k) * step;
+  for (const Event& ev : events)
+    if (ev.step <= end_k) e.events.push_back(ev);
+  return e;
 }
 
 SimRunner::~SimRunner() {
@@ -57,40 +67,88 @@ void SimRunner::post(std::function<void()> command) {
 
 void SimRunner::setScenario(const Scenario& sc) {
   validate(sc);
+  Event e;
+  {
+    std::lock_guard<std::mutex> lk(mtx_);
+    e = diffEvent(requested_, sc);
+    if (e.set.empty()) return;  // nothing changes: no event
+    checkLiveKeys(e, "live change");
+    requested_ = sc;
+  }
+  post([this, e] { applyLive(e); });
+}
+
+void SimRunner::setPerturbation(const Perturbation& p) {
+  const Event e = Event::perturbation(p);
+  post([this, e] { applyLive(e); });
+}
+
+void SimRunner::reset() {
+  post([this] { applyLive(Event::reset()); });
+}
+
+void SimRunner::postEvent(const Event& e) {
+  if (e.kind == Event::Kind::kSet) {
+    checkLiveKeys(e, "event");
+    std::lock_guard<std::mutex> lk(mtx_);
+    const Scenario next = applySet(requested_, e);  // throws for a bad key or value
+    validate(next);
+    requested_ = next;
+  }
+  post([this, e] { applyLive(e); });
+}
+
+void SimRunner::restart(const Scenario& sc, std::vector<Event> scheduled) {
+  validate(sc);
   {
     std::lock_guard<std::mutex> lk(mtx_);
     requested_ = sc;
   }
-  post([this, sc] {
-    sim_->setScenario(sc);
-    if (ghost_) ghost_->setScenario(ghostScenario(sc));
+  post([this, sc, scheduled = std::move(scheduled)] {
+    sim_ = std::make_unique<Simulator>(sc);
+    if (ghost_) ghost_ = std::make_unique<Simulator>(ghostScenario(sc));
+    perturbation_ = Perturbation{};
     sample_every_ = sampleEvery(sc);
+    scheduled_ = scheduled;
+    next_scheduled_ = 0;
+    k_ = latest_k_ = start_k_ = 0;
+    ++generation_;
     scenario_changed_ = true;
-    reanchor_ = true;  // a new step size or plant must not make the clock jump
-  });
-}
-
-void SimRunner::setPerturbation(const Perturbation& p) {
-  post([this, p] {
-    perturbation_ = p;
-    sim_->setPerturbation(p);
-    if (ghost_) ghost_->setPerturbation(p);
-  });
-}
-
-void SimRunner::reset() {
-  post([this] {
-    sim_->reset();
-    if (ghost_) ghost_->reset();
     reanchor_ = true;
+    beginHistory();
     std::lock_guard<std::mutex> lk(mtx_);
     samples_.clear();
-    samples_.push_back({sim_->snapshot(), bool(ghost_), ghost_ ? ghost_->snapshot() : Snapshot{}});
+    samples_.push_back(
+        {sim_->snapshot(), bool(ghost_), ghost_ ? ghost_->snapshot() : Snapshot{}, 0});
   });
+}
+
+void SimRunner::stepBy(long n) {
+  post([this, n] {
+    if (n < 0) return seekTo(k_ + n);
+    std::vector<RunnerSample> out;
+    for (long i = 0; i < n && stepAll(&out); ++i) {
+    }
+    std::lock_guard<std::mutex> lk(mtx_);
+    samples_.insert(samples_.end(), out.begin(), out.end());
+  });
+}
+
+void SimRunner::seek(long k) {
+  post([this, k] { seekTo(k); });
+}
+
+void SimRunner::seekToStart() {
+  post([this] { seekTo(start_k_); });
+}
+
+void SimRunner::seekToLatest() {
+  post([this] { seekTo(latest_k_); });
 }
 
 void SimRunner::setPaused(bool paused) {
   post([this, paused] {
+    if (!paused && k_ < latest_k_) branch();  // resuming in the past continues from there
     paused_ = paused;
     reanchor_ = true;
   });
@@ -98,17 +156,9 @@ void SimRunner::setPaused(bool paused) {
 
 void SimRunner::togglePause() {
   post([this] {
+    if (paused_ && k_ < latest_k_) branch();
     paused_ = !paused_;
     reanchor_ = true;
-  });
-}
-
-void SimRunner::stepOnce() {
-  post([this] {
-    std::vector<RunnerSample> out;
-    stepAll(&out);
-    std::lock_guard<std::mutex> lk(mtx_);
-    samples_.insert(samples_.end(), out.begin(), out.end());
   });
 }
 
@@ -155,11 +205,152 @@ bool SimRunner::stepAll(std::vector<RunnerSample>* out) {
   if (sim_->status() == SimStatus::kDiverged) return false;
   const bool ok = sim_->step();
   if (ghost_) ghost_->step();  // a diverged ghost just stops; the main run goes on
+  ++k_;
+  if (k_ <= latest_k_) {  // walking the recorded history: its events, nothing new recorded
+    const auto [lo, hi] = history_.eventsAt(k_);
+    for (size_t i = lo; i < hi; ++i) applyToSims(history_.events()[i]);
+    if (!ok) paused_ = true;
+    return ok;
+  }
+  latest_k_ = k_;
+  if (ok && history_.wantsKeyframe(k_)) history_.addKeyframe(keyframe());
   const Snapshot& s = sim_->snapshot();
   if (ok && s.step % sample_every_ == 0)
-    out->push_back({s, bool(ghost_), ghost_ ? ghost_->snapshot() : Snapshot{}});
+    out->push_back({s, bool(ghost_), ghost_ ? ghost_->snapshot() : Snapshot{}, k_});
+  // A scenario file's events, when the run reaches them (after the row, as runToEnd does).
+  while (ok && next_scheduled_ < scheduled_.size() && scheduled_[next_scheduled_].step <= k_) {
+    const Event e = scheduled_[next_scheduled_++];
+    applyLive(e);
+  }
   if (!ok) paused_ = true;  // MuJoCo's way: stop and say so, never crash
   return ok;
+}
+
+Keyframe SimRunner::keyframe() const {
+  Keyframe kf;
+  kf.k = k_;
+  kf.main = sim_->save();
+  if (ghost_) kf.ghost = ghost_->save();
+  return kf;
+}
+
+void SimRunner::beginHistory() {
+  history_.start(sim_->scenario(), keyframe());
+  std::lock_guard<std::mutex> lk(mtx_);
+  timeline_ = Timeline{};
+  timeline_.initial = sim_->scenario();
+  timeline_.step = sim_->scenario().sim.step;
+  requested_ = applied_ = sim_->scenario();
+  status_.generation = generation_;
+}
+
+void SimRunner::publishTimeline() {
+  std::lock_guard<std::mutex> lk(mtx_);
+  timeline_.start_k = start_k_;
+  timeline_.latest_k = latest_k_;
+  timeline_.position_k = k_;
+  if (timeline_.events.size() > history_.events().size() ||
+      !std::equal(timeline_.events.begin(), timeline_.events.end(), history_.events().begin(),
+                  [](const Event& a, const Event& b) { return a.step == b.step; }))
+    timeline_.events = history_.events();
+  else
+    timeline_.events.insert(timeline_.events.end(),
+                            history_.events().begin() + long(timeline_.events.size()),
+                            history_.events().end());
+}
+
+void SimRunner::applyToSims(const Event& e) {
+  applyEvent(*sim_, e);
+  switch (e.kind) {
+    case Event::Kind::kSet:
+      if (ghost_) ghost_->setScenario(ghostScenario(sim_->scenario()));
+      sample_every_ = sampleEvery(sim_->scenario());
+      scenario_changed_ = true;
+      reanchor_ = true;  // a new plant must not make the clock jump
+      break;
+    case Event::Kind::kPerturbation:
+      perturbation_ = Perturbation{};
+      perturbation_.active = e.on;
+      perturbation_.anchor = e.anchor;
+      if (ghost_) ghost_->setPerturbation(perturbation_);
+      break;
+    case Event::Kind::kReset:
+      if (ghost_) ghost_->reset();
+      reanchor_ = true;
+      break;
+  }
+}
+
+void SimRunner::applyLive(Event e) {
+  if (k_ < latest_k_) branch();
+  e.step = k_;
+  try {
+    applyToSims(e);
+  } catch (const ScenarioError&) {
+    return;  // validated when posted; a seek in between may have changed the base: not applied
+  }
+  history_.addEvent(e);
+  publishTimeline();
+  if (e.kind == Event::Kind::kReset) {
+    start_k_ = k_;
+    std::lock_guard<std::mutex> lk(mtx_);
+    samples_.clear();
+    samples_.push_back(
+        {sim_->snapshot(), bool(ghost_), ghost_ ? ghost_->snapshot() : Snapshot{}, k_});
+  }
+}
+
+void SimRunner::branch() {
+  history_.truncateAfter(k_);
+  latest_k_ = k_;
+  ++generation_;
+  // A scenario file's events beyond k belonged to the abandoned future.
+  next_scheduled_ = scheduled_.size();
+  publishTimeline();
+  std::lock_guard<std::mutex> lk(mtx_);
+  const long k = k_;
+  samples_.erase(std::remove_if(samples_.begin(), samples_.end(),
+                                [k](const RunnerSample& r) { return r.k > k; }),
+                 samples_.end());
+  pending_branch_k_ = pending_branch_k_ < 0 ? k : std::min(pending_branch_k_, k);
+  status_.generation = generation_;
+}
+
+void SimRunner::seekTo(long target) {
+  const long k = std::clamp(target, start_k_, latest_k_);
+  paused_ = true;
+  reanchor_ = true;
+  const Keyframe& kf = history_.keyframeFor(k);
+  // Forward from where we are when that is nearer than the keyframe (Right, Shift+Right).
+  if (!(k >= k_ && kf.k <= k_)) {
+    const bool had_ghost = bool(ghost_);
+    if (kf.k == 0) {  // the experiment's start: rebuilt as it was built
+      sim_ = std::make_unique<Simulator>(history_.initial());
+      if (had_ghost) ghost_ = std::make_unique<Simulator>(ghostScenario(history_.initial()));
+      perturbation_ = Perturbation{};
+    } else {
+      sim_->restore(kf.main);
+      perturbation_ = kf.main.perturbation;
+      if (had_ghost && kf.ghost) ghost_->restore(*kf.ghost);
+      if (had_ghost && !kf.ghost) ghost_.reset();
+    }
+    k_ = kf.k;
+    const auto [lo, hi] = history_.eventsAt(k_);
+    for (size_t i = lo; i < hi; ++i) applyToSims(history_.events()[i]);
+    if (had_ghost && !ghost_) {
+      while (k_ < k && stepAll(nullptr)) {
+      }
+      rebuildGhost();
+    }
+  }
+  while (k_ < k && stepAll(nullptr)) {
+  }
+  sample_every_ = sampleEvery(sim_->scenario());
+  scenario_changed_ = true;
+  ++scenario_serial_;
+  publishTimeline();
+  std::lock_guard<std::mutex> lk(mtx_);
+  requested_ = sim_->scenario();
 }
 
 void SimRunner::loop() {
@@ -226,6 +417,15 @@ void SimRunner::loop() {
       status_.speed = speed_;
       status_.measured_rtf = paused_ ? 0.0 : measured_rtf;
       status_.slow_motion = !paused_ && seconds(after - last_slow) < 1.0;
+      status_.position_k = k_;
+      status_.latest_k = latest_k_;
+      status_.start_k = start_k_;
+      status_.generation = generation_;
+      status_.scenario_serial = scenario_serial_;
+      status_.history_bytes = history_.bytes();
+      timeline_.start_k = start_k_;
+      timeline_.latest_k = latest_k_;
+      timeline_.position_k = k_;
       if (scenario_changed_) {  // a copy of the scenario only when it changed, not every wake
         status_.plant = plantDescription(sim_->scenario());
         applied_ = sim_->scenario();
@@ -256,6 +456,23 @@ std::vector<RunnerSample> SimRunner::drainSamples() {
   std::lock_guard<std::mutex> lk(mtx_);
   out.swap(samples_);
   return out;
+}
+
+RunnerFrame SimRunner::pull() {
+  RunnerFrame f;
+  std::lock_guard<std::mutex> lk(mtx_);
+  f.samples.swap(samples_);
+  f.latest = latest_;
+  f.ghost = latest_ghost_;
+  f.status = status_;
+  f.branch_k = pending_branch_k_;
+  pending_branch_k_ = -1;
+  return f;
+}
+
+Timeline SimRunner::timeline() const {
+  std::lock_guard<std::mutex> lk(mtx_);
+  return timeline_;
 }
 
 RunnerStatus SimRunner::status() const {

@@ -73,6 +73,48 @@ void Simulator::reset() {
   evaluate();
 }
 
+size_t SimState::bytes() const {
+  return sizeof(SimState) + scenario.name.capacity() + scenario.description.capacity() +
+         message.capacity() + scenario.trajectory.points.capacity() * sizeof(Eigen::Vector2d);
+}
+
+SimState Simulator::save() const {
+  SimState st;
+  st.scenario = sc_;
+  st.perturbation = env_.perturbation;
+  st.joints = plant_->state();
+  st.filter = filter_;
+  st.k = k_;
+  st.k_anchor = k_anchor_;
+  st.t_anchor = t_anchor_;
+  st.status = status_;
+  st.message = message_;
+  // A Box2D world keeps warm-starting impulses that a rebuild from θ, θ̇ does not restore.
+  st.exact = plant_->kind() == PlantKind::kAnalytic;
+  return st;
+}
+
+void Simulator::restore(const SimState& st) {
+  auto trajectory = std::make_unique<Trajectory>(st.scenario.trajectory);
+  if (st.scenario.sim.plant != sc_.sim.plant || st.scenario.wall.rigid != sc_.wall.rigid ||
+      plant_->kind() != PlantKind::kAnalytic)
+    plant_ = createPlant(st.scenario);
+  sc_ = st.scenario;
+  env_.setWall(sc_.wall);
+  env_.perturbation = st.perturbation;
+  trajectory_ = std::move(trajectory);
+  plant_->setArm(sc_.arm);
+  plant_->reset(st.joints);
+  plant_->setEnvironment(env_);
+  filter_ = st.filter;
+  k_ = st.k;
+  k_anchor_ = st.k_anchor;
+  t_anchor_ = st.t_anchor;
+  status_ = st.status;
+  message_ = st.message;
+  evaluate();
+}
+
 void Simulator::evaluate() {
   Snapshot& s = snap_;
   s.step = k_;

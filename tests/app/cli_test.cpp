@@ -171,6 +171,57 @@ TEST_F(Cli, SidecarReproducesTheRun) {
   EXPECT_EQ(read(path("a.csv")), read(path("b.csv")));
 }
 
+// A scripted experiment: the file's events run, the record holds them with the scenario at t = 0,
+// and the record replays to the same bytes. Without the events the CSV differs (they acted).
+TEST_F(Cli, ScenarioEventsRunAndTheRecordReplaysThem) {
+  {
+    std::ofstream f(path("exp.json"));
+    f << R"({"name": "scripted", "sim": {"duration": 6.5},
+             "events": [{"t": 5.2, "set": {"impedance.kt": 45, "impedance.dt": 20}},
+                        {"t": 5.6, "set": {"wall.x": 0.21}},
+                        {"step": 58000, "perturbation": {"anchor": [0.2, -0.1], "on": true}},
+                        {"t": 6.1, "reset": true}]})";
+  }
+  ASSERT_EQ(run("run -q --scenario " + path("exp.json") + " --csv " + path("a.csv")).code, 0);
+  const auto rec = nlohmann::json::parse(read(path("a.json")));
+  ASSERT_EQ(rec["events"].size(), 4u);
+  EXPECT_EQ(rec["events"][0]["step"], 52000);
+  EXPECT_EQ(rec["events"][3]["reset"], true);
+  EXPECT_EQ(rec["scenario"]["impedance"]["kt"], 90.0);  // the scenario at t = 0
+  ASSERT_EQ(run("run -q --scenario " + path("a.json") + " --csv " + path("b.csv")).code, 0);
+  EXPECT_TRUE(read(path("a.csv")) == read(path("b.csv")));
+  ASSERT_EQ(run("run -q --duration 6.5 --csv " + path("plain.csv")).code, 0);
+  EXPECT_NE(read(path("plain.csv")), read(path("a.csv")));
+}
+
+TEST_F(Cli, BadEventExitsTwoAndWritesNothing) {
+  const char* bad[] = {
+      R"({"events": [{"t": 99, "set": {"impedance.kt": 45}}]})",
+      R"({"events": [{"t": 1, "set": {"impedance.kq": 45}}]})",
+      R"({"events": [{"t": 1, "set": {"impedance.kt": -45}}]})",
+      R"({"events": [{"t": 1, "bounce": true}]})",
+  };
+  const char* why[] = {"outside the run", "impedance.kq", "impedance.kt", "events[0].bounce"};
+  for (int i = 0; i < 4; ++i) {
+    {
+      std::ofstream f(path("bad.json"));
+      f << bad[i];
+    }
+    const Result r = run("run --scenario " + path("bad.json") + " --csv " + path("x.csv"));
+    EXPECT_EQ(r.code, 2) << bad[i];
+    EXPECT_NE(r.err.find(why[i]), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(path("x.csv")));
+    EXPECT_FALSE(fs::exists(path("x.json")));
+  }
+  // --duration shortens the run below an event's time: refused the same way.
+  {
+    std::ofstream f(path("late.json"));
+    f << R"({"events": [{"t": 10, "set": {"impedance.kt": 45}}]})";
+  }
+  EXPECT_EQ(
+      run("run --duration 5 --scenario " + path("late.json") + " --csv " + path("x.csv")).code, 2);
+}
+
 TEST_F(Cli, ListShowsScenariosAndKeys) {
   const Result r = run("list");
   ASSERT_EQ(r.code, 0);

@@ -1,10 +1,17 @@
 // Runs a scenario from t = 0 to sim.duration at full speed, emitting a row every `sample` seconds
 // (t = 0 and the final time included). Shared by the CLI, the GUI's export and the tests.
+//
+// With events (event.h), this is the headless replay of an experiment: event k is applied after
+// row k is emitted, so step k + 1 sees it; a reset event emits the row of the reset state too.
+// Rows fall on the simulator's own step grid (its step index a multiple of the row stride), as the
+// SimRunner's samples do, so a replay's CSV equals the GUI's export of the same experiment.
 #pragma once
 
 #include <functional>
 #include <string>
+#include <vector>
 
+#include "implab/event.h"
 #include "implab/run_log.h"
 #include "implab/simulator.h"
 
@@ -14,6 +21,7 @@ struct RunOptions {
   double sample = 1e-3;                              // row interval [s], a multiple of sim.step
   std::function<void(const Snapshot&)> on_row;       // each emitted row
   std::function<void(double fraction)> on_progress;  // now and then, 0..1
+  const std::vector<Event>* events = nullptr;        // sorted by step (Experiment::events)
 };
 
 struct RunResult {
@@ -26,7 +34,8 @@ struct RunResult {
 
 // Steps between rows; throws ScenarioError unless sample is a positive multiple of the step.
 long sampleStride(double sample, double step);
-// Steps to cover the duration (the last step ends at or just past it).
+// Steps to cover the duration (the last step ends at or just past it; a duration that is a whole
+// number of steps to within round-off, as k·h written by a record, gives exactly k).
 long stepCount(double duration, double step);
 
 RunResult runToEnd(Simulator& sim, const RunOptions& opts);

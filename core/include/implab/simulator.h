@@ -48,6 +48,23 @@ struct Snapshot {
 
 enum class SimStatus { kRunning, kDiverged };
 
+// The simulator's full state, for the timeline's keyframes: everything step() reads. Restoring it
+// and stepping gives bit for bit what the saved simulator gave, for the analytic plant (exact).
+// A Box2D plant is rebuilt from θ, θ̇ read back in float, without its warm-starting impulses:
+// such a state is marked not exact, and the timeline re-simulates from an exact one instead.
+struct SimState {
+  Scenario scenario;
+  Perturbation perturbation;
+  JointState joints;      // the plant's θ [rad], θ̇ [rad/s]
+  ImpedanceState filter;  // e [m], ė [m/s]
+  long k = 0, k_anchor = 0;
+  double t_anchor = 0.0;  // [s]
+  SimStatus status = SimStatus::kRunning;
+  std::string message;
+  bool exact = true;     // restoring it reproduces the saved run bit for bit
+  size_t bytes() const;  // heap and inline size, for the history's memory budget
+};
+
 class Simulator {
  public:
   // Validates (throws ScenarioError) and starts at the scenario's initial state, t = 0.
@@ -66,6 +83,11 @@ class Simulator {
 
   // Back to t = 0: θ = IK(Pd(0)), θ̇ = 0, e = ė = 0; clears a divergence.
   void reset();
+
+  // Full state save and restore (keyframes). restore validates nothing: the state came from
+  // save() of a simulator of the same build.
+  SimState save() const;
+  void restore(const SimState& st);
 
   // Advances one step; returns false (and does nothing) once the run has diverged.
   bool step();

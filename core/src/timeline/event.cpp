@@ -1,0 +1,286 @@
+#include "implab/event.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "implab/run.h"
+#include "implab/scenario_io.h"
+#include "implab/simulator.h"
+
+namespace implab {
+
+namespace {
+
+constexpr double kAnchorLimit = 10.0;  // [m], as the wall's position
+
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
+[[noreturn]] void refuse(const std::string& field, const std::string& message) {
+  throw ScenarioError(field, field + ": " + message);
+}
+
+long stepOf(const nlohmann::json& j, const std::string& where, const Scenario& sc, long last) {
+  const bool has_t = j.contains("t"), has_step = j.contains("step");
+  if (has_t == has_step)
+    refuse(where,
+           "give the event's time as \"t\" (seconds) or \"step\" (a step index), one of them");
+  long k = 0;
+  if (has_t) {
+    const nlohmann::json& t = j["t"];
+    if (!t.is_number() || !std::isfinite(t.get<double>()))
+      refuse(where + ".t", "= " + t.dump() + " is not a number of seconds");
+    const double ts = t.get<double>();
+    if (ts < 0.0 || ts > sc.sim.duration)
+      refuse(where + ".t", "= " + num(ts) + " s is outside the run: allowed 0 to sim.duration = " +
+                               num(sc.sim.duration) + " s");
+    k = std::lround(ts / sc.sim.step);
+  } else {
+    const nlohmann::json& s = j["step"];
+    if (!s.is_number_integer())
+      refuse(where + ".step", "= " + s.dump() + " is not a whole step index");
+    const auto v = s.get<long long>();
+    if (v < 0 || v > last)
+      refuse(where + ".step", "= " + s.dump() + " is outside the run: allowed 0 to " +
+                                  std::to_string(last) + " (sim.duration / sim.step)");
+    k = static_cast<long>(v);
+  }
+  return std::min(k, last);
+}
+
+Event perturbationOf(const nlohmann::json& p, const std::string& where) {
+  if (!p.is_object()) refuse(where, "must be an object {\"anchor\": [x, y], \"on\": true|false}");
+  Event e;
+  e.kind = Event::Kind::kPerturbation;
+  for (auto it = p.begin(); it != p.end(); ++it)
+    if (it.key() != "anchor" && it.key() != "on")
+      refuse(where + "." + it.key(), "is not a perturbation key: allowed anchor, on");
+  if (!p.contains("on") || !p["on"].is_boolean()) refuse(where + ".on", "must be true or false");
+  e.on = p["on"].get<bool>();
+  if (p.contains("anchor")) {
+    const nlohmann::json& a = p["anchor"];
+    bool ok = a.is_array() && a.size() == 2 && a[0].is_number() && a[1].is_number();
+    for (int i = 0; ok && i < 2; ++i) {
+      const double v = a[i].get<double>();
+      ok = std::isfinite(v) && std::abs(v) <= kAnchorLimit;
+      e.anchor(i) = v;
+    }
+    if (!ok) refuse(where + ".anchor", "= " + a.dump() + " must be [x, y], each -10 to 10 m");
+  } else if (e.on) {
+    refuse(where + ".anchor", "is needed when the perturbation is on ([x, y] in m)");
+  }
+  return e;
+}
+
+}  // namespace
+
+Event Event::assign(std::vector<std::pair<std::string, nlohmann::json>> values) {
+  Event e;
+  e.kind = Kind::kSet;
+  e.set = std::move(values);
+  return e;
+}
+
+Event Event::perturbation(const Perturbation& p) {
+  Event e;
+  e.kind = Kind::kPerturbation;
+  e.anchor = p.anchor;
+  e.on = p.active;
+  return e;
+}
+
+Event Event::reset() {
+  Event e;
+  e.kind = Kind::kReset;
+  return e;
+}
+
+void checkLiveKeys(const Event& e, const std::string& where) {
+  for (const auto& [key, value] : e.set) {
+    if (!findParameterKey(key))
+      refuse(where + "." + key, "is not a parameter key (see `impedance-lab-cli list`)");
+    if (key == "sim.step" || key == "sim.duration")
+      refuse(
+          where + "." + key,
+          "cannot change during a run: events count steps of the initial sim.step, and the run's "
+          "length is the scenario's");
+  }
+}
+
+Scenario applySet(const Scenario& sc, const Event& e) {
+  Scenario out = sc;
+  for (const auto& [key, value] : e.set) setParameter(out, key, value);
+  return out;
+}
+
+std::vector<Event> eventsFromJson(const nlohmann::json& events, const Scenario& initial) {
+  std::vector<Event> out;
+  if (events.is_null()) return out;
+  if (!events.is_array())
+    refuse("events", "must be a list of events [{\"t\": ..., \"set\": {...}}]");
+  const long last = stepCount(initial.sim.duration, initial.sim.step);
+  for (size_t i = 0; i < events.size(); ++i) {
+    const std::string where = "events[" + std::to_string(i) + "]";
+    const nlohmann::json& j = events[i];
+    if (!j.is_object()) refuse(where, "must be an object such as {\"t\": 8, \"set\": {...}}");
+    int kinds = 0;
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      const std::string& k = it.key();
+      if (k == "set" || k == "perturbation" || k == "reset")
+        ++kinds;
+      else if (k != "t" && k != "step")
+        refuse(where + "." + k,
+               "is not an event key: allowed t or step, and one of set, "
+               "perturbation, reset");
+    }
+    if (kinds != 1) refuse(where, "needs exactly one of \"set\", \"perturbation\", \"reset\"");
+    const long k = stepOf(j, where, initial, last);
+    Event e;
+    if (j.contains("set")) {
+      const nlohmann::json& s = j["set"];
+      if (!s.is_object() || s.empty())
+        refuse(where + ".set", "must be an object of parameters {\"impedance.kt\": 45, ...}");
+      std::vector<std::pair<std::string, nlohmann::json>> values;
+      for (auto it = s.begin(); it != s.end(); ++it) {
+        if (it->is_object()) {  // {"impedance": {"kt": 45}}, as in a scenario file
+          for (auto in = it->begin(); in != it->end(); ++in)
+            values.emplace_back(it.key() + "." + in.key(), *in);
+        } else {
+          values.emplace_back(it.key(), *it);
+        }
+      }
+      e = Event::assign(std::move(values));
+      checkLiveKeys(e, where + ".set");
+    } else if (j.contains("perturbation")) {
+      e = perturbationOf(j["perturbation"], where + ".perturbation");
+    } else {
+      if (!j["reset"].is_boolean() || !j["reset"].get<bool>())
+        refuse(where + ".reset", "must be true");
+      e = Event::reset();
+    }
+    e.step = k;
+    out.push_back(std::move(e));
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Event& a, const Event& b) { return a.step < b.step; });
+  // Values: each set applied in order must leave a valid scenario, as it will on the run.
+  Scenario sc = initial;
+  for (size_t i = 0; i < out.size(); ++i) {
+    if (out[i].kind != Event::Kind::kSet) continue;
+    try {
+      sc = applySet(sc, out[i]);
+      validate(sc);
+    } catch (const ScenarioError& err) {
+      std::ostringstream os;
+      os << "the event at step " << out[i].step << " (t = " << num(out[i].step * initial.sim.step)
+         << " s) is refused: " << err.what();
+      throw ScenarioError("events." + err.field(), os.str());
+    }
+  }
+  return out;
+}
+
+nlohmann::ordered_json eventToJson(const Event& e) {
+  nlohmann::ordered_json j;
+  j["step"] = e.step;
+  switch (e.kind) {
+    case Event::Kind::kSet: {
+      nlohmann::ordered_json s = nlohmann::ordered_json::object();
+      for (const auto& [key, value] : e.set) s[key] = nlohmann::ordered_json::parse(value.dump());
+      j["set"] = s;
+      break;
+    }
+    case Event::Kind::kPerturbation:
+      j["perturbation"] = {{"anchor", {e.anchor(0), e.anchor(1)}}, {"on", e.on}};
+      break;
+    case Event::Kind::kReset: j["reset"] = true; break;
+  }
+  return j;
+}
+
+nlohmann::ordered_json eventsToJson(const std::vector<Event>& events) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (const Event& e : events) a.push_back(eventToJson(e));
+  return a;
+}
+
+ExperimentSource experimentSourceFromJson(const nlohmann::json& in) {
+  if (!in.is_object()) throw ScenarioError("", "a scenario must be a JSON object");
+  ExperimentSource src;
+  // A run's record: {"scenario": ..., "events": [...], "run": ...}; a scenario file: the events
+  // beside the parameters.
+  if (in.contains("scenario") && in.contains("run")) {
+    src.scenario = scenarioFromJson(in);
+    if (in.contains("events")) src.events = in["events"];
+    return src;
+  }
+  nlohmann::json params = in;
+  if (params.contains("events")) {
+    src.events = params["events"];
+    params.erase("events");
+  }
+  src.scenario = scenarioFromJson(params);
+  return src;
+}
+
+ExperimentSource loadExperimentSource(const std::string& name_or_path) {
+  if (isBuiltinScenario(name_or_path)) return {builtinScenario(name_or_path), nullptr};
+  if (name_or_path.find('/') == std::string::npos &&
+      name_or_path.find(".json") == std::string::npos)
+    return {builtinScenario(name_or_path), nullptr};  // reported as an unknown name
+  std::ifstream in(name_or_path, std::ios::binary);
+  if (!in) throw ScenarioError("", "cannot read scenario file '" + name_or_path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::exception& e) {
+    throw ScenarioError("", name_or_path + ": not valid JSON: " + e.what());
+  }
+  try {
+    return experimentSourceFromJson(j);
+  } catch (const ScenarioError& e) {
+    throw ScenarioError(e.field(), name_or_path + ": " + e.what());
+  }
+}
+
+Experiment loadExperiment(const std::string& name_or_path) {
+  ExperimentSource src = loadExperimentSource(name_or_path);
+  try {
+    return {src.scenario, eventsFromJson(src.events, src.scenario)};
+  } catch (const ScenarioError& e) {
+    throw ScenarioError(e.field(), name_or_path + ": " + e.what());
+  }
+}
+
+void applyEvent(Simulator& sim, const Event& e) {
+  switch (e.kind) {
+    case Event::Kind::kSet: sim.setScenario(applySet(sim.scenario(), e)); break;
+    case Event::Kind::kPerturbation: {
+      Perturbation p;
+      p.active = e.on;
+      p.anchor = e.anchor;
+      sim.setPerturbation(p);
+      break;
+    }
+    case Event::Kind::kReset: sim.reset(); break;
+  }
+}
+
+Event diffEvent(const Scenario& from, const Scenario& to) {
+  std::vector<std::pair<std::string, nlohmann::json>> values;
+  for (const ParamKey& k : parameterKeys()) {
+    nlohmann::json a = getParameter(from, k), b = getParameter(to, k);
+    if (a != b) values.emplace_back(k.key, std::move(b));
+  }
+  return Event::assign(std::move(values));
+}
+
+}  // namespace implab

@@ -1,0 +1,94 @@
+#include "implab/history.h"
+
+#include <algorithm>
+#include <cassert>
+
+namespace implab {
+
+namespace {
+size_t eventHeap(const Event& e) {
+  size_t n = e.set.capacity() * sizeof(e.set[0]);
+  for (const auto& [key, value] : e.set) n += key.capacity() + value.dump().size();
+  return n;
+}
+}  // namespace
+
+size_t Keyframe::bytes() const {
+  return sizeof(Keyframe) + main.bytes() - sizeof(SimState) + (ghost ? ghost->bytes() : 0);
+}
+
+History::History(long interval, size_t budget)
+    : interval_(std::max(1L, interval)), budget_(budget) {}
+
+void History::start(const Scenario& initial, Keyframe first) {
+  initial_ = initial;
+  keyframes_.clear();
+  events_.clear();
+  bytes_ = event_heap_ = 0;
+  first.k = 0;
+  bytes_ += first.bytes();
+  keyframes_.push_back(std::move(first));
+}
+
+bool History::wantsKeyframe(long k) const {
+  return k % interval_ == 0 && (keyframes_.empty() || k > keyframes_.back().k);
+}
+
+void History::addKeyframe(Keyframe kf) {
+  assert(keyframes_.empty() || kf.k > keyframes_.back().k);
+  bytes_ += kf.bytes();
+  keyframes_.push_back(std::move(kf));
+  if (bytes() > budget_) thin();
+}
+
+void History::addEvent(const Event& e) {
+  assert(events_.empty() || e.step >= events_.back().step);
+  event_heap_ += eventHeap(e);
+  events_.push_back(e);
+}
+
+void History::truncateAfter(long k) {
+  while (keyframes_.size() > 1 && keyframes_.back().k > k) {
+    bytes_ -= keyframes_.back().bytes();
+    keyframes_.pop_back();
+  }
+  while (!events_.empty() && events_.back().step > k) {
+    event_heap_ -= eventHeap(events_.back());
+    events_.pop_back();
+  }
+}
+
+// Every other keyframe goes (the first stays), and new ones come half as often.
+void History::thin() {
+  std::vector<Keyframe> kept;
+  kept.reserve(keyframes_.size() / 2 + 1);
+  bytes_ = 0;
+  interval_ *= 2;
+  for (Keyframe& kf : keyframes_) {
+    if (kf.k != 0 && kf.k % interval_ != 0) continue;
+    bytes_ += kf.bytes();
+    kept.push_back(std::move(kf));
+  }
+  keyframes_.swap(kept);
+  keyframes_.shrink_to_fit();
+}
+
+const Keyframe& History::keyframeFor(long k) const {
+  auto it = std::upper_bound(keyframes_.begin(), keyframes_.end(), k,
+                             [](long v, const Keyframe& kf) { return v < kf.k; });
+  while (it != keyframes_.begin()) {
+    --it;
+    if (it->k == 0 || (it->main.exact && (!it->ghost || it->ghost->exact))) return *it;
+  }
+  return keyframes_.front();
+}
+
+std::pair<size_t, size_t> History::eventsAt(long k) const {
+  auto lo = std::lower_bound(events_.begin(), events_.end(), k,
+                             [](const Event& e, long v) { return e.step < v; });
+  auto hi =
+      std::upper_bound(lo, events_.end(), k, [](long v, const Event& e) { return v < e.step; });
+  return {size_t(lo - events_.begin()), size_t(hi - events_.begin())};
+}
+
+}  // namespace implab
