@@ -38,7 +38,8 @@ gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
 # The widgets, on the offscreen platform.
 if(IMPLAB_BUILD_UI)
   find_package(Qt6 REQUIRED COMPONENTS Test)
-  add_executable(ui_test ui/ui_test_main.cpp ui/main_window_test.cpp ui/long_run_test.cpp)
+  add_executable(ui_test ui/ui_test_main.cpp ui/main_window_test.cpp ui/long_run_test.cpp
+    ui/timeline_test.cpp)
   target_link_libraries(ui_test PRIVATE implab_ui Qt6::Test GTest::gtest implab_warnings)
   target_compile_definitions(ui_test PRIVATE IMPLAB_CLI="$<TARGET_FILE:impedance-lab-cli>")
   add_dependencies(ui_test impedance-lab-cli)

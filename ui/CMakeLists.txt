@@ -10,7 +10,9 @@ qt_add_library(implab_ui STATIC
   main_window.cpp main_window.h
   parameter_panel.cpp parameter_panel.h
   plot_panel.cpp plot_panel.h
+  run_recorder.cpp run_recorder.h
   stability_panel.cpp stability_panel.h
+  timeline_bar.cpp timeline_bar.h
   view_transform.h)
 target_include_directories(implab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(implab_ui PUBLIC implab_core Qt6::Widgets Qt6::Charts Qt6::Svg

@@ -72,7 +72,7 @@ void saveFigure(const QString& path, QSize size, const QString& title, const Pai
 }
 
 void saveRunData(const QString& csv_path, const Scenario& sc, const std::vector<Snapshot>& rows,
-                 double sample) {
+                 double sample, const std::vector<Event>& events) {
   std::string csv(csvHeader());
   RunStats stats;
   for (size_t i = 0; i < rows.size(); ++i) {
@@ -80,8 +80,9 @@ void saveRunData(const QString& csv_path, const Scenario& sc, const std::vector<
     stats.add(rows[i], i == 0 ? 0.0 : rows[i].t - rows[i - 1].t);
   }
   const Snapshot last = rows.empty() ? Snapshot{} : rows.back();
-  const auto record = runRecord(sc, false, "", last.step, last.t, sample,
-                                QFileInfo(csv_path).fileName().toStdString(), stats);
+  auto record = runRecord(sc, false, "", last.step, last.t, sample,
+                          QFileInfo(csv_path).fileName().toStdString(), stats);
+  record["events"] = eventsToJson(events);
   // The record first: a CSV never stands without the parameters that made it.
   QSaveFile side(QString::fromStdString(recordPathFor(csv_path.toStdString())));
   open(side);

@@ -9,6 +9,7 @@
 #include <functional>
 #include <vector>
 
+#include "implab/event.h"
 #include "implab/scenario.h"
 #include "implab/simulator.h"
 
@@ -23,8 +24,9 @@ void saveFigure(const QString& path, QSize size, const QString& title, const Pai
 void savePng(const QString& path, QSize size, const PaintFn& paint);
 void saveSvg(const QString& path, QSize size, const QString& title, const PaintFn& paint);
 
-// rows → path (CSV, the CLI's columns) and its record beside it (path with .json).
+// rows → path (CSV, the CLI's columns) and its record beside it (path with .json): sc is the
+// scenario at t = 0 and events the live changes, so that the record replays the rows.
 void saveRunData(const QString& csv_path, const Scenario& sc, const std::vector<Snapshot>& rows,
-                 double sample);
+                 double sample, const std::vector<Event>& events = {});
 
 }  // namespace implab::ui

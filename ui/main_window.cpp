@@ -37,6 +37,7 @@
 #include "parameter_panel.h"
 #include "plot_panel.h"
 #include "stability_panel.h"
+#include "timeline_bar.h"
 
 namespace implab::ui {
 
@@ -108,9 +109,16 @@ void MainWindow::buildLayout() {
   auto* cl = new QVBoxLayout(central);
   cl->setContentsMargins(0, 0, 0, 0);
   cl->setSpacing(0);
+  timeline_ = new TimelineBar(this);
   cl->addWidget(banner_);
   cl->addWidget(split, 1);
+  cl->addWidget(timeline_);
   setCentralWidget(central);
+  connect(timeline_, &TimelineBar::scrubbed, this, [this](long k) { runner_->seek(k); });
+  connect(timeline_, &TimelineBar::clearBranchRequested, this, [this] {
+    plots_->clearPreviousBranch();
+    timeline_->setPreviousBranch(false);
+  });
 
   params_ = new ParameterPanel(this);
   stability_ = new StabilityPanel(this);
@@ -147,6 +155,9 @@ void MainWindow::buildLayout() {
   connect(params_, &ParameterPanel::ghostToggled, this, [this](bool on) { runner_->setGhost(on); });
   connect(params_, &ParameterPanel::paperValuesRequested, this, [this] {
     Scenario sc = builtinScenario("paper");
+    const Scenario now = runner_->scenario();
+    sc.sim.step = now.sim.step;  // a live change: the run's step and length stay
+    sc.sim.duration = now.sim.duration;
     apply(sc);
   });
   connect(view_, &ArmView::wallMoved, this, [this](double x, double y) {
@@ -183,8 +194,21 @@ void MainWindow::buildActions() {
       tr("Run / Pause"), Qt::Key_Space, [this] { runner_->togglePause(); },
       st->standardIcon(QStyle::SP_MediaPlay));
   auto* step = act(
-      tr("Step"), Qt::Key_Right, [this] { runner_->stepOnce(); },
+      tr("Step"), Qt::Key_Right, [this] { stepWhilePaused(1); },
       st->standardIcon(QStyle::SP_MediaSeekForward));
+  auto* back = act(
+      tr("Step back"), Qt::Key_Left, [this] { stepWhilePaused(-1); },
+      st->standardIcon(QStyle::SP_MediaSeekBackward));
+  const auto frame = [this] {
+    return std::max(1L, std::lround(kFrameSeconds / runner_->scenario().sim.step));
+  };
+  auto* frame_fwd = act(tr("One frame forward"), QKeySequence(Qt::SHIFT | Qt::Key_Right),
+                        [this, frame] { stepWhilePaused(frame()); });
+  auto* frame_back = act(tr("One frame back"), QKeySequence(Qt::SHIFT | Qt::Key_Left),
+                         [this, frame] { stepWhilePaused(-frame()); });
+  auto* to_start = act(tr("Go to the start"), Qt::Key_Home, [this] { runner_->seekToStart(); });
+  auto* to_latest =
+      act(tr("Go to the latest step"), Qt::Key_End, [this] { runner_->seekToLatest(); });
   auto* reset = act(
       tr("Reset"), Qt::Key_Backspace, [this] { runner_->reset(); },
       st->standardIcon(QStyle::SP_MediaSkipBackward));
@@ -214,6 +238,8 @@ void MainWindow::buildActions() {
   file->addAction(quit);
   QMenu* run = menuBar()->addMenu(tr("&Run"));
   for (QAction* a : {run_action_, step, reset, slower, faster}) run->addAction(a);
+  run->addSeparator();
+  for (QAction* a : {back, frame_back, frame_fwd, to_start, to_latest}) run->addAction(a);
   QMenu* presets = menuBar()->addMenu(tr("&Presets"));
   for (const auto& b : builtinScenarios()) {
     const std::string name = b.name;
@@ -231,7 +257,7 @@ void MainWindow::buildActions() {
   QToolBar* bar = addToolBar(tr("Run"));
   bar->setObjectName("toolbar");
   bar->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
-  for (QAction* a : {run_action_, step, reset}) bar->addAction(a);
+  for (QAction* a : {run_action_, back, step, reset}) bar->addAction(a);
   bar->addSeparator();
   bar->addAction(slower);
   bar->addAction(faster);
@@ -264,16 +290,16 @@ bool MainWindow::apply(const Scenario& sc) {
   return true;
 }
 
-bool MainWindow::loadScenario(const Scenario& sc, QString* error) {
+bool MainWindow::loadScenario(const Scenario& sc, QString* error, std::vector<Event> scheduled) {
   try {
-    runner_->setScenario(sc);
+    runner_->restart(sc, std::move(scheduled));
   } catch (const ScenarioError& e) {
     if (error) *error = QString::fromStdString(e.what());
     return false;
   }
-  runner_->reset();
   record_.clear();
   plots_->clear();
+  timeline_->setPreviousBranch(false);
   view_->clearTrails();
   showScenario(sc);
   return true;
@@ -302,26 +328,30 @@ void MainWindow::changeSpeed(int direction) {
 void MainWindow::tick() {
   QElapsedTimer frame;
   frame.start();
-  const std::vector<RunnerSample> samples = runner_->drainSamples();
+  const RunnerFrame f = runner_->pull();  // samples, latest and status of one instant
+  if (f.branch_k >= 0) {                  // the future after branch_k is now the previous branch
+    record_.truncateAfter(f.branch_k);
+    plots_->branchAt(record_.empty() ? 0.0 : record_.rows().back().t);
+    timeline_->setPreviousBranch(plots_->hasPreviousBranch());
+  }
+  const std::vector<RunnerSample>& samples = f.samples;
   for (const RunnerSample& r : samples) {
-    if (!record_.empty() && r.main.step <= record_.back().step) {  // a reset happened
+    if (record_.append(r)) {  // a reset happened
       // (the plots notice a reset themselves, in append, even mid-batch)
-      record_.clear();
       view_->clearTrails();
       last_trail_step_ = -1000000;
     }
-    record_.push_back(r.main);
     if (r.main.step - last_trail_step_ >= kTrailEverySteps) {
       view_->addTrail(r.main.pd, r.main.pr);
       last_trail_step_ = r.main.step;
     }
   }
-  while (record_.size() > kMaxRecordedRows) record_.pop_front();
   plots_->append(samples);
 
-  const Snapshot s = runner_->latest();
-  const RunnerStatus st = runner_->status();
-  view_->setFrame(s, runner_->latestGhost());
+  const Snapshot& s = f.latest;
+  const RunnerStatus& st = f.status;
+  view_->setFrame(s, f.ghost);
+  updateTimeline(f);
   plots_->setPaused(st.paused);
   QChartView* refreshed = plots_->refreshNext();
   if (st.diverged) {
@@ -347,6 +377,32 @@ void MainWindow::tick() {
     fps_ = fps_frames_ * 1000.0 / fps_clock_.restart();
     fps_frames_ = 0;
   }
+}
+
+void MainWindow::updateTimeline(const RunnerFrame& f) {
+  const RunnerStatus& st = f.status;
+  timeline_->setRange(st.start_k, st.latest_k, st.position_k, runner_->scenario().sim.step);
+  plots_->setCursor(st.scrubbed() ? std::optional<Snapshot>(f.latest) : std::nullopt);
+  if (st.scenario_serial != seen_scenario_serial_) {  // a seek: the panels show that time's values
+    seen_scenario_serial_ = st.scenario_serial;
+    showScenario(runner_->scenario());
+  }
+  if (st.events != shown_events_ || st.generation != shown_generation_) {
+    shown_events_ = st.events;
+    shown_generation_ = st.generation;
+    std::vector<long> ks;
+    for (const Event& e : runner_->timeline().events) ks.push_back(e.step);
+    timeline_->setEvents(std::move(ks));
+  }
+}
+
+void MainWindow::stepWhilePaused(long steps) {
+  if (!runner_->status().paused) return;  // the keys step only while paused
+  runner_->stepBy(steps);
+}
+
+Experiment MainWindow::recordedExperiment() const {
+  return runner_->timeline().experiment(record_.lastStep());
 }
 
 void MainWindow::updateStatus(const RunnerStatus& st, const Snapshot& s) {
@@ -400,9 +456,10 @@ void MainWindow::openScenario() {
   if (path.isEmpty()) return;
   settings.setLastFolder(QFileInfo(path).path());
   try {
-    const Scenario sc = loadScenarioFile(path.toStdString());
+    Experiment exp = loadExperiment(path.toStdString());  // with its events, scheduled
     QString err;
-    if (!loadScenario(sc, &err)) throw ScenarioError("", err.toStdString());
+    if (!loadScenario(exp.scenario, &err, std::move(exp.events)))
+      throw ScenarioError("", err.toStdString());
   } catch (const ScenarioError& e) {
     QMessageBox::warning(this, tr("Cannot open scenario"), QString::fromStdString(e.what()));
   }
@@ -449,8 +506,9 @@ QStringList MainWindow::exportRun(const ExportRequest& req) {
     }
   }
   if (req.data) {
-    const std::vector<Snapshot> rows(record_.begin(), record_.end());
-    saveRunData(base + ".csv", runner_->scenario(), rows, 1e-3);
+    const std::vector<Snapshot> rows(record_.rows().begin(), record_.rows().end());
+    const Experiment exp = recordedExperiment();  // the scenario at t = 0 plus the events
+    saveRunData(base + ".csv", exp.scenario, rows, 1e-3, exp.events);
     written << base + ".csv" << base + ".json";
   }
   return written;

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "implab/sim_runner.h"
+#include "run_recorder.h"
 
 class QAction;
 class QLabel;
@@ -22,6 +23,7 @@ class HelpOverlay;
 class ParameterPanel;
 class PlotPanel;
 class StabilityPanel;
+class TimelineBar;
 
 struct ExportRequest {
   QString folder, name;  // files are <folder>/<name>.csv, <name>.json, <name>-plots.png, ...
@@ -37,15 +39,18 @@ class MainWindow : public QMainWindow {
     bool use_settings = true;          // read and write QSettings (off in tests and profiling)
     bool start_paused = false;
   };
-  static constexpr size_t kMaxRecordedRows = 180000;  // 3 min at one row per ms, for export
+  static constexpr size_t kMaxRecordedRows = RunRecorder::kMaxRows;  // 3 min, for export
+  static constexpr double kFrameSeconds = 0.02;  // Shift+Left/Right: one video frame at 50 fps
 
   explicit MainWindow(const Options& opts);
   ~MainWindow() override;
 
   // A frame: pull from the runner, update every view. The frame timer calls it.
   void tick();
-  // Replaces the scenario and resets (presets, Open). Returns false, changing nothing, if invalid.
-  bool loadScenario(const Scenario& sc, QString* error = nullptr);
+  // A new experiment from sc at t = 0 (presets, Open), with a file's scheduled events. Returns
+  // false, changing nothing, if invalid.
+  bool loadScenario(const Scenario& sc, QString* error = nullptr,
+                    std::vector<Event> scheduled = {});
   // Applies a live change; on refusal shows the reason and keeps the running values.
   bool apply(const Scenario& sc);
   // Writes the requested files; throws std::runtime_error. Returns the paths written.
@@ -59,7 +64,11 @@ class MainWindow : public QMainWindow {
   ParameterPanel* parameters() const { return params_; }
   PlotPanel* plots() const { return plots_; }
   StabilityPanel* stability() const { return stability_; }
-  const std::deque<Snapshot>& recorded() const { return record_; }
+  TimelineBar* timelineBar() const { return timeline_; }
+  const std::deque<Snapshot>& recorded() const { return record_.rows(); }
+  // The recorded experiment of the exported rows: the scenario at t = 0 with the duration of the
+  // last row, and the events up to it (what `impedance-lab-cli run --scenario RECORD.json` runs).
+  Experiment recordedExperiment() const;
   const std::vector<double>& frameMilliseconds() const { return frame_ms_; }
   bool bannerVisible() const;
 
@@ -78,6 +87,8 @@ class MainWindow : public QMainWindow {
   void screenshotDialog();
   void showScenario(const Scenario& sc);  // mirrors sc in every panel
   void updateStatus(const RunnerStatus& st, const Snapshot& s);
+  void updateTimeline(const RunnerFrame& f);
+  void stepWhilePaused(long steps);  // Left/Right, Shift+Left/Right
 
   Options opts_;
   std::unique_ptr<SimRunner> runner_;
@@ -86,12 +97,16 @@ class MainWindow : public QMainWindow {
   StabilityPanel* stability_ = nullptr;
   PlotPanel* plots_ = nullptr;
   HelpOverlay* help_ = nullptr;
+  TimelineBar* timeline_ = nullptr;
   QWidget* banner_ = nullptr;
   QLabel* banner_text_ = nullptr;
   QLabel *st_time_, *st_rtf_, *st_fps_, *st_plant_, *st_contact_, *st_force_;
   QAction *run_action_ = nullptr, *dark_action_ = nullptr;
   QTimer* frame_timer_ = nullptr;
-  std::deque<Snapshot> record_;
+  RunRecorder record_;
+  long seen_scenario_serial_ = 0;
+  size_t shown_events_ = 0;
+  long shown_generation_ = 0;
   double speed_ = 1.0;
   bool dark_ = false;
   std::optional<bool> shown_paused_;  // what the Run/Pause action shows

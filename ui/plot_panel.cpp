@@ -10,6 +10,7 @@
 #include <QtCharts/QChart>
 #include <QtCharts/QChartView>
 #include <QtCharts/QLegend>
+#include <QtCharts/QLegendMarker>
 #include <QtCharts/QLineSeries>
 #include <QtCharts/QValueAxis>
 #include <algorithm>
@@ -125,6 +126,10 @@ PlotPanel::PlotPanel(const Options& opts, QWidget* parent) : QWidget(parent), op
     bar->addWidget(hint);
     bar->addStretch(1);
     root->addLayout(bar);
+    cursor_label_ = new QLabel(this);
+    cursor_label_->setStyleSheet("color: #b9770e;");
+    cursor_label_->hide();
+    root->addWidget(cursor_label_);
     connect(window_box_, &QDoubleSpinBox::valueChanged, this, &PlotPanel::setWindowSeconds);
     connect(whole_box_, &QCheckBox::toggled, this, &PlotPanel::setWholeRun);
   }
@@ -141,19 +146,35 @@ PlotPanel::PlotPanel(const Options& opts, QWidget* parent) : QWidget(parent), op
   fpred_ = makeSeries("predicted", kPredicted, Qt::DashLine);
   fpred_->setName(QString::fromUtf8("Kt·Ke/(Kt+Ke)·δref"));
   gfx_ = makeSeries("ghost fx", kGhost, Qt::DashLine, 1.6);
+  px_ = makeSeries(tr("X, previous branch"), kActual, Qt::DashLine, 1.4);
+  py_ = makeSeries(tr("Y, previous branch"), kActual, Qt::DashLine, 1.4);
+  pfx_ = makeSeries(tr("fx, previous branch"), kForceX, Qt::DashLine, 1.4);
+  pfy_ = makeSeries(tr("fy, previous branch"), kForceY, Qt::DashLine, 1.4);
+  auto cursorLine = [] {
+    QLineSeries* c = makeSeries(QStringLiteral("cursor"), QColor("#f5b041"), Qt::SolidLine, 1.5);
+    return c;
+  };
   const QString s = opts_.title_suffix;
   if (opts_.x) {
-    addChart(tr("End-effector X") + s, tr("X [m]"), {x_, xd_, xr_});
+    cursor_lines_.append(cursorLine());
+    addChart(tr("End-effector X") + s, tr("X [m]"), {x_, xd_, xr_, px_, cursor_lines_.back()});
     chart_kind_.append(0);
   }
   if (opts_.y) {
-    addChart(tr("End-effector Y") + s, tr("Y [m]"), {y_, yd_, yr_});
+    cursor_lines_.append(cursorLine());
+    addChart(tr("End-effector Y") + s, tr("Y [m]"), {y_, yd_, yr_, py_, cursor_lines_.back()});
     chart_kind_.append(1);
   }
   if (opts_.force) {
-    addChart(tr("Contact force (arm on wall)") + s, tr("f [N]"), {fx_, fy_, fpred_, gfx_});
+    cursor_lines_.append(cursorLine());
+    addChart(tr("Contact force (arm on wall)") + s, tr("f [N]"),
+             {fx_, fy_, fpred_, gfx_, pfx_, pfy_, cursor_lines_.back()});
     chart_kind_.append(2);
   }
+  for (QChart* c : charts_)
+    for (QLegendMarker* m : c->legend()->markers())
+      if (m->series()->name() == QStringLiteral("cursor")) m->setVisible(false);
+  for (QLineSeries* p : {px_, py_, pfx_, pfy_}) p->setVisible(false);
   for (QChartView* v : views_) root->addWidget(v, 1);
   setDark(false);
 }
@@ -214,6 +235,43 @@ void PlotPanel::clear() {
   recent_.clear();
   whole_.clear();
   whole_period_ = 0.01;
+  clearPreviousBranch();
+}
+
+void PlotPanel::setCursor(const std::optional<Snapshot>& at) {
+  cursor_ = at;
+  if (!cursor_label_) return;
+  cursor_label_->setVisible(bool(at));
+  if (!at) return;
+  cursor_label_->setText(tr("at t = %1 s:  X = %2 m,  Y = %3 m,  fx = %4 N,  fy = %5 N,  "
+                            "e = (%6, %7) mm")
+                             .arg(at->t, 0, 'f', 4)
+                             .arg(at->x(0), 0, 'f', 5)
+                             .arg(at->x(1), 0, 'f', 5)
+                             .arg(at->f(0), 0, 'f', 3)
+                             .arg(at->f(1), 0, 'f', 3)
+                             .arg(1e3 * at->e(0), 0, 'f', 3)
+                             .arg(1e3 * at->e(1), 0, 'f', 3));
+}
+
+void PlotPanel::branchAt(double t) {
+  std::deque<Point> abandoned;
+  while (!recent_.empty() && recent_.back().t > t) {
+    abandoned.push_front(recent_.back());
+    recent_.pop_back();
+  }
+  while (!whole_.empty() && whole_.back().t > t) whole_.pop_back();
+  if (abandoned.empty()) return;  // nothing after the branch point: keep the previous one
+  previous_.swap(abandoned);
+  for (QLineSeries* p : {px_, py_, pfx_, pfy_}) p->setVisible(true);
+}
+
+void PlotPanel::clearPreviousBranch() {
+  previous_.clear();
+  for (QLineSeries* p : {px_, py_, pfx_, pfy_}) {
+    p->clear();
+    p->setVisible(false);
+  }
 }
 
 void PlotPanel::setPaused(bool paused) {
@@ -252,9 +310,61 @@ void PlotPanel::refreshCharts(int only) {
   if (paused_ && !views_.isEmpty() && charts_.front()->isZoomed()) return;
   const std::deque<Point>& pts = (whole_run_ && !whole_.empty()) ? whole_ : recent_;
   if (pts.empty()) return;
-  const double t1 = pts.back().t;
+  double t1 = pts.back().t;
+  // Scrubbed back beyond the window: the window moves to show the cursor.
+  if (!whole_run_ && cursor_ && cursor_->t < t1 - 0.9 * window_s_)
+    t1 = std::max(pts.front().t + window_s_, cursor_->t + 0.5 * window_s_);
   const double t0 = whole_run_ ? pts.front().t : std::max(pts.front().t, t1 - window_s_);
-  fill(pts, t0, std::max(t1, t0 + 1e-3), only);
+  t1 = std::max(t1, t0 + 1e-3);
+  fill(pts, t0, t1, only);
+  fillPrevious(t0, t1, only);
+  for (int c = 0; c < charts_.size(); ++c)
+    if (only < 0 || only == c) placeCursor(c);
+}
+
+// The previous branch over [t0, t1], min/max per bucket like the live series.
+void PlotPanel::fillPrevious(double t0, double t1, int only) {
+  if (previous_.empty()) return;
+  const int kind_only = only < 0 ? -1 : chart_kind_[only];
+  struct Track {
+    QLineSeries* series;
+    float Point::*field;
+    int kind;
+  };
+  const Track tracks[] = {
+      {px_, &Point::x, 0}, {py_, &Point::y, 1}, {pfx_, &Point::fx, 2}, {pfy_, &Point::fy, 2}};
+  const double bucket = (t1 - t0) / kBuckets;
+  for (const Track& tr : tracks) {
+    if (kind_only >= 0 && tr.kind != kind_only) continue;
+    QList<QPointF> out;
+    auto it = std::lower_bound(previous_.begin(), previous_.end(), t0,
+                               [](const Point& p, double t) { return p.t < t; });
+    while (it != previous_.end() && it->t <= t1) {
+      const double end = t0 + (std::floor((it->t - t0) / bucket) + 1) * bucket;
+      auto lo = it, hi = it, p = it;
+      for (; p != previous_.end() && (p == it || p->t < end); ++p) {
+        if ((*p).*tr.field < (*lo).*tr.field) lo = p;
+        if ((*p).*tr.field > (*hi).*tr.field) hi = p;
+      }
+      const Point& a = lo->t <= hi->t ? *lo : *hi;
+      const Point& b = lo->t <= hi->t ? *hi : *lo;
+      out.append({a.t, a.*tr.field});
+      if (&a != &b) out.append({b.t, b.*tr.field});
+      it = p;
+    }
+    tr.series->replace(out);
+  }
+}
+
+void PlotPanel::placeCursor(int c) {
+  QLineSeries* line = c < cursor_lines_.size() ? cursor_lines_[c] : nullptr;
+  if (!line) return;
+  if (!cursor_) {
+    line->clear();
+    return;
+  }
+  const auto* ay = static_cast<QValueAxis*>(charts_[c]->axes(Qt::Vertical).front());
+  line->replace(QList<QPointF>{{cursor_->t, ay->min()}, {cursor_->t, ay->max()}});
 }
 
 void PlotPanel::fill(const std::deque<Point>& pts, double t0, double t1, int only) {

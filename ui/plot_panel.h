@@ -7,10 +7,15 @@
 // replace() per series over a min/max-decimated window, so peaks survive and no signal is sent
 // per physics step. Buffers are bounded: the last kRecentSeconds at full rate, the whole run at a
 // coarser rate (halved again whenever full).
+//
+// The timeline: a cursor (a vertical line in every chart, the values at it above them) shows the
+// scrubbed position; after a branch the abandoned future is kept as the previous branch (X, Y,
+// fx, fy dashed) until cleared, so both outcomes stand side by side.
 #pragma once
 
 #include <QWidget>
 #include <deque>
+#include <optional>
 #include <vector>
 
 #include "implab/scenario.h"
@@ -20,6 +25,7 @@ class QChart;
 class QChartView;
 class QCheckBox;
 class QDoubleSpinBox;
+class QLabel;
 class QLineSeries;
 class QValueAxis;
 
@@ -42,6 +48,13 @@ class PlotPanel : public QWidget {
   void setScenario(const Scenario& sc);  // for the predicted force
   void append(const std::vector<RunnerSample>& samples);
   void clear();
+  // The scrubbed position (nullopt: none, the plots follow the latest data).
+  void setCursor(const std::optional<Snapshot>& at);
+  // A branch at time t: the points after it become the previous branch (replacing any).
+  void branchAt(double t);
+  void clearPreviousBranch();
+  bool hasPreviousBranch() const { return !previous_.empty(); }
+  size_t previousBranchPoints() const { return previous_.size(); }
   void refresh();  // every chart, from the buffers
   // One chart per call, in turn: the main window's frame refreshes the charts round-robin, so each
   // updates at a third of the frame rate and a frame stays cheap. Returns the chart's view.
@@ -66,10 +79,16 @@ class PlotPanel : public QWidget {
                        std::initializer_list<QLineSeries*> series);
   void refreshCharts(int only);  // −1: all
   void fill(const std::deque<Point>& pts, double t0, double t1, int only);
+  void fillPrevious(double t0, double t1, int only);
+  void placeCursor(int chart);
 
   Options opts_;
   Scenario sc_;
-  std::deque<Point> recent_, whole_;
+  std::deque<Point> recent_, whole_, previous_;
+  std::optional<Snapshot> cursor_;
+  QList<QLineSeries*> cursor_lines_;                                             // one per chart
+  QLineSeries *px_ = nullptr, *py_ = nullptr, *pfx_ = nullptr, *pfy_ = nullptr;  // previous
+  QLabel* cursor_label_ = nullptr;
   double whole_period_ = 0.01;  // [s] between whole-run points
   double window_s_ = 10.0;
   bool whole_run_ = false, paused_ = false, dark_ = false;

@@ -230,7 +230,7 @@ Keyframe SimRunner::keyframe() const {
   Keyframe kf;
   kf.k = k_;
   kf.main = sim_->save();
-  if (ghost_) kf.ghost = ghost_->save();
+  if (ghost_) kf.ghost = std::make_shared<const SimState>(ghost_->save());
   return kf;
 }
 
@@ -423,6 +423,7 @@ void SimRunner::loop() {
       status_.generation = generation_;
       status_.scenario_serial = scenario_serial_;
       status_.history_bytes = history_.bytes();
+      status_.events = timeline_.events.size();
       timeline_.start_k = start_k_;
       timeline_.latest_k = latest_k_;
       timeline_.position_k = k_;

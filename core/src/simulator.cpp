@@ -45,6 +45,7 @@ void Simulator::setScenario(const Scenario& sc) {
   }
   if (!sc.impedance.enabled) filter_ = ImpedanceState{};  // off: Pr = Pd, restart from rest
   sc_ = sc;
+  shared_sc_.reset();
   env_.setWall(sc_.wall);
   trajectory_ = std::move(trajectory);
   if (plant) plant_ = std::move(plant);
@@ -73,14 +74,17 @@ void Simulator::reset() {
   evaluate();
 }
 
-size_t SimState::bytes() const {
-  return sizeof(SimState) + scenario.name.capacity() + scenario.description.capacity() +
-         message.capacity() + scenario.trajectory.points.capacity() * sizeof(Eigen::Vector2d);
+size_t SimState::bytes() const { return sizeof(SimState) + message.capacity(); }
+
+size_t SimState::scenarioBytes(const Scenario& sc) {
+  return sizeof(Scenario) + sc.name.capacity() + sc.description.capacity() +
+         sc.trajectory.points.capacity() * sizeof(Eigen::Vector2d);
 }
 
 SimState Simulator::save() const {
   SimState st;
-  st.scenario = sc_;
+  if (!shared_sc_) shared_sc_ = std::make_shared<const Scenario>(sc_);
+  st.scenario = shared_sc_;
   st.perturbation = env_.perturbation;
   st.joints = plant_->state();
   st.filter = filter_;
@@ -95,11 +99,13 @@ SimState Simulator::save() const {
 }
 
 void Simulator::restore(const SimState& st) {
-  auto trajectory = std::make_unique<Trajectory>(st.scenario.trajectory);
-  if (st.scenario.sim.plant != sc_.sim.plant || st.scenario.wall.rigid != sc_.wall.rigid ||
+  const Scenario& sc = *st.scenario;
+  auto trajectory = std::make_unique<Trajectory>(sc.trajectory);
+  if (sc.sim.plant != sc_.sim.plant || sc.wall.rigid != sc_.wall.rigid ||
       plant_->kind() != PlantKind::kAnalytic)
-    plant_ = createPlant(st.scenario);
-  sc_ = st.scenario;
+    plant_ = createPlant(sc);
+  sc_ = sc;
+  shared_sc_ = st.scenario;
   env_.setWall(sc_.wall);
   env_.perturbation = st.perturbation;
   trajectory_ = std::move(trajectory);

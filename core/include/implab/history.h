@@ -3,15 +3,17 @@
 // restoring the last exact keyframe at or before k and re-simulating to k with the recorded
 // events (SimRunner::seek does that on its thread).
 //
-// Memory budget: kBudgetBytes (200 MB). A keyframe of the paper's scenario is about 1 KB with the
-// ghost's state (measured: README, "Timeline"); at the default interval of 1000 steps (0.1 s of
-// sim time at h = 1e-4) an hour is 36,000 keyframes, about 40 MB. Past the budget the history
+// Memory budget: kBudgetBytes (200 MB). A keyframe is about 240 bytes (440 with the ghost's
+// state): the scenario is shared by all the keyframes saved while it ran. At the default interval
+// of 1000 steps (0.1 s of sim time at h = 1e-4) an hour is 36,000 keyframes, about 9 MB
+// (measured: README, "Timeline"). Past the budget the history
 // drops every other keyframe and doubles its interval: restores get slower, never inexact.
 // Events are kept whole (a slider drag is some 60 events a second, about 100 bytes each).
 #pragma once
 
 #include <cstddef>
-#include <optional>
+#include <deque>
+#include <memory>
 #include <vector>
 
 #include "implab/event.h"
@@ -22,8 +24,8 @@ namespace implab {
 struct Keyframe {
   long k = 0;  // the experiment's step index: the state after step k, before the events at k
   SimState main;
-  std::optional<SimState> ghost;  // when the ghost ran
-  size_t bytes() const;
+  std::shared_ptr<const SimState> ghost;  // when the ghost ran
+  size_t bytes() const;                   // without the scenarios, which keyframes share
 };
 
 class History {
@@ -60,8 +62,9 @@ class History {
   long interval_;
   size_t budget_;
   Scenario initial_;
-  std::vector<Keyframe> keyframes_;  // sorted by k, keyframes_[0].k == 0
-  std::vector<Event> events_;        // sorted by step
+  size_t scenarioBytes(const Keyframe& kf) const;  // of the scenarios kf does not share
+  std::deque<Keyframe> keyframes_;  // sorted by k, keyframes_[0].k == 0 (no reallocation spikes)
+  std::vector<Event> events_;       // sorted by step
   size_t bytes_ = 0, event_heap_ = 0;
 };
 

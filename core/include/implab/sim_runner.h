@@ -55,6 +55,7 @@ struct RunnerStatus {
   long generation = 0;       // +1 at every branch and restart
   long scenario_serial = 0;  // +1 whenever a seek or restart replaced the running scenario
   size_t history_bytes = 0;  // keyframes and events
+  size_t events = 0;         // recorded on the current branch
   bool scrubbed() const { return position_k < latest_k; }
 };
 

@@ -53,7 +53,7 @@ enum class SimStatus { kRunning, kDiverged };
 // A Box2D plant is rebuilt from θ, θ̇ read back in float, without its warm-starting impulses:
 // such a state is marked not exact, and the timeline re-simulates from an exact one instead.
 struct SimState {
-  Scenario scenario;
+  std::shared_ptr<const Scenario> scenario;  // shared by the states saved while it ran
   Perturbation perturbation;
   JointState joints;      // the plant's θ [rad], θ̇ [rad/s]
   ImpedanceState filter;  // e [m], ė [m/s]
@@ -62,7 +62,8 @@ struct SimState {
   SimStatus status = SimStatus::kRunning;
   std::string message;
   bool exact = true;     // restoring it reproduces the saved run bit for bit
-  size_t bytes() const;  // heap and inline size, for the history's memory budget
+  size_t bytes() const;  // inline size and message, for the history's memory budget
+  static size_t scenarioBytes(const Scenario& sc);
 };
 
 class Simulator {
@@ -102,6 +103,7 @@ class Simulator {
   void checkDivergence();
 
   Scenario sc_;
+  mutable std::shared_ptr<const Scenario> shared_sc_;  // sc_ for save(), made when first needed
   Environment env_;
   std::unique_ptr<Trajectory> trajectory_;
   std::unique_ptr<Plant> plant_;

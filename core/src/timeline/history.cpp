@@ -17,6 +17,18 @@ size_t Keyframe::bytes() const {
   return sizeof(Keyframe) + main.bytes() - sizeof(SimState) + (ghost ? ghost->bytes() : 0);
 }
 
+size_t History::scenarioBytes(const Keyframe& kf) const {
+  // A scenario is counted with the first keyframe that holds it (they come in runs).
+  const Keyframe* prev = keyframes_.empty() ? nullptr : &keyframes_.back();
+  size_t n = 0;
+  if (kf.main.scenario && (!prev || prev->main.scenario != kf.main.scenario))
+    n += SimState::scenarioBytes(*kf.main.scenario);
+  if (kf.ghost && kf.ghost->scenario &&
+      (!prev || !prev->ghost || prev->ghost->scenario != kf.ghost->scenario))
+    n += SimState::scenarioBytes(*kf.ghost->scenario);
+  return n;
+}
+
 History::History(long interval, size_t budget)
     : interval_(std::max(1L, interval)), budget_(budget) {}
 
@@ -26,7 +38,7 @@ void History::start(const Scenario& initial, Keyframe first) {
   events_.clear();
   bytes_ = event_heap_ = 0;
   first.k = 0;
-  bytes_ += first.bytes();
+  bytes_ += first.bytes() + scenarioBytes(first);
   keyframes_.push_back(std::move(first));
 }
 
@@ -36,7 +48,7 @@ bool History::wantsKeyframe(long k) const {
 
 void History::addKeyframe(Keyframe kf) {
   assert(keyframes_.empty() || kf.k > keyframes_.back().k);
-  bytes_ += kf.bytes();
+  bytes_ += kf.bytes() + scenarioBytes(kf);
   keyframes_.push_back(std::move(kf));
   if (bytes() > budget_) thin();
 }
@@ -49,8 +61,9 @@ void History::addEvent(const Event& e) {
 
 void History::truncateAfter(long k) {
   while (keyframes_.size() > 1 && keyframes_.back().k > k) {
-    bytes_ -= keyframes_.back().bytes();
+    Keyframe last = std::move(keyframes_.back());
     keyframes_.pop_back();
+    bytes_ -= last.bytes() + scenarioBytes(last);
   }
   while (!events_.empty() && events_.back().step > k) {
     event_heap_ -= eventHeap(events_.back());
@@ -60,17 +73,15 @@ void History::truncateAfter(long k) {
 
 // Every other keyframe goes (the first stays), and new ones come half as often.
 void History::thin() {
-  std::vector<Keyframe> kept;
-  kept.reserve(keyframes_.size() / 2 + 1);
+  std::deque<Keyframe> all;
+  all.swap(keyframes_);
   bytes_ = 0;
   interval_ *= 2;
-  for (Keyframe& kf : keyframes_) {
+  for (Keyframe& kf : all) {
     if (kf.k != 0 && kf.k % interval_ != 0) continue;
-    bytes_ += kf.bytes();
-    kept.push_back(std::move(kf));
+    bytes_ += kf.bytes() + scenarioBytes(kf);
+    keyframes_.push_back(std::move(kf));
   }
-  keyframes_.swap(kept);
-  keyframes_.shrink_to_fit();
 }
 
 const Keyframe& History::keyframeFor(long k) const {
