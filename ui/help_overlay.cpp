@@ -7,8 +7,10 @@ namespace implab::ui {
 namespace {
 const char* const kLines[][2] = {
     {"Space", "run / pause"},
-    {"Right", "one step (while paused)"},
-    {"Backspace", "reset to t = 0"},
+    {"Left / Right", "one step back / forward (while paused)"},
+    {"Shift+Left / Right", "one frame (20 ms) back / forward (while paused)"},
+    {"Home / End", "the start / the latest step of the timeline"},
+    {"Backspace", "reset to t = 0 (recorded: a replay resets there too)"},
     {"-  /  =", "slower / faster (0.1x to 10x real time)"},
     {"Ctrl+O / Ctrl+S", "open / save a scenario (JSON)"},
     {"Ctrl+E", "export plots (PNG, SVG) and data (CSV + JSON)"},
@@ -21,6 +23,7 @@ const char* const kLines[][2] = {
     {"Ctrl+drag", "pull the end effector with a spring (the filter feels it)"},
     {"wheel / drag background", "zoom / pan the scene"},
     {"plots, while paused", "drag a box to zoom, Shift+drag to pan, wheel, right-click resets"},
+    {"drag the timeline bar", "scrub (pauses); resume or change anything: a new branch"},
 };
 }  // namespace
 

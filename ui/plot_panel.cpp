@@ -353,6 +353,19 @@ void PlotPanel::fillPrevious(double t0, double t1, int only) {
       it = p;
     }
     tr.series->replace(out);
+    // The axis also spans the previous branch, so both outcomes show whole.
+    double lo = 1e300, hi = -1e300;
+    for (const QPointF& q : out) {
+      lo = std::min(lo, q.y());
+      hi = std::max(hi, q.y());
+    }
+    for (int c = 0; c < charts_.size(); ++c) {
+      if (chart_kind_[c] != tr.kind || out.isEmpty()) continue;
+      auto* ay = static_cast<QValueAxis*>(charts_[c]->axes(Qt::Vertical).front());
+      if (lo >= ay->min() && hi <= ay->max()) continue;
+      const double a = std::min(lo, ay->min()), b = std::max(hi, ay->max());
+      setNiceRange(ay, a - 0.05 * (b - a), b + 0.05 * (b - a));
+    }
   }
 }
 

@@ -5,7 +5,8 @@
 //
 // Memory budget: kBudgetBytes (200 MB). A keyframe is about 240 bytes (440 with the ghost's
 // state): the scenario is shared by all the keyframes saved while it ran. At the default interval
-// of 1000 steps (0.1 s of sim time at h = 1e-4) an hour is 36,000 keyframes, about 9 MB
+// of 1000 steps (0.1 s of sim time at h = 1e-4) an hour is 36,000 keyframes: 8.8 MB measured
+// (16.4 MB with the ghost)
 // (measured: README, "Timeline"). Past the budget the history
 // drops every other keyframe and doubles its interval: restores get slower, never inexact.
 // Events are kept whole (a slider drag is some 60 events a second, about 100 bytes each).
