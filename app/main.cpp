@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "implab/atomic_file.h"
+#include "implab/event.h"
 #include "implab/scenario_io.h"
 #include "main_window.h"
 
@@ -58,9 +59,12 @@ int main(int argc, char** argv) {
   const bool profiling = cl.isSet("profile"), shooting = cl.isSet("screenshot");
   opts.use_settings = !profiling && !shooting;
   if (profiling || shooting) opts.scenario = implab::builtinScenario("paper");
+  std::vector<implab::Event> scheduled;  // a scenario file's events, run when reached
   if (cl.isSet("scenario")) {
     try {
-      opts.scenario = implab::loadScenario(cl.value("scenario").toStdString());
+      implab::Experiment exp = implab::loadExperiment(cl.value("scenario").toStdString());
+      opts.scenario = exp.scenario;
+      scheduled = std::move(exp.events);
     } catch (const implab::ScenarioError& e) {
       std::fprintf(stderr, "impedance-lab: %s\n", e.what());
       return 2;
@@ -73,6 +77,7 @@ int main(int argc, char** argv) {
   }
 
   implab::ui::MainWindow w(opts);
+  if (!scheduled.empty()) w.loadScenario(*opts.scenario, nullptr, std::move(scheduled));
   w.resize(1600, 1000);
   if (cl.isSet("dark")) w.setDark(true);
   if (cl.isSet("ghost")) w.setGhost(true);

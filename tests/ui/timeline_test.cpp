@@ -178,5 +178,22 @@ TEST(Timeline, BranchAtSixSecondsWithKt45EqualsTheHeadlessRunWithThatEvent) {
   EXPECT_FALSE(w->plots()->hasPreviousBranch());
 }
 
+// A scenario file's events, opened in the desktop program, run when the run reaches them and are
+// recorded like live changes.
+TEST(Timeline, OpenedFileEventsRunWhenReached) {
+  auto w = makeWindow();
+  const Scenario sc = builtinScenario("paper");
+  auto events =
+      eventsFromJson(nlohmann::json::parse(R"([{"t": 0.5, "set": {"impedance.kt": 45}}])"), sc);
+  ASSERT_TRUE(w->loadScenario(sc, nullptr, events));
+  steps(*w, 4999);
+  EXPECT_EQ(w->runner().appliedScenario().impedance.kt(0), 90.0);
+  steps(*w, 2);
+  EXPECT_EQ(w->runner().appliedScenario().impedance.kt(0), 45.0);
+  const Timeline tl = w->runner().timeline();
+  ASSERT_EQ(tl.events.size(), 1u);
+  EXPECT_EQ(tl.events[0].step, 5000);
+}
+
 }  // namespace
 }  // namespace implab::ui
