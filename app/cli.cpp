@@ -12,6 +12,7 @@
 
 #include "cli_sweep.h"
 #include "implab/atomic_file.h"
+#include "implab/event.h"
 #ifdef IMPLAB_WITH_UI
 #include <QApplication>
 
@@ -63,9 +64,11 @@ bool figurePathOk(const std::string& path) {
   return ext == ".png" || ext == ".svg";
 }
 
-// --scenario, then every --set in order, then the shorthand flags, which win.
-Scenario buildScenario(const RunArgs& a) {
-  Scenario sc = loadScenario(a.scenario);
+// --scenario, then every --set in order, then the shorthand flags, which win; the scenario's (or
+// record's) events are validated against the result.
+Experiment buildExperiment(const RunArgs& a) {
+  const ExperimentSource src = loadExperimentSource(a.scenario);
+  Scenario sc = src.scenario;
   for (const auto& s : a.sets) applyOverride(sc, s);
   if (!a.impedance.empty()) setParameter(sc, "impedance.enabled", a.impedance);
   if (!a.wall.empty()) setParameter(sc, "wall.enabled", a.wall);
@@ -73,7 +76,7 @@ Scenario buildScenario(const RunArgs& a) {
   if (a.duration) setParameter(sc, "sim.duration", *a.duration);
   if (a.step) setParameter(sc, "sim.step", *a.step);
   validate(sc);
-  return sc;
+  return {sc, eventsFromJson(src.events, sc)};
 }
 
 // --video, --fps, --size, --layout: checked before anything runs, ffmpeg found on PATH.
@@ -153,12 +156,14 @@ nlohmann::ordered_json comparisonJson(const ReferenceComparison& c, const RunArg
 
 int runCommand(const RunArgs& a) {
   Scenario sc;
+  Experiment exp;
   std::unique_ptr<Simulator> sim;
   std::optional<ReferenceComparison> comparison;
   VideoSettings video;
   std::string ffmpeg;
   try {
-    sc = buildScenario(a);
+    exp = buildExperiment(a);
+    sc = exp.scenario;
     sampleStride(a.sample, sc.sim.step);  // refuses a --sample that is not a multiple of the step
     if (!a.plot.empty() && !figurePathOk(a.plot))
       throw ScenarioError("plot", "--plot = '" + a.plot + "' must end in .png or .svg");
@@ -243,6 +248,7 @@ int runCommand(const RunArgs& a) {
   const bool show_progress = !a.quiet && ::isatty(STDERR_FILENO);
   RunOptions opts;
   opts.sample = a.sample;
+  opts.events = &exp.events;
   if (write_rows || !a.plot.empty()) {
     opts.on_row = [&](const Snapshot& s) {
       if (!a.plot.empty()) plot_rows.push_back(s);
@@ -284,6 +290,7 @@ int runCommand(const RunArgs& a) {
           runRecord(sc, r.diverged, r.message, r.steps, r.t_end, a.sample, csv_name, r.metrics);
       record["run"]["wall_clock_s"] = wall_s;
       record["run"]["real_time_factor"] = wall_s > 0 ? r.t_end / wall_s : 0.0;
+      record["events"] = eventsToJson(exp.events);  // with the scenario at t = 0: the experiment
       if (comparison) record["compare"] = comparisonJson(*comparison, a);
       const std::string text = record.dump(2) + "\n";
       // The record first: a CSV never stands without the parameters that made it.
@@ -324,7 +331,7 @@ int measureCommand(MeasureArgs a) {
     ra.scenario = a.scenario;
     ra.sets = a.sets;
     ra.plant = a.plant;
-    sc = buildScenario(ra);
+    sc = buildExperiment(ra).scenario;  // a measurement ignores a file's events
     a.opts.axis = a.axis == "y" ? 1 : 0;
     a.opts.probe = a.probe == "step" ? ProbeKind::kStep : ProbeKind::kChirp;
     if (!a.plot.empty() && !figurePathOk(a.plot))

@@ -64,7 +64,8 @@ void saveFigure(const QString& path, QSize size, const QString& title, const Pai
 }
 
 QStringList saveRunData(const QString& csv_path, const Scenario& sc,
-                        const std::vector<Snapshot>& rows, double sample) {
+                        const std::vector<Snapshot>& rows, double sample,
+                        const std::vector<Event>& events) {
   std::string csv(csvHeader());
   // The metrics of the recorded rows, one every `sample` seconds: each row stands for that long.
   Scenario at_rows = sc;
@@ -75,8 +76,9 @@ QStringList saveRunData(const QString& csv_path, const Scenario& sc,
     acc.add(metricSample(row));
   }
   const Snapshot last = rows.empty() ? Snapshot{} : rows.back();
-  const auto record = runRecord(sc, false, "", last.step, last.t, sample,
-                                QFileInfo(csv_path).fileName().toStdString(), acc.finish());
+  auto record = runRecord(sc, false, "", last.step, last.t, sample,
+                          QFileInfo(csv_path).fileName().toStdString(), acc.finish());
+  record["events"] = eventsToJson(events);  // with sc at t = 0: the record replays the rows
   AtomicFile data(localPath(csv_path));
   data.write(csv);
   QStringList written{csv_path};

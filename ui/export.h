@@ -11,6 +11,7 @@
 #include <functional>
 #include <vector>
 
+#include "implab/event.h"
 #include "implab/scenario.h"
 #include "implab/simulator.h"
 
@@ -26,8 +27,10 @@ void savePng(const QString& path, QSize size, const PaintFn& paint);
 void saveSvg(const QString& path, QSize size, const QString& title, const PaintFn& paint);
 
 // rows → path (CSV, the CLI's columns) and, when that is a regular file, its record beside it
-// (path with .json). Returns the files written.
+// (path with .json): sc is the scenario at t = 0 and events the live changes, so that the record
+// replays the rows. Returns the files written.
 QStringList saveRunData(const QString& csv_path, const Scenario& sc,
-                        const std::vector<Snapshot>& rows, double sample);
+                        const std::vector<Snapshot>& rows, double sample,
+                        const std::vector<Event>& events = {});
 
 }  // namespace implab::ui

@@ -1,5 +1,6 @@
 #include "implab/run.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -18,7 +19,10 @@ long sampleStride(double sample, double step) {
 }
 
 long stepCount(double duration, double step) {
-  return static_cast<long>(std::ceil(duration / step - 1e-9));
+  const double ratio = duration / step;
+  const double nearest = std::round(ratio);
+  if (std::abs(ratio - nearest) <= 1e-9 * std::max(1.0, nearest)) return static_cast<long>(nearest);
+  return static_cast<long>(std::ceil(ratio));
 }
 
 RunResult runToEnd(Simulator& sim, const RunOptions& opts) {
@@ -35,8 +39,20 @@ RunResult runToEnd(Simulator& sim, const RunOptions& opts) {
     r.stopped = opts.on_step && !opts.on_step(s);
     return r.stopped;
   };
+  static const std::vector<Event> kNone;
+  const std::vector<Event>& events = opts.events ? *opts.events : kNone;
+  size_t next = 0;
+  auto applyEventsAt = [&](long k) {  // after row k, before step k + 1
+    for (; next < events.size() && events[next].step <= k; ++next) {
+      applyEvent(sim, events[next]);
+      if (events[next].kind == Event::Kind::kReset) emit(sim.snapshot());
+    }
+  };
   acc.add(metricSample(sim.snapshot()));
-  if (!stop(sim.snapshot())) emit(sim.snapshot());
+  if (!stop(sim.snapshot())) {
+    emit(sim.snapshot());
+    applyEventsAt(0);
+  }
   for (long k = 1; k <= n && !r.stopped; ++k) {
     const bool ok = sim.step();
     const Snapshot& s = sim.snapshot();
@@ -47,7 +63,8 @@ RunResult runToEnd(Simulator& sim, const RunOptions& opts) {
     }
     acc.add(metricSample(s));
     if (stop(s)) break;
-    if (k % stride == 0 || k == n) emit(s);
+    if (s.step % stride == 0 || k == n) emit(s);
+    applyEventsAt(k);
     if (opts.cancel && k % 1024 == 0 && opts.cancel->load(std::memory_order_relaxed)) {
       r.cancelled = true;
       break;

@@ -66,6 +66,7 @@ void Simulator::setScenario(const Scenario& sc) {
   }
   if (!sc.impedance.enabled) filter_ = ImpedanceState{};  // off: Pr = Pd, restart from rest
   sc_ = sc;
+  shared_sc_.reset();
   env_.setWall(sc_.wall);
   trajectory_ = std::move(trajectory);
   if (plant) plant_ = std::move(plant);
@@ -100,6 +101,53 @@ void Simulator::reset() {
   evaluate();
   energy_.start(snap_, sc_);
   energy_.fill(&snap_, filter_.ed, sc_);
+}
+
+size_t SimState::bytes() const { return sizeof(SimState) + message.capacity(); }
+
+size_t SimState::scenarioBytes(const Scenario& sc) {
+  return sizeof(Scenario) + sc.name.capacity() + sc.description.capacity() +
+         sc.trajectory.points.capacity() * sizeof(Eigen::Vector2d);
+}
+
+SimState Simulator::save() const {
+  SimState st;
+  if (!shared_sc_) shared_sc_ = std::make_shared<const Scenario>(sc_);
+  st.scenario = shared_sc_;
+  st.perturbation = env_.perturbation;
+  st.joints = plant_->state();
+  st.filter = filter_;
+  st.k = k_;
+  st.k_anchor = k_anchor_;
+  st.t_anchor = t_anchor_;
+  st.status = status_;
+  st.message = message_;
+  // A Box2D world keeps warm-starting impulses that a rebuild from θ, θ̇ does not restore.
+  st.exact = plant_->kind() == PlantKind::kAnalytic;
+  return st;
+}
+
+void Simulator::restore(const SimState& st) {
+  const Scenario& sc = *st.scenario;
+  auto trajectory = std::make_unique<Trajectory>(sc.trajectory);
+  if (sc.sim.plant != sc_.sim.plant || sc.wall.rigid != sc_.wall.rigid ||
+      plant_->kind() != PlantKind::kAnalytic)
+    plant_ = createPlant(sc);
+  sc_ = sc;
+  shared_sc_ = st.scenario;
+  env_.setWall(sc_.wall);
+  env_.perturbation = st.perturbation;
+  trajectory_ = std::move(trajectory);
+  plant_->setArm(sc_.arm);
+  plant_->reset(st.joints);
+  plant_->setEnvironment(env_);
+  filter_ = st.filter;
+  k_ = st.k;
+  k_anchor_ = st.k_anchor;
+  t_anchor_ = st.t_anchor;
+  status_ = st.status;
+  message_ = st.message;
+  evaluate();
 }
 
 void Simulator::evaluate() {
