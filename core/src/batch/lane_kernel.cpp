@@ -110,6 +110,9 @@ HWY_INLINE V Zero(D d) { return {hn::Zero(d), hn::Zero(d)}; }
 HWY_INLINE V Neg(V x) { return {hn::Neg(x.a), hn::Neg(x.b)}; }
 HWY_INLINE V Abs(V x) { return {hn::Abs(x.a), hn::Abs(x.b)}; }
 HWY_INLINE V Sqrt(V x) { return {hn::Sqrt(x.a), hn::Sqrt(x.b)}; }
+// Nearest integer (ties to even; std::round takes ties away from zero, but the times rounded here
+// are within round-off of a whole number, never near a tie).
+HWY_INLINE V Round(V x) { return {hn::Round(x.a), hn::Round(x.b)}; }
 HWY_INLINE M Lt(V x, V y) { return {hn::Lt(x.a, y.a), hn::Lt(x.b, y.b)}; }
 HWY_INLINE M Le(V x, V y) { return {hn::Le(x.a, y.a), hn::Le(x.b, y.b)}; }
 HWY_INLINE M Gt(V x, V y) { return {hn::Gt(x.a, y.a), hn::Gt(x.b, y.b)}; }
