@@ -15,23 +15,53 @@ void put(std::string* out, double v) {
 }
 }  // namespace
 
+const std::vector<CsvColumn>& csvColumns() {
+  static const std::vector<CsvColumn> kColumns = {
+      {"t", "s", false, [](const Snapshot& s) -> double { return s.t; }},
+      {"x", "m", false, [](const Snapshot& s) -> double { return s.x(0); }},
+      {"y", "m", false, [](const Snapshot& s) -> double { return s.x(1); }},
+      {"xd", "m", false, [](const Snapshot& s) -> double { return s.pd(0); }},
+      {"yd", "m", false, [](const Snapshot& s) -> double { return s.pd(1); }},
+      {"xr", "m", false, [](const Snapshot& s) -> double { return s.pr(0); }},
+      {"yr", "m", false, [](const Snapshot& s) -> double { return s.pr(1); }},
+      {"fx", "N", false, [](const Snapshot& s) -> double { return s.f(0); }},
+      {"fy", "N", false, [](const Snapshot& s) -> double { return s.f(1); }},
+      {"q1", "rad", false, [](const Snapshot& s) -> double { return s.joints.q(0); }},
+      {"q2", "rad", false, [](const Snapshot& s) -> double { return s.joints.q(1); }},
+      {"dq1", "rad/s", false, [](const Snapshot& s) -> double { return s.joints.qd(0); }},
+      {"dq2", "rad/s", false, [](const Snapshot& s) -> double { return s.joints.qd(1); }},
+      {"u1", "N*m", false, [](const Snapshot& s) -> double { return s.u(0); }},
+      {"u2", "N*m", false, [](const Snapshot& s) -> double { return s.u(1); }},
+      {"vx", "m/s", false, [](const Snapshot& s) -> double { return s.xd(0); }},
+      {"vy", "m/s", false, [](const Snapshot& s) -> double { return s.xd(1); }},
+      {"ex", "m", false, [](const Snapshot& s) -> double { return s.e(0); }},
+      {"ey", "m", false, [](const Snapshot& s) -> double { return s.e(1); }},
+      {"penetration", "m", false, [](const Snapshot& s) -> double { return s.penetration; }},
+      {"contact", "", true, [](const Snapshot& s) -> double { return s.contact ? 1.0 : 0.0; }},
+      {"out_of_reach", "", true,
+       [](const Snapshot& s) -> double { return s.out_of_reach ? 1.0 : 0.0; }},
+      {"kinetic", "J", false, [](const Snapshot& s) -> double { return s.kinetic; }},
+      {"potential", "J", false, [](const Snapshot& s) -> double { return s.potential; }},
+  };
+  return kColumns;
+}
+
 std::string_view csvHeader() {
-  return "t,x,y,xd,yd,xr,yr,fx,fy,q1,q2,dq1,dq2,u1,u2,vx,vy,ex,ey,penetration,contact,out_of_reach,"
-         "kinetic,potential\n";
+  static const std::string kHeader = [] {
+    std::string h;
+    for (const CsvColumn& c : csvColumns()) h += std::string(h.empty() ? "" : ",") + c.name;
+    return h + "\n";
+  }();
+  return kHeader;
 }
 
 void appendCsvRow(std::string* out, const Snapshot& s) {
-  put(out, s.t);
-  for (const Eigen::Vector2d* v :
-       {&s.x, &s.pd, &s.pr, &s.f, &s.joints.q, &s.joints.qd, &s.u, &s.xd, &s.e}) {
-    put(out, (*v)(0));
-    put(out, (*v)(1));
+  for (const CsvColumn& c : csvColumns()) {
+    if (c.flag)
+      out->append(c.value(s) != 0.0 ? "1," : "0,");
+    else
+      put(out, c.value(s));
   }
-  put(out, s.penetration);
-  out->append(s.contact ? "1," : "0,");
-  out->append(s.out_of_reach ? "1," : "0,");
-  put(out, s.kinetic);
-  put(out, s.potential);
   out->back() = '\n';
 }
 

@@ -11,13 +11,24 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "implab/scenario_io.h"
 #include "implab/simulator.h"
 
 namespace implab {
 
-std::string_view csvHeader();  // with its newline
+// One CSV column: its name, unit and how it reads a snapshot. The table (csvColumns()) is the one
+// place that defines the columns: the header, every row and the Python module's arrays follow it.
+struct CsvColumn {
+  const char* name;                  // e.g. "fx"
+  const char* unit;                  // e.g. "N"; empty for flags
+  bool flag;                         // written as 0 or 1
+  double (*value)(const Snapshot&);  // the number written (0 or 1 for a flag)
+};
+const std::vector<CsvColumn>& csvColumns();
+
+std::string_view csvHeader();  // the column names, comma-separated, with its newline
 void appendCsvRow(std::string* out, const Snapshot& s);
 
 // Figures a user asks of a run, accumulated one snapshot at a time.
