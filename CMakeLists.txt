@@ -5,6 +5,7 @@ option(IMPLAB_BUILD_UI "Build the Qt 6 desktop program and its widgets" ON)
 option(IMPLAB_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(IMPLAB_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(IMPLAB_LTO "Link-time optimisation in optimised builds" ON)
+option(IMPLAB_BUILD_PYTHON "Build the Python module impedance_lab (when Python 3 and pybind11 are found)" ON)
 option(IMPLAB_FUZZ "Build the libFuzzer targets (clang; see the fuzz preset)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

@@ -8,3 +8,8 @@ if(IMPLAB_BUILD_UI)
   qt_add_executable(impedance-lab main.cpp)
   target_link_libraries(impedance-lab PRIVATE implab_ui implab_warnings)
 endif()
+
+# The Python module, a front end like the CLI (app/python).
+if(IMPLAB_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

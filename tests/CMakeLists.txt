@@ -44,6 +44,29 @@ if(IMPLAB_BUILD_UI)
     PROPERTIES LABELS ui ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()
 
+# The Python module (app/python), run by pytest with Debian's python3 and compared with the CLI.
+if(TARGET _impedance_lab)
+  execute_process(COMMAND ${IMPLAB_PYTHON_EXECUTABLE} -c "import pytest"
+    RESULT_VARIABLE implab_no_pytest OUTPUT_QUIET ERROR_QUIET)
+  if(implab_no_pytest)
+    message(STATUS "Python tests: not registered (${IMPLAB_PYTHON_EXECUTABLE} has no pytest: "
+                   "install python3-pytest)")
+  else()
+    set(implab_python_env
+      "PYTHONPATH=${IMPLAB_PYTHONPATH}"
+      "IMPLAB_CLI=$<TARGET_FILE:impedance-lab-cli>"
+      "PYTHONDONTWRITEBYTECODE=1"
+      "MPLBACKEND=Agg")
+    foreach(suite IN ITEMS scenario run)
+      add_test(NAME python_${suite}
+        COMMAND ${IMPLAB_PYTHON_EXECUTABLE} -m pytest -p no:cacheprovider -q
+                ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${suite}.py)
+      set_tests_properties(python_${suite} PROPERTIES LABELS python
+        ENVIRONMENT "${implab_python_env}")
+    endforeach()
+  endif()
+endif()
+
 if(IMPLAB_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

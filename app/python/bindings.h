@@ -1,0 +1,19 @@
+// The parts of the Python module `impedance_lab._impedance_lab`, one file each, put together by
+// module.cpp. The module is a front end like the CLI: it holds no simulation logic of its own.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+#include "implab/scenario.h"
+
+namespace implab::python {
+
+void bindScenario(pybind11::module_& m);  // class Scenario, scenarios(), parameters()
+void bindRun(pybind11::module_& m);       // run(), columns()
+void bindSweep(pybind11::module_& m);     // sweep(), sweep_size(), metrics()
+
+// What every function taking a scenario accepts: a Scenario, a built-in name, a JSON file path
+// (str or os.PathLike), or a dict in the scenario file's structure. Raises ScenarioError.
+Scenario scenarioFrom(pybind11::handle source);
+
+}  // namespace implab::python

@@ -1,0 +1,132 @@
+// run(): one scenario at full speed, its rows as NumPy arrays named like the CLI's CSV columns.
+#include <pybind11/numpy.h>
+
+#include <chrono>
+#include <vector>
+
+#include "bindings.h"
+#include "implab/run.h"
+#include "implab/run_log.h"
+
+namespace py = pybind11;
+
+namespace implab::python {
+
+namespace {
+
+constexpr const char* kRunDoc =
+    R"doc(Runs a scenario from t = 0 to sim.duration at full speed, as `impedance-lab-cli run`.
+
+run(sc, sample=0.001) -> dict
+
+sc is a Scenario, a built-in name, a JSON file path or a dict. sample is the row interval in
+seconds, a positive multiple of sim.step (the CLI's --sample); rows at t = 0 and at the final
+time are always included.
+
+Returns a dict of NumPy arrays keyed by the CLI's CSV column names (columns() lists them with
+their units): t, x, y, xd, yd, xr, yr, fx, fy, q1, q2, dq1, dq2, u1, u2, vx, vy, ex, ey,
+penetration, contact, out_of_reach, kinetic, potential (float64; contact and out_of_reach are
+bool), each value equal to the CLI's CSV for the same run. Besides the arrays:
+  "status"   "ok", or "diverged" when the run stopped (the arrays then hold the rows up to the
+             last finite one; a diverged run does not raise)
+  "message"  why it diverged and when; "" when ok
+  "metrics"  {name: value} of the per-run metrics (metrics() lists them; NaN when empty)
+
+A bad scenario or sample raises ScenarioError (a ValueError) with the CLI's message. The
+simulation runs without the GIL; Ctrl+C interrupts it.
+
+    >>> r = run("paper")
+    >>> r["fx"].max(), r["status"]
+    >>> r = run(Scenario({"impedance.kt": 30}), sample=0.01))doc";
+
+// Checks for Ctrl+C at most every 0.1 s, taking the GIL only then.
+class InterruptCheck {
+ public:
+  void poll() {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::milliseconds(100)) return;
+    last_ = now;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+py::dict runScenario(py::handle source, double sample) {
+  const Scenario sc = scenarioFrom(source);
+  validate(sc);
+  const long stride = sampleStride(sample, sc.sim.step);
+  const long n = stepCount(sc.sim.duration, sc.sim.step);
+  const long rows = 1 + n / stride + (n % stride != 0 ? 1 : 0);  // k = 0, every stride, k = n
+
+  const std::vector<CsvColumn>& columns = csvColumns();
+  std::vector<py::array> arrays;
+  std::vector<double*> numbers(columns.size(), nullptr);
+  std::vector<bool*> flags(columns.size(), nullptr);
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    if (columns[c].flag) {
+      py::array_t<bool> a(rows);
+      flags[c] = a.mutable_data();
+      arrays.push_back(std::move(a));
+    } else {
+      py::array_t<double> a(rows);
+      numbers[c] = a.mutable_data();
+      arrays.push_back(std::move(a));
+    }
+  }
+
+  RunResult result;
+  long filled = 0;
+  {
+    py::gil_scoped_release nogil;
+    Simulator sim(sc);
+    InterruptCheck interrupt;
+    RunOptions opts;
+    opts.sample = sample;
+    opts.on_row = [&](const Snapshot& s) {
+      for (std::size_t c = 0; c < columns.size(); ++c) {
+        const double v = columns[c].value(s);
+        if (flags[c])
+          flags[c][filled] = v != 0.0;
+        else
+          numbers[c][filled] = v;
+      }
+      ++filled;
+    };
+    opts.on_progress = [&](double) { interrupt.poll(); };
+    result = runToEnd(sim, opts);
+  }
+
+  py::dict out;
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    if (filled < rows) arrays[c].resize({filled});  // a diverged run: the rows that ran
+    out[columns[c].name] = arrays[c];
+  }
+  out["status"] = result.diverged ? "diverged" : "ok";
+  out["message"] = result.message;
+  return out;
+}
+
+}  // namespace
+
+void bindRun(py::module_& m) {
+  m.def("run", &runScenario, py::arg("sc"), py::arg("sample") = 1e-3, kRunDoc);
+  m.def(
+      "columns",
+      [] {
+        py::list out;
+        for (const CsvColumn& c : csvColumns()) {
+          py::dict d;
+          d["name"] = c.name;
+          d["unit"] = c.unit;
+          out.append(d);
+        }
+        return out;
+      },
+      "The columns of run()'s result and of the CLI's CSV, in order: a list of dicts with "
+      "\"name\" and \"unit\".");
+}
+
+}  // namespace implab::python
