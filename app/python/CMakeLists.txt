@@ -34,7 +34,7 @@ set_target_properties(_impedance_lab PROPERTIES
   AUTOMOC OFF)  # no Qt here
 
 # The pure-Python files go beside the extension, so the build folder holds the whole package.
-set(IMPLAB_PYTHON_SOURCES impedance_lab/__init__.py impedance_lab/dask.py)
+set(IMPLAB_PYTHON_SOURCES impedance_lab/__init__.py)
 foreach(file IN LISTS IMPLAB_PYTHON_SOURCES)
   configure_file(${file} ${CMAKE_CURRENT_BINARY_DIR}/${file} COPYONLY)
 endforeach()

@@ -9,8 +9,8 @@
 namespace implab::python {
 
 void bindScenario(pybind11::module_& m);  // class Scenario, scenarios(), parameters()
-void bindRun(pybind11::module_& m);       // run(), columns()
-void bindSweep(pybind11::module_& m);     // sweep(), sweep_size(), metrics()
+void bindRun(pybind11::module_& m);       // run(), columns(), metrics()
+void bindSweep(pybind11::module_& m);     // sweep(), sweep_size()
 
 // What every function taking a scenario accepts: a Scenario, a built-in name, a JSON file path
 // (str or os.PathLike), or a dict in the scenario file's structure. Raises ScenarioError.

@@ -1,12 +1,13 @@
 // run(): one scenario at full speed, its rows as NumPy arrays named like the CLI's CSV columns.
 #include <pybind11/numpy.h>
 
-#include <chrono>
+#include <atomic>
 #include <vector>
 
 #include "bindings.h"
 #include "implab/run.h"
 #include "implab/run_log.h"
+#include "interrupt.h"
 
 namespace py = pybind11;
 
@@ -39,21 +40,6 @@ simulation runs without the GIL; Ctrl+C interrupts it.
     >>> r["fx"].max(), r["status"]
     >>> r = run(Scenario({"impedance.kt": 30}), sample=0.01))doc";
 
-// Checks for Ctrl+C at most every 0.1 s, taking the GIL only then.
-class InterruptCheck {
- public:
-  void poll() {
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_ < std::chrono::milliseconds(100)) return;
-    last_ = now;
-    py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-  }
-
- private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-};
-
 py::dict runScenario(py::handle source, double sample) {
   const Scenario sc = scenarioFrom(source);
   validate(sc);
@@ -79,10 +65,11 @@ py::dict runScenario(py::handle source, double sample) {
 
   RunResult result;
   long filled = 0;
+  std::atomic<bool> cancel{false};
+  InterruptPoll interrupt;
   {
     py::gil_scoped_release nogil;
     Simulator sim(sc);
-    InterruptCheck interrupt;
     RunOptions opts;
     opts.sample = sample;
     opts.on_row = [&](const Snapshot& s) {
@@ -95,9 +82,13 @@ py::dict runScenario(py::handle source, double sample) {
       }
       ++filled;
     };
-    opts.on_progress = [&](double) { interrupt.poll(); };
+    opts.on_progress = [&](double) {
+      if (interrupt.poll()) cancel = true;
+    };
+    opts.cancel = &cancel;
     result = runToEnd(sim, opts);
   }
+  if (interrupt.raised()) throw py::error_already_set();
 
   py::dict out;
   for (std::size_t c = 0; c < columns.size(); ++c) {
@@ -106,6 +97,10 @@ py::dict runScenario(py::handle source, double sample) {
   }
   out["status"] = result.diverged ? "diverged" : "ok";
   out["message"] = result.message;
+  py::dict metrics;
+  for (const MetricColumn& c : metricColumns())
+    metrics[c.name] = *metricValue(result.metrics, c.name);
+  out["metrics"] = metrics;
   return out;
 }
 
@@ -127,6 +122,21 @@ void bindRun(py::module_& m) {
       },
       "The columns of run()'s result and of the CLI's CSV, in order: a list of dicts with "
       "\"name\" and \"unit\".");
+  m.def(
+      "metrics",
+      [] {
+        py::list out;
+        for (const MetricColumn& c : metricColumns()) {
+          py::dict d;
+          d["name"] = c.name;
+          d["unit"] = c.unit;
+          d["help"] = c.help;
+          out.append(d);
+        }
+        return out;
+      },
+      "The per-run metrics of run()'s \"metrics\" and sweep()'s columns, in the sweep CSV's "
+      "order: a list of dicts with \"name\", \"unit\" and \"help\".");
 }
 
 }  // namespace implab::python

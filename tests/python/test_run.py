@@ -1,5 +1,8 @@
 """run(): the CLI's CSV columns, value for value (bit for bit after float()), and divergence."""
 
+import json
+import math
+
 import numpy as np
 import pytest
 
@@ -25,11 +28,25 @@ def assert_equals_cli_csv(result, path):
         assert mismatch.size == 0, (name, mismatch[:5], got[mismatch[:5]])
 
 
+def assert_metrics_equal_cli_record(result, path):
+    record = json.loads(path.with_suffix(".json").read_text())["run"]
+    assert record["status"] == result["status"]
+    assert list(result["metrics"]) == [m["name"] for m in il.metrics()]
+    assert list(result["metrics"]) == list(record["metrics"])
+    for name, value in record["metrics"].items():
+        got = result["metrics"][name]
+        if value is None:
+            assert math.isnan(got), name
+        else:
+            assert bits(got) == bits(float(value)), (name, got, value)
+
+
 def test_paper_run_equals_the_clis_csv(cli, tmp_path):
     path = tmp_path / "paper.csv"
     cli("run", "--scenario", "paper", "--csv", path, "-q")
     r = il.run("paper")
     assert r["status"] == "ok" and r["message"] == ""
+    assert_metrics_equal_cli_record(r, path)
     assert r["t"].size == 15001  # 0 to 15 s every 1 ms
     assert r["contact"].dtype == np.bool_
     assert_equals_cli_csv(r, path)
@@ -47,6 +64,7 @@ def test_sample_and_overrides_equal_the_cli(cli, tmp_path):
     sc.set("sim.duration", 6.0037)
     sc.set("sim.plant", "box2d")
     r = il.run(sc, sample=0.005)
+    assert_metrics_equal_cli_record(r, path)
     assert r["t"][0] == 0.0 and r["t"][-1] == pytest.approx(6.0037, abs=1e-4)  # the final row too
     assert_equals_cli_csv(r, path)
 
@@ -74,6 +92,7 @@ def test_diverged_run_returns_what_ran(cli, tmp_path):
     assert 5000 < r["t"].size < 10001
     assert all(np.isfinite(r[c["name"]]).all() for c in il.columns())
     assert_equals_cli_csv(r, path)
+    assert_metrics_equal_cli_record(r, path)
 
 
 def test_run_accepts_names_dicts_and_scenarios_alike():
