@@ -59,7 +59,7 @@ if(TARGET _impedance_lab)
       "IMPLAB_CLI=$<TARGET_FILE:impedance-lab-cli>"
       "PYTHONDONTWRITEBYTECODE=1"
       "MPLBACKEND=Agg")
-    foreach(suite IN ITEMS scenario run)
+    foreach(suite IN ITEMS scenario run sweep dask example)
       add_test(NAME python_${suite}
         COMMAND ${IMPLAB_PYTHON_EXECUTABLE} -m pytest -p no:cacheprovider -q
                 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${suite}.py)

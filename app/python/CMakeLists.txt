@@ -26,7 +26,8 @@ pybind11_add_module(_impedance_lab NO_EXTRAS
   module.cpp
   py_json.cpp
   run_binding.cpp
-  scenario_binding.cpp)
+  scenario_binding.cpp
+  sweep_binding.cpp)
 target_link_libraries(_impedance_lab PRIVATE implab_core implab_warnings)
 target_compile_definitions(_impedance_lab PRIVATE IMPLAB_VERSION="${PROJECT_VERSION}")
 set_target_properties(_impedance_lab PROPERTIES
@@ -34,7 +35,7 @@ set_target_properties(_impedance_lab PROPERTIES
   AUTOMOC OFF)  # no Qt here
 
 # The pure-Python files go beside the extension, so the build folder holds the whole package.
-set(IMPLAB_PYTHON_SOURCES impedance_lab/__init__.py)
+set(IMPLAB_PYTHON_SOURCES impedance_lab/__init__.py impedance_lab/dask.py)
 foreach(file IN LISTS IMPLAB_PYTHON_SOURCES)
   configure_file(${file} ${CMAKE_CURRENT_BINARY_DIR}/${file} COPYONLY)
 endforeach()

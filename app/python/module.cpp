@@ -86,4 +86,5 @@ PYBIND11_MODULE(_impedance_lab, m) {
   bindErrors(m);
   implab::python::bindScenario(m);
   implab::python::bindRun(m);
+  implab::python::bindSweep(m);
 }
