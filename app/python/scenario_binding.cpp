@@ -78,7 +78,7 @@ sampled inner loop's stability, ...) is checked by validate(), and by run() and 
       [](Scenario& sc, const std::string& key, py::handle value) {
         setParameter(sc, key, toJson(value));
       },
-      "sc[key] = value: the same as sc.set(key, value).");
+      py::arg("key"), py::arg("value"), "sc[key] = value: the same as sc.set(key, value).");
   cls.def(
       "__getitem__",
       [](const Scenario& sc, const std::string& key) {
@@ -94,7 +94,7 @@ sampled inner loop's stability, ...) is checked by validate(), and by run() and 
   cls.def(
       "__contains__",
       [](const Scenario&, const std::string& key) { return findParameterKey(key) != nullptr; },
-      "key in sc: whether key is a parameter key.");
+      py::arg("key"), "key in sc: whether key is a parameter key.");
   cls.def(
       "keys",
       [](const Scenario&) {
@@ -116,16 +116,22 @@ sampled inner loop's stability, ...) is checked by validate(), and by run() and 
           "--scenario and by Scenario().");
   cls.def(
       "copy", [](const Scenario& sc) { return sc; }, "An independent copy.");
-  cls.def("__copy__", [](const Scenario& sc) { return sc; });
   cls.def(
-      "__deepcopy__", [](const Scenario& sc, py::dict) { return sc; }, py::arg("memo"));
+      "__copy__", [](const Scenario& sc) { return sc; }, "copy.copy(sc): an independent copy.");
+  cls.def(
+      "__deepcopy__", [](const Scenario& sc, py::dict) { return sc; }, py::arg("memo"),
+      "copy.deepcopy(sc): an independent copy.");
   cls.def(
       "__eq__",
       [](const Scenario& a, const Scenario& b) { return scenarioToText(a) == scenarioToText(b); },
-      py::is_operator());
-  cls.def("__repr__", [](const Scenario& sc) {
-    return "Scenario(" + py::cast<std::string>(py::repr(py::str(sc.name))) + ")";
-  });
+      py::is_operator(), py::arg("other"),
+      "a == b: the same name, description and every parameter (their scenario files are equal).");
+  cls.def(
+      "__repr__",
+      [](const Scenario& sc) {
+        return "Scenario(" + py::cast<std::string>(py::repr(py::str(sc.name))) + ")";
+      },
+      "Scenario('name'); sc.to_json() shows every value.");
   cls.def_property(
       "name", [](const Scenario& sc) { return sc.name; },
       [](Scenario& sc, const std::string& v) { sc.name = v; }, "The scenario's name.");
