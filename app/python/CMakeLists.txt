@@ -32,7 +32,11 @@ target_link_libraries(_impedance_lab PRIVATE implab_core implab_warnings)
 target_compile_definitions(_impedance_lab PRIVATE IMPLAB_VERSION="${PROJECT_VERSION}")
 set_target_properties(_impedance_lab PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${IMPLAB_PYTHON_PACKAGE_DIR}
+  LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/exports.map
   AUTOMOC OFF)  # no Qt here
+# Only PyInit__impedance_lab is exported (exports.map says why: speed).
+target_link_options(_impedance_lab PRIVATE
+  "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/exports.map")
 
 # The pure-Python files go beside the extension, so the build folder holds the whole package.
 set(IMPLAB_PYTHON_SOURCES impedance_lab/__init__.py impedance_lab/dask.py)

@@ -91,7 +91,8 @@ std::string gridSpecText(const std::string& key, py::handle spec) {
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (values[i].is_array() || values[i].is_object() || values[i].is_null())
       throw py::type_error("grid['" + key + "'] lists numbers or words, not " + values[i].dump());
-    text += (i ? "," : "") + sweepValueText(values[i]);
+    if (i) text += ',';  // appended, not "," + value: GCC 12 warns (wrongly) on that at LTO
+    text += sweepValueText(values[i]);
   }
   return text + "]";
 }
