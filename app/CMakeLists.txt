@@ -30,3 +30,8 @@ if(IMPLAB_BUILD_UI)
     FILES ${PROJECT_SOURCE_DIR}/resources/icons/io.github.impedancelab.ImpedanceLab.svg)
   install(TARGETS impedance-lab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+
+# The Python module, a front end like the CLI (app/python).
+if(IMPLAB_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "implab/metrics.h"
 #include "implab/scenario_io.h"
@@ -21,7 +22,17 @@
 
 namespace implab {
 
-std::string_view csvHeader();  // with its newline
+// One CSV column: its name, unit and how it reads a snapshot. The table (csvColumns()) is the one
+// place that defines the columns: the header, every row and the Python module's arrays follow it.
+struct CsvColumn {
+  const char* name;                  // e.g. "fx"
+  const char* unit;                  // e.g. "N"; empty for flags
+  bool flag;                         // written as 0 or 1
+  double (*value)(const Snapshot&);  // the number written (0 or 1 for a flag)
+};
+const std::vector<CsvColumn>& csvColumns();
+
+std::string_view csvHeader();  // the column names, comma-separated, with its newline
 void appendCsvRow(std::string* out, const Snapshot& s);
 
 // The metrics as a JSON object, one member per metricColumns() name; null for an empty value.
