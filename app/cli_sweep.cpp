@@ -21,7 +21,6 @@
 #include "figure.h"
 #endif
 
-
 namespace implab::cli {
 
 namespace {

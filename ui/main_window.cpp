@@ -40,8 +40,8 @@
 #include "plot_panel.h"
 #include "stability_panel.h"
 #include "sweep_panel.h"
-#include "video_export_dialog.h"
 #include "timeline_bar.h"
+#include "video_export_dialog.h"
 
 namespace implab::ui {
 
@@ -578,7 +578,12 @@ void MainWindow::exportDialog() {
   }
 }
 
-Replay MainWindow::videoReplay() const { return Replay{runner_->scenario()}; }
+// The recorded experiment (the scenario at t = 0 and every live change), so that the video shows
+// the run as it happened.
+Replay MainWindow::videoReplay() const {
+  const Experiment exp = runner_->timeline().experiment(runner_->timeline().latest_k);
+  return Replay{exp.scenario, exp.events};
+}
 
 void MainWindow::exportVideoDialog() {
   AppSettings settings;

@@ -10,8 +10,8 @@
 #include <optional>
 
 #include "implab/sim_runner.h"
-#include "video_recorder.h"
 #include "run_recorder.h"
+#include "video_recorder.h"
 
 class QAction;
 class QTabWidget;

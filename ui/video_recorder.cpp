@@ -49,6 +49,7 @@ ReplayResult recordReplay(const Replay& r, const VideoSettings& v, double t0, do
   VideoRecorder rec(v, sc, t0, t1, ffmpeg);
   RunOptions opts;
   opts.sample = sc.sim.step;  // no rows are asked for
+  opts.events = &r.events;    // the experiment as it was run, live changes included
   bool cancelled = false;
   opts.on_step = [&](const Snapshot& s) {
     if (!rec.add(s)) return true;

@@ -52,7 +52,8 @@ class VideoRecorder {
 // What a replay runs from: the scenario at t = 0. (The timeline's events join it here: this is
 // the one place a replayed run's inputs come from.)
 struct Replay {
-  Scenario scenario;
+  Scenario scenario;          // at t = 0
+  std::vector<Event> events;  // the live changes, replayed at their steps (the timeline's)
 };
 
 struct ReplayResult {

@@ -103,7 +103,9 @@ void Simulator::reset() {
   energy_.fill(&snap_, filter_.ed, sc_);
 }
 
-size_t SimState::bytes() const { return sizeof(SimState) + message.capacity(); }
+size_t SimState::bytes() const {
+  return sizeof(SimState) + message.capacity() + energy.bytes() - sizeof(EnergyAccount);
+}
 
 size_t SimState::scenarioBytes(const Scenario& sc) {
   return sizeof(Scenario) + sc.name.capacity() + sc.description.capacity() +
@@ -117,6 +119,9 @@ SimState Simulator::save() const {
   st.perturbation = env_.perturbation;
   st.joints = plant_->state();
   st.filter = filter_;
+  st.energy = energy_;
+  st.probe = probe_;
+  st.t_decimals = t_decimals_;
   st.k = k_;
   st.k_anchor = k_anchor_;
   st.t_anchor = t_anchor_;
@@ -142,6 +147,9 @@ void Simulator::restore(const SimState& st) {
   plant_->reset(st.joints);
   plant_->setEnvironment(env_);
   filter_ = st.filter;
+  energy_ = st.energy;
+  probe_ = st.probe;
+  t_decimals_ = st.t_decimals;
   k_ = st.k;
   k_anchor_ = st.k_anchor;
   t_anchor_ = st.t_anchor;

@@ -194,7 +194,7 @@ TEST_F(Video, FolderOrMissingFolderTargetExitsFour) {
   fs::create_directories(dir_ / "taken.mp4");
   Result r = run(std::string(kShort) + " --video " + path("taken.mp4"));
   EXPECT_EQ(r.code, 4) << r.err;
-  EXPECT_NE(r.err.find("cannot write '" + path("taken.mp4") + "': it is a folder"),
+  EXPECT_NE(r.err.find("cannot write '" + path("taken.mp4") + "': Is a directory"),
             std::string::npos)
       << r.err;
   r = run(std::string(kShort) + " --video " + path("nowhere/x.mp4"));

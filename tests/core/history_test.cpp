@@ -86,8 +86,13 @@ TEST(History, KeepsKeyframesAtTheIntervalAndFindsTheOneBefore) {
 
 TEST(History, ThinsToItsBudgetAndStaysExact) {
   Simulator sim(paperFor(1));
-  const size_t one = Keyframe{0, sim.save(), {}}.bytes();
-  History h(10, 20 * one);  // room for about 20 keyframes
+  // The largest keyframe: once the energy account's 0.1 s passivity window is full (1000 steps).
+  const size_t one = [] {
+    Simulator full(paperFor(1));
+    for (int k = 0; k < 1500; ++k) full.step();
+    return Keyframe{1500, full.save(), {}}.bytes();
+  }();
+  History h(10, 20 * one);  // room for at least 20 keyframes
   h.start(sim.scenario(), Keyframe{0, sim.save(), {}});
   for (long k = 1; k <= 2000; ++k) {
     sim.step();

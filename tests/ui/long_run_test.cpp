@@ -40,36 +40,43 @@ TEST(LongRun, OneSimulatedHourKeepsMemoryFlat) {
   w.resize(1400, 900);
   w.show();
   w.runner().setUnpaced(true);
-  double rss_10min = 0.0, rss_30min = 0.0;
+  double rss_10min = 0.0, rss_30min = 0.0, hist_10min = 0.0, hist_30min = 0.0;
+  auto historyMegabytes = [&] { return double(w.runner().status().history_bytes) / (1 << 20); };
   int next_print = 600;
   while (w.runner().status().t < 3600.0) {
     w.tick();
     QApplication::processEvents();
     const double t = w.runner().status().t;
-    if (rss_10min == 0.0 && t >= 600.0) rss_10min = residentMegabytes();
-    if (rss_30min == 0.0 && t >= 1800.0) rss_30min = residentMegabytes();
+    if (rss_10min == 0.0 && t >= 600.0)
+      rss_10min = residentMegabytes(), hist_10min = historyMegabytes();
+    if (rss_30min == 0.0 && t >= 1800.0)
+      rss_30min = residentMegabytes(), hist_30min = historyMegabytes();
     if (t >= next_print) {
       std::printf("  t = %4d s: %.1f MB\n", next_print, residentMegabytes());
       next_print += 600;
     }
   }
   w.tick();
-  const double rss_hour = residentMegabytes();
+  const double rss_hour = residentMegabytes(), hist_hour = historyMegabytes();
   std::printf(
       "resident memory: %.1f MB at 10 min, %.1f MB at 60 min; %zu rows kept for export, "
-      "%zu plot points\n",
-      rss_10min, rss_hour, w.recorded().size(), w.plots()->bufferedPoints());
+      "%zu plot points; the timeline's history %.1f MB (%.1f MB at 10 min)\n",
+      rss_10min, rss_hour, w.recorded().size(), w.plots()->bufferedPoints(), hist_hour, hist_10min);
+  // The history grows by design (every keyframe of the hour, within its 200 MB budget); every
+  // other buffer is bounded, so memory less the history's own bytes must plateau.
+  EXPECT_LT(hist_hour, 200.0);
   EXPECT_LE(w.recorded().size(), MainWindow::kMaxRecordedRows);
   EXPECT_LE(w.plots()->bufferedPoints(),
             PlotPanel::kMaxWholeRunPoints + size_t(PlotPanel::kRecentSeconds * 1000) + 1000);
 #ifndef IMPLAB_UNDER_ASAN
-  EXPECT_LT(rss_hour - rss_10min, 40.0);
-  EXPECT_LT(rss_hour - rss_30min, 15.0);  // and the second half hour far less: a plateau
+  EXPECT_LT((rss_hour - hist_hour) - (rss_10min - hist_10min), 40.0);
+  // and the second half hour far less: a plateau
+  EXPECT_LT((rss_hour - hist_hour) - (rss_30min - hist_30min), 15.0);
 #else
   // AddressSanitizer keeps freed blocks in its quarantine (up to 256 MB), so resident memory
   // measures its allocator, not ours; the run still checks every access. The bound is asserted
   // in the normal builds.
-  (void)rss_30min;
+  (void)rss_30min, (void)hist_30min;
 #endif
 }
 

@@ -54,8 +54,9 @@ namespace implab {
 struct Snapshot;
 struct Scenario;
 
-constexpr double kPassivityWindow = 0.1;      // W [s]
-constexpr double kPassivityTolerance = 1e-4;  // [J]
+constexpr double kPassivityWindow = 0.1;          // W [s]
+constexpr double kPassivityWindowSpacing = 1e-3;  // between the window's samples [s]
+constexpr double kPassivityTolerance = 1e-4;      // [J]
 
 // The energy figures of one snapshot [J, W].
 struct EnergyFigures {
@@ -95,6 +96,8 @@ class EnergyAccount {
              double h);
   // Writes the figures of snapshot s (instantaneous terms from s, the integrals from here).
   void fill(Snapshot* s, const Eigen::Vector2d& ed, const Scenario& sc) const;
+  // Memory held, the passivity window included (the timeline's keyframes hold a copy).
+  size_t bytes() const { return sizeof(*this) + window_.size() * sizeof(PortSample); }
 
  private:
   struct PortSample {

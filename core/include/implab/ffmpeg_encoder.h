@@ -6,11 +6,11 @@
 //                        └── stderr ─► an unlinked temporary file (quoted when ffmpeg fails)
 //
 // The file appears only when complete: ffmpeg writes a temporary beside the target, renamed over
-// it when ffmpeg exits 0. Special targets follow atomic_file.h's rules (resolveOutputTarget): a symlink's file is replaced, a
-// FIFO or character device is written directly (MP4 then fragmented, as it cannot seek back).
-// A failure (ffmpeg missing its target, exiting non-zero, dying) throws std::runtime_error with
-// ffmpeg's last lines and leaves no file; abort() (a cancelled export) kills ffmpeg and removes
-// the temporary. Qt-free: posix_spawn, a pipe, waitpid.
+// it when ffmpeg exits 0. Special targets follow atomic_file.h's rules (resolveOutputTarget): a
+// symlink's file is replaced, a FIFO or character device is written directly (MP4 then fragmented,
+// as it cannot seek back). A failure (ffmpeg missing its target, exiting non-zero, dying) throws
+// std::runtime_error with ffmpeg's last lines and leaves no file; abort() (a cancelled export)
+// kills ffmpeg and removes the temporary. Qt-free: posix_spawn, a pipe, waitpid.
 #pragma once
 
 #include <sys/types.h>

@@ -3,11 +3,11 @@
 // restoring the last exact keyframe at or before k and re-simulating to k with the recorded
 // events (SimRunner::seek does that on its thread).
 //
-// Memory budget: kBudgetBytes (200 MB). A keyframe is about 240 bytes (440 with the ghost's
-// state): the scenario is shared by all the keyframes saved while it ran. At the default interval
-// of 1000 steps (0.1 s of sim time at h = 1e-4) an hour is 36,000 keyframes: 8.8 MB measured
-// (16.4 MB with the ghost)
-// (measured: README, "Timeline"). Past the budget the history
+// Memory budget: kBudgetBytes (200 MB). A keyframe is about 2.7 KB (the energy account's
+// passivity window, some 100 samples, is most of it; the scenario is shared by all the keyframes
+// saved while it ran). At the default interval of 10,000 steps (1 s of sim time at h = 1e-4) an
+// hour is 3,600 keyframes, about 10 MB; a restore re-simulates at most 10,000 steps (a few ms).
+// Past the budget the history
 // drops every other keyframe and doubles its interval: restores get slower, never inexact.
 // Events are kept whole (a slider drag is some 60 events a second, about 100 bytes each).
 #pragma once
@@ -31,7 +31,7 @@ struct Keyframe {
 
 class History {
  public:
-  static constexpr long kDefaultInterval = 1000;      // steps between keyframes
+  static constexpr long kDefaultInterval = 10000;     // steps between keyframes
   static constexpr size_t kBudgetBytes = 200u << 20;  // keyframes and events [bytes]
 
   explicit History(long interval = kDefaultInterval, size_t budget = kBudgetBytes);

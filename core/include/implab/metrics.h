@@ -4,7 +4,7 @@
 //
 // The accumulator is fed every snapshot of a run in order, k = 0 (the initial state) to k = n
 // (n = stepCount(duration, h)); on divergence the diverged snapshot is not fed. Definitions (the
-// model document, core/MODEL.md, states them with their units):
+// model document, core/MODEL.md, "Run metrics", states them with their units):
 //   first_contact_s     time of the first sample in contact (penetration > 0); empty when never
 //   peak_force_n        max |f| over the run
 //   impact_peak_n       max |f| over samples with first_contact_s ≤ t ≤ first_contact_s + 0.5 s

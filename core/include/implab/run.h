@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "implab/metrics.h"
 #include "implab/event.h"
+#include "implab/metrics.h"
 #include "implab/run_log.h"
 #include "implab/simulator.h"
 
@@ -26,8 +26,8 @@ struct RunOptions {
   // Every step's snapshot, from k = 0, before its row (comparisons, video frames); returning
   // false stops the run there (a cancelled export).
   std::function<bool(const Snapshot&)> on_step;
-  const std::atomic<bool>* cancel = nullptr;  // polled every 1024 steps: stops the run
-  const std::vector<Event>* events = nullptr;        // sorted by step (Experiment::events)
+  const std::atomic<bool>* cancel = nullptr;   // polled every 1024 steps: stops the run
+  const std::vector<Event>* events = nullptr;  // sorted by step (Experiment::events)
 };
 
 struct RunResult {

@@ -78,6 +78,9 @@ struct SimState {
   Perturbation perturbation;
   JointState joints;      // the plant's θ [rad], θ̇ [rad/s]
   ImpedanceState filter;  // e [m], ė [m/s]
+  EnergyAccount energy;   // the running energy integrals and the passivity window
+  ForceProbe probe;       // a measurement's probe force
+  int t_decimals = 0;     // h's decimals: the time grid of t_k
   long k = 0, k_anchor = 0;
   double t_anchor = 0.0;  // [s]
   SimStatus status = SimStatus::kRunning;

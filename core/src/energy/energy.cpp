@@ -68,7 +68,10 @@ void EnergyAccount::after(const Snapshot& s, const Eigen::Vector2d& ed, const St
   }
   // The passivity observer over the window.
   absorbed_ += 0.5 * h * (port_power0_ + portPower(s));
-  window_.push_back({s.t, absorbed_, portStorage(s, sc.impedance)});
+  // The window's samples are kept kPassivityWindowSpacing apart (about 100 in the window, so a
+  // timeline keyframe that copies the account stays small); its start is then resolved to that.
+  if (s.t >= window_.back().t + kPassivityWindowSpacing - 1e-9)
+    window_.push_back({s.t, absorbed_, portStorage(s, sc.impedance)});
   // Keep the newest sample at or before t − W at the front: the window's start.
   while (window_.size() > 1 && window_[1].t <= s.t - kPassivityWindow + 1e-9) window_.pop_front();
   const PortSample& w0 = window_.front();
