@@ -42,6 +42,9 @@ set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 # nlohmann-json and CLI11 are header-only. The offscreen and xcb platform plugins come with
 # libqt6gui6, the SVG icon engine with libqt6svg6.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# What shlibdeps cannot see: the Python module needs python3 and NumPy; --video needs ffmpeg.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3, python3-numpy, ffmpeg")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-distributed, python3-matplotlib")
 # The long description; the synopsis line above it is CPACK_PACKAGE_DESCRIPTION_SUMMARY. Lines
 # under 80 columns, "." for an empty line (Debian's control-file rules).
 set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
