@@ -35,12 +35,13 @@
 // The flag is raised at t when the energy given out over the last W = 0.1 s exceeds the energy
 // stored at the window's start by more than kPassivityTolerance:
 //   −∫_{t−W}^{t} P_port dt − S(t − W) > 1e-4 J,
-// the port integral summed per step by the trapezoid rule. It fires for a sudden stiffening
-// (Kt raised while e ≠ 0 releases energy the loop never took in); the paper's run never raises
-// it. A stiff wall at a large step did not raise it in the cases tried (Ke = 1e5 and 1e6 N/m at
-// h = 1e-4 and 5e-4 s: the loop stayed passive by this measure). With the filter off the
-// storage is still the target's (the loop is then judged against the impedance it no longer
-// renders): paper-no-impedance raises it at t = 8.74 s.
+// the port integral summed per step by the trapezoid rule; the window's start is the newest of
+// its samples, kept kPassivityWindowSpacing apart, at or before t − W. It fires for a sudden
+// stiffening (Kt raised while e ≠ 0 releases energy the loop never took in); the paper's run never
+// raises it. A stiff wall at a large step did not raise it in the cases tried (Ke = 1e5 and 1e6 N/m
+// at h = 1e-4 and 5e-4 s: the loop stayed passive by this measure). With the filter off the storage
+// is still the target's (the loop is then judged against the impedance it no longer renders):
+// paper-no-impedance raises it at t = 8.74 s.
 #pragma once
 
 #include <Eigen/Core>
