@@ -540,8 +540,13 @@ TEST_F(Cli, CompareRefusesBadReferencesAndWritesNothing) {
 }
 
 TEST_F(Cli, MeasureWritesBodeCsvAndTheFit) {
+#ifdef IMPLAB_CLI_DRAWS
+  const std::string plot = " --plot " + path("bode.svg");  // the Bode figure needs the Qt build
+#else
+  const std::string plot;
+#endif
   const Result r = run("measure --scenario paper --sweep 8 --tail 8 --points 20 --out " +
-                       path("bode.csv") + " --plot " + path("bode.svg"));
+                       path("bode.csv") + plot);
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string csv = read(path("bode.csv"));
   EXPECT_EQ(csv.rfind("frequency_hz,achieved_mag_m_per_n,achieved_phase_deg,target_mag_m_per_n,"
@@ -558,7 +563,9 @@ TEST_F(Cli, MeasureWritesBodeCsvAndTheFit) {
   EXPECT_EQ(side["probe"]["f1_hz"], 50.0);
   EXPECT_EQ(side["scenario"]["wall"]["enabled"], false);
   EXPECT_NE(r.out.find("stiffness"), std::string::npos) << r.out;
+#ifdef IMPLAB_CLI_DRAWS
   EXPECT_NE(read(path("bode.svg")).find("<svg"), std::string::npos);
+#endif
 }
 
 TEST_F(Cli, MeasureBadOptionIsBadInputAndWritesNothing) {
