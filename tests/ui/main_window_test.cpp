@@ -26,40 +26,14 @@
 #include "labeled_slider.h"
 #include "parameter_panel.h"
 #include "stability_panel.h"
+#include "window_fixture.h"
 
 namespace implab::ui {
 namespace {
 
-// Runs the event loop until pred holds or the timeout passes.
-bool waitUntil(const std::function<bool()>& pred, int timeout_ms = 20000) {
-  QElapsedTimer t;
-  t.start();
-  while (!pred()) {
-    if (t.elapsed() > timeout_ms) return false;
-    QApplication::processEvents(QEventLoop::AllEvents, 5);
-    QThread::msleep(1);
-  }
-  return true;
-}
-
-std::unique_ptr<MainWindow> makeWindow(bool paused = false) {
-  MainWindow::Options o;
-  o.scenario = builtinScenario("paper");
-  o.use_settings = false;
-  o.start_paused = paused;
-  auto w = std::make_unique<MainWindow>(o);
-  w->resize(1600, 1000);
-  w->show();
-  QApplication::processEvents();
-  return w;
-}
-
-// Settles the queue: every command posted so far is applied and its result published.
-void settle(MainWindow& w) {
-  w.runner().sync();
-  w.runner().sync();
-  w.tick();
-}
+using test::makeWindow;
+using test::settle;
+using test::waitUntil;
 
 TEST(MainWindow, BuildsAndRunsOneSecond) {
   auto w = makeWindow();

@@ -24,19 +24,14 @@
 #include "implab/scenario_io.h"
 #include "main_window.h"
 #include "sweep_map_view.h"
+#include "window_fixture.h"
 
 namespace implab::ui {
 namespace {
 
+// A sweep may take a while under the sanitizers.
 bool waitUntil(const std::function<bool()>& pred, int timeout_ms = 60000) {
-  QElapsedTimer t;
-  t.start();
-  while (!pred()) {
-    if (t.elapsed() > timeout_ms) return false;
-    QApplication::processEvents(QEventLoop::AllEvents, 5);
-    QThread::msleep(2);
-  }
-  return true;
+  return test::waitUntil(pred, timeout_ms);
 }
 
 void setAxis(const SweepPanel::AxisControls& a, const QString& key, const QString& from,
@@ -55,6 +50,14 @@ void smallSweep(SweepPanel& p) {
   p.duration()->setValue(0.3);
 }
 
+// Starts the panel's sweep and waits until every row has arrived.
+testing::AssertionResult runToEnd(SweepPanel& p) {
+  if (!p.startSweep()) return testing::AssertionFailure() << "the sweep did not start";
+  if (!waitUntil([&] { return !p.running(); })) return testing::AssertionFailure() << "timed out";
+  p.poll();
+  return testing::AssertionSuccess();
+}
+
 std::string readFile(const QString& path) {
   QFile f(path);
   if (!f.open(QIODevice::ReadOnly)) return {};
@@ -67,9 +70,7 @@ TEST(SweepPanel, MapFillsWithTheSingleRunPathsNumbers) {
   live.trajectory.x0 = 0.199;  // starts 1 mm from the wall, so 0.3 s runs touch it
   p.setLiveScenario(live);
   smallSweep(p);
-  ASSERT_TRUE(p.startSweep());
-  ASSERT_TRUE(waitUntil([&] { return !p.running(); }));
-  p.poll();
+  ASSERT_TRUE(runToEnd(p));
   ASSERT_EQ(p.rows().size(), 6u);
   EXPECT_EQ(p.map()->cellsDone(), 6);
   const double kts[] = {30, std::sqrt(30.0 * 300.0), 300}, kes[] = {1000, 5000};
@@ -94,9 +95,7 @@ TEST(SweepPanel, CsvExportIsTheClisSweepByteForByte) {
   SweepPanel p;
   p.setLiveScenario(builtinScenario("paper"));
   smallSweep(p);
-  ASSERT_TRUE(p.startSweep());
-  ASSERT_TRUE(waitUntil([&] { return !p.running(); }));
-  p.poll();
+  ASSERT_TRUE(runToEnd(p));
   QTemporaryDir dir;
   const QString gui = dir.filePath("gui.csv"), cli = dir.filePath("cli.csv");
   p.exportCsv(gui);
@@ -122,9 +121,7 @@ TEST(SweepPanel, ClickingACellLoadsItsPointIntoTheLiveRun) {
   w.show();
   SweepPanel& p = *w.sweep();
   smallSweep(p);
-  ASSERT_TRUE(p.startSweep());
-  ASSERT_TRUE(waitUntil([&] { return !p.running(); }));
-  p.poll();
+  ASSERT_TRUE(runToEnd(p));
   // The cell's centre on screen, from the map's own geometry: X index 2, Y index 1.
   SweepMapView* map = p.map();
   map->resize(600, 500);
@@ -174,9 +171,7 @@ TEST(SweepPanel, FigureExportsDecode) {
   SweepPanel p;
   p.setLiveScenario(builtinScenario("paper"));
   smallSweep(p);
-  ASSERT_TRUE(p.startSweep());
-  ASSERT_TRUE(waitUntil([&] { return !p.running(); }));
-  p.poll();
+  ASSERT_TRUE(runToEnd(p));
   QTemporaryDir dir;
   p.exportFigure(dir.filePath("map.png"));
   p.exportFigure(dir.filePath("map.svg"));

@@ -25,28 +25,14 @@
 #include "parameter_panel.h"
 #include "plot_panel.h"
 #include "timeline_bar.h"
+#include "window_fixture.h"
 
 namespace implab::ui {
 namespace {
 
-std::unique_ptr<MainWindow> makeWindow() {
-  MainWindow::Options o;
-  o.scenario = builtinScenario("paper");
-  o.use_settings = false;
-  o.start_paused = true;
-  auto w = std::make_unique<MainWindow>(o);
-  w->resize(1600, 1000);
-  w->show();
-  QApplication::processEvents();
-  return w;
-}
+using test::settle;
 
-// Every command applied and published, and one frame pulled.
-void settle(MainWindow& w) {
-  w.runner().sync();
-  w.runner().sync();
-  w.tick();
-}
+std::unique_ptr<MainWindow> makeWindow() { return test::makeWindow(/*paused=*/true); }
 
 void steps(MainWindow& w, long n) {
   w.runner().stepBy(n);

@@ -1,0 +1,49 @@
+// Shared fixtures for the widget tests: a main window on the paper scenario, waiting on the event
+// loop, and settling the simulation thread's command queue.
+#pragma once
+
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QThread>
+#include <functional>
+#include <memory>
+
+#include "implab/scenario_io.h"
+#include "main_window.h"
+
+namespace implab::ui::test {
+
+// Runs the event loop until pred holds or the timeout passes.
+inline bool waitUntil(const std::function<bool()>& pred, int timeout_ms = 20000) {
+  QElapsedTimer t;
+  t.start();
+  while (!pred()) {
+    if (t.elapsed() > timeout_ms) return false;
+    QApplication::processEvents(QEventLoop::AllEvents, 5);
+    QThread::msleep(1);
+  }
+  return true;
+}
+
+// The paper scenario in a 1600 × 1000 window, without the user's saved settings.
+inline std::unique_ptr<MainWindow> makeWindow(bool paused = false) {
+  MainWindow::Options o;
+  o.scenario = builtinScenario("paper");
+  o.use_settings = false;
+  o.start_paused = paused;
+  auto w = std::make_unique<MainWindow>(o);
+  w->resize(1600, 1000);
+  w->show();
+  QApplication::processEvents();
+  return w;
+}
+
+// Settles the queue: every command posted so far is applied and its result published, and one
+// frame pulled.
+inline void settle(MainWindow& w) {
+  w.runner().sync();
+  w.runner().sync();
+  w.tick();
+}
+
+}  // namespace implab::ui::test
