@@ -5,16 +5,9 @@
 #include <cmath>
 #include <filesystem>
 
-namespace implab {
+#include "implab/csv_text.h"
 
-namespace {
-void put(std::string* out, double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest round-trip, locale-free
-  out->append(buf, r.ptr);
-  out->push_back(',');
-}
-}  // namespace
+namespace implab {
 
 const std::vector<CsvColumn>& csvColumns() {
   static const std::vector<CsvColumn> kColumns = {
@@ -82,8 +75,10 @@ void appendCsvRow(std::string* out, const Snapshot& s) {
   for (const CsvColumn& c : csvColumns()) {
     if (c.flag)
       out->append(c.value(s) != 0.0 ? "1," : "0,");
-    else
-      put(out, c.value(s));
+    else {
+      appendNumber(out, c.value(s));
+      out->push_back(',');
+    }
   }
   out->back() = '\n';
 }

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <variant>
 
+#include "implab/csv_text.h"
+
 namespace implab {
 
 namespace {
@@ -109,11 +111,7 @@ const Entry* findEntry(std::string_view key) {
   return nullptr;
 }
 
-std::string num(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
+std::string num(double v) { return numberText(v); }
 
 size_t editDistance(std::string_view a, std::string_view b) {
   std::vector<size_t> row(b.size() + 1);

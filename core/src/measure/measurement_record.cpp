@@ -1,6 +1,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "implab/csv_text.h"
 #include "implab/impedance_measurement.h"
 #include "implab/scenario_io.h"
 
@@ -8,9 +9,7 @@ namespace implab {
 
 namespace {
 void put(std::string* out, double v, char end) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest round-trip, locale-free
-  out->append(buf, r.ptr);
+  appendNumber(out, v);
   out->push_back(end);
 }
 

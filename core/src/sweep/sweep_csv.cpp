@@ -2,37 +2,11 @@
 #include <charconv>
 #include <cmath>
 
+#include "implab/csv_text.h"
 #include "implab/scenario_io.h"
 #include "implab/sweep.h"
 
 namespace implab {
-
-namespace {
-
-void putNumber(std::string* out, double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest round-trip, locale-free
-  out->append(buf, r.ptr);
-}
-
-bool needsQuotes(std::string_view s) {
-  return s.find_first_of(",\"\r\n") != std::string_view::npos;
-}
-
-void putText(std::string* out, std::string_view s) {
-  if (!needsQuotes(s)) {
-    out->append(s);
-    return;
-  }
-  out->push_back('"');
-  for (char c : s) {
-    if (c == '"') out->push_back('"');
-    out->push_back(c);
-  }
-  out->push_back('"');
-}
-
-}  // namespace
 
 std::string sweepValueText(const nlohmann::json& v) {
   std::string s;
@@ -43,13 +17,13 @@ std::string sweepValueText(const nlohmann::json& v) {
                        : std::to_chars(buf, buf + sizeof buf, v.get<std::int64_t>());
     s.assign(buf, r.ptr);
   } else if (v.is_number()) {
-    putNumber(&s, v.get<double>());
+    appendNumber(&s, v.get<double>());
   } else if (v.is_string()) {
-    putText(&s, v.get<std::string>());
+    appendCsvText(&s, v.get<std::string>());
   } else if (v.is_boolean()) {
     s = v.get<bool>() ? "true" : "false";
   } else {
-    putText(&s, v.dump());
+    appendCsvText(&s, v.dump());
   }
   return s;
 }
@@ -58,7 +32,7 @@ std::string sweepCsvHeader(const SweepSpec& spec) {
   std::string h = "run";
   for (const auto& a : spec.axes) {
     h += ',';
-    putText(&h, a.key);
+    appendCsvText(&h, a.key);
   }
   h += ",status";
   for (const auto& c : metricColumns()) {
@@ -82,10 +56,10 @@ void appendSweepCsvRow(std::string* out, const SweepRow& row) {
   for (const auto& c : metricColumns()) {
     out->push_back(',');
     const double v = *metricValue(row.metrics, c.name);
-    if (!std::isnan(v)) putNumber(out, v);  // contact_losses: a whole number prints as one
+    if (!std::isnan(v)) appendNumber(out, v);  // contact_losses: a whole number prints as one
   }
   out->push_back(',');
-  putText(out, row.metrics.message);
+  appendCsvText(out, row.metrics.message);
   out->push_back('\n');
 }
 
