@@ -32,11 +32,8 @@ namespace implab::cli {
 
 namespace {
 
-struct RunArgs {
-  std::string scenario = "paper";
-  std::vector<std::string> sets;
-  std::string impedance, wall, plant;
-  std::optional<double> duration, step;
+struct RunArgs : ScenarioArgs {
+  std::string impedance, wall;  // --impedance on|off, --wall on|off
   double sample = 1e-3;
   std::string csv;
   std::string json;
@@ -48,10 +45,7 @@ struct RunArgs {
   bool quiet = false;
 };
 
-struct MeasureArgs {
-  std::string scenario = "paper";
-  std::vector<std::string> sets;
-  std::string plant;
+struct MeasureArgs : ScenarioArgs {  // no --duration or --step: the probe sets them
   std::string axis = "x";
   std::string probe = "chirp";
   MeasureOptions opts;
@@ -68,13 +62,9 @@ bool figurePathOk(const std::string& path) {
 // record's) events are validated against the result.
 Experiment buildExperiment(const RunArgs& a) {
   const ExperimentSource src = loadExperimentSource(a.scenario);
-  Scenario sc = src.scenario;
-  for (const auto& s : a.sets) applyOverride(sc, s);
+  Scenario sc = commandLineScenario(a, src.scenario);
   if (!a.impedance.empty()) setParameter(sc, "impedance.enabled", a.impedance);
   if (!a.wall.empty()) setParameter(sc, "wall.enabled", a.wall);
-  if (!a.plant.empty()) setParameter(sc, "sim.plant", a.plant);
-  if (a.duration) setParameter(sc, "sim.duration", *a.duration);
-  if (a.step) setParameter(sc, "sim.step", *a.step);
   validate(sc);
   return {sc, eventsFromJson(src.events, sc)};
 }
@@ -201,14 +191,14 @@ int runCommand(const RunArgs& a) {
 
   // Every output is opened or checked before the run, so a path that cannot be written (a
   // directory, a missing folder) stops here, with nothing created.
-  std::unique_ptr<AtomicFile> csv_file;
+  std::unique_ptr<OutputStream> csv_out;  // the rows: a file, or - for standard output
   const bool to_stdout = a.csv == "-";
   std::string record_path = a.json;  // where the JSON record goes; empty: nowhere
   try {
-    if (!a.csv.empty() && !to_stdout) {
-      csv_file = std::make_unique<AtomicFile>(a.csv);
+    if (!a.csv.empty()) {
+      csv_out = std::make_unique<OutputStream>(a.csv);
       // A record beside the CSV only when the CSV is a file: never beside a device or a FIFO.
-      if (record_path.empty() && csv_file->isFile()) record_path = recordPathFor(a.csv);
+      if (record_path.empty() && csv_out->isFile()) record_path = recordPathFor(a.csv);
     }
     if (!record_path.empty() && record_path != "-") resolveOutputTarget(record_path);
     if (!a.plot.empty()) resolveOutputTarget(a.plot);
@@ -232,18 +222,10 @@ int runCommand(const RunArgs& a) {
   }
 #endif
 
-  std::string buf;
-  buf.reserve(1 << 17);
-  auto flush = [&] {
-    if (csv_file)
-      csv_file->write(buf);
-    else if (to_stdout)
-      std::fwrite(buf.data(), 1, buf.size(), stdout);
-    buf.clear();
-  };
-  const bool write_rows = csv_file || to_stdout;
+  std::string buf;  // one row at a time; the stream buffers
+  const bool write_rows = csv_out != nullptr;
   std::vector<Snapshot> plot_rows;
-  if (write_rows) buf.append(csvHeader());
+  if (write_rows) csv_out->write(csvHeader());
 
   const bool show_progress = !a.quiet && ::isatty(STDERR_FILENO);
   RunOptions opts;
@@ -254,7 +236,8 @@ int runCommand(const RunArgs& a) {
       if (!a.plot.empty()) plot_rows.push_back(s);
       if (!write_rows) return;
       appendCsvRow(&buf, s);
-      if (buf.size() > (1 << 16)) flush();
+      csv_out->write(buf);
+      buf.clear();
     };
   }
 #ifdef IMPLAB_WITH_UI
@@ -275,7 +258,6 @@ int runCommand(const RunArgs& a) {
   RunResult r;
   try {
     r = runToEnd(*sim, opts);
-    flush();
     if (show_progress) std::fprintf(stderr, "\r               \r");
 #ifdef IMPLAB_WITH_UI
     if (recorder) recorder->finish();  // before the CSV: a failed video leaves no files at all
@@ -299,7 +281,7 @@ int runCommand(const RunArgs& a) {
       else
         writeFileAtomically(record_path, text);
     }
-    if (csv_file) csv_file->commit();
+    if (csv_out) csv_out->commit();
 #ifdef IMPLAB_WITH_UI
     if (!a.plot.empty()) ui::writeRunFigure(QString::fromStdString(a.plot), sc, plot_rows);
 #endif
@@ -327,11 +309,8 @@ int runCommand(const RunArgs& a) {
 int measureCommand(MeasureArgs a) {
   Scenario sc;
   try {
-    RunArgs ra;
-    ra.scenario = a.scenario;
-    ra.sets = a.sets;
-    ra.plant = a.plant;
-    sc = buildExperiment(ra).scenario;  // a measurement ignores a file's events
+    // A measurement takes a file's scenario, not its events.
+    sc = commandLineScenario(a, loadExperimentSource(a.scenario).scenario);
     a.opts.axis = a.axis == "y" ? 1 : 0;
     a.opts.probe = a.probe == "step" ? ProbeKind::kStep : ProbeKind::kChirp;
     if (!a.plot.empty() && !figurePathOk(a.plot))
@@ -439,6 +418,15 @@ int listCommand() {
 }
 
 }  // namespace
+
+Scenario commandLineScenario(const ScenarioArgs& a, Scenario sc) {
+  for (const auto& s : a.sets) applyOverride(sc, s);
+  if (!a.plant.empty()) setParameter(sc, "sim.plant", a.plant);
+  if (a.duration) setParameter(sc, "sim.duration", *a.duration);
+  if (a.step) setParameter(sc, "sim.step", *a.step);
+  validate(sc);
+  return sc;
+}
 
 int main(int argc, char** argv) {
   CLI::App app{

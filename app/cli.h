@@ -1,5 +1,11 @@
 #pragma once
 
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "implab/scenario.h"
+
 namespace implab::cli {
 
 // Exit codes: 0 ran, 2 bad input (nothing written), 3 the simulation diverged, 4 an output file
@@ -10,6 +16,19 @@ constexpr int kExitBadInput = 2;
 constexpr int kExitDiverged = 3;
 constexpr int kExitWriteFailed = 4;
 constexpr int kExitToleranceExceeded = 5;
+
+// The scenario options the commands share: --scenario NAME|FILE, each --set KEY=VALUE in order,
+// --plant, and (run and sweep) --duration and --step.
+struct ScenarioArgs {
+  std::string scenario = "paper";
+  std::vector<std::string> sets;
+  std::string plant;
+  std::optional<double> duration, step;
+};
+
+// `loaded` (the scenario the name or file gave) with those options applied in that order, and
+// validated; throws ScenarioError naming the option.
+Scenario commandLineScenario(const ScenarioArgs& a, Scenario loaded);
 
 int main(int argc, char** argv);
 

@@ -58,12 +58,7 @@ void checkPlot(const SweepArgs& a, const SweepSpec& spec) {
 // Everything from the command line, checked before any file is touched; throws ScenarioError.
 SweepSpec buildSpec(const SweepArgs& a) {
   SweepSpec spec;
-  Scenario sc = loadScenario(a.scenario);
-  for (const auto& s : a.sets) applyOverride(sc, s);
-  if (!a.plant.empty()) setParameter(sc, "sim.plant", a.plant);
-  if (a.duration) setParameter(sc, "sim.duration", *a.duration);
-  if (a.step) setParameter(sc, "sim.step", *a.step);
-  validate(sc);
+  const Scenario sc = commandLineScenario(a, loadScenario(a.scenario));
   spec.base = sc;
   for (const auto& g : a.grids) spec.axes.push_back(parseGridSpec(g, sc));
   if (a.seed && !a.random) throw ScenarioError("seed", "--seed is only for --random N");
@@ -172,24 +167,15 @@ int sweepCommand(const SweepArgs& a) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
     return kExitBadInput;
   }
-  const bool to_stdout = a.out == "-";
-  std::unique_ptr<AtomicFile> file;
+  std::unique_ptr<OutputStream> out;
   try {
-    if (!to_stdout) file = std::make_unique<AtomicFile>(a.out);
+    out = std::make_unique<OutputStream>(a.out);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "impedance-lab-cli: --out: %s\n", e.what());
     return kExitWriteFailed;
   }
 
-  std::string buf = sweepCsvHeader(spec);
-  auto flush = [&] {
-    if (file) {
-      file->write(buf);
-    } else if (std::fwrite(buf.data(), 1, buf.size(), stdout) != buf.size()) {
-      throw std::runtime_error("cannot write to standard output");
-    }
-    buf.clear();
-  };
+  std::string buf;  // one row at a time; the stream buffers
   SweepOptions opts;
   opts.jobs = a.jobs.value_or(0);
   Progress progress(!a.quiet, ::isatty(STDERR_FILENO) != 0);
@@ -197,24 +183,23 @@ int sweepCommand(const SweepArgs& a) {
   opts.on_row = [&](const SweepRow& row) {
     if (!a.plot.empty()) plot_rows.push_back(row);
     appendSweepCsvRow(&buf, row);
-    if (buf.size() > (1 << 16)) flush();
+    out->write(buf);
+    buf.clear();
   };
   opts.on_progress = [&](long done, long total) { progress.update(done, total); };
 
   const auto t0 = Clock::now();
   try {
+    out->write(sweepCsvHeader(spec));
     const SweepSummary s = runSweep(spec, opts);
-    flush();
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-    if (file) {
+    if (!out->toStdout()) {
       const auto record = sweepRecord(spec, s, std::filesystem::path(a.out).filename().string(),
                                       IMPLAB_VERSION_LINE, wall);
       // The record first: a CSV never stands without the parameters that made it.
       writeFileAtomically(recordPathFor(a.out), record.dump(2) + "\n");
-      file->commit();
-    } else if (std::fflush(stdout) != 0) {
-      throw std::runtime_error("cannot write to standard output");
     }
+    out->commit();
 #ifdef IMPLAB_WITH_UI
     if (!a.plot.empty()) {
       auto qapp = ui::headlessApplication();

@@ -7,13 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "cli.h"
+
 namespace implab::cli {
 
-struct SweepArgs {
-  std::string scenario = "paper";
-  std::vector<std::string> sets;
-  std::string plant;
-  std::optional<double> duration, step;
+struct SweepArgs : ScenarioArgs {
   std::vector<std::string> grids;
   std::optional<long> random;
   std::optional<std::string> seed;

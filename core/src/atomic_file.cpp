@@ -201,6 +201,29 @@ void AtomicFile::commit() {
   syncFolder(target_.resolved);
 }
 
+OutputStream::OutputStream(const std::string& path) {
+  if (path != "-") file_ = std::make_unique<AtomicFile>(path);
+}
+
+OutputStream::~OutputStream() = default;
+
+void OutputStream::write(std::string_view data) {
+  if (file_) return file_->write(data);
+  buffer_.append(data);
+  if (buffer_.size() < kFlushBytes) return;
+  if (std::fwrite(buffer_.data(), 1, buffer_.size(), stdout) != buffer_.size())
+    throw std::runtime_error("cannot write to standard output");
+  buffer_.clear();
+}
+
+void OutputStream::commit() {
+  if (file_) return file_->commit();
+  if (std::fwrite(buffer_.data(), 1, buffer_.size(), stdout) != buffer_.size() ||
+      std::fflush(stdout) != 0)
+    throw std::runtime_error("cannot write to standard output");
+  buffer_.clear();
+}
+
 void writeFileAtomically(const std::string& path, std::string_view contents) {
   AtomicFile f(path);
   f.write(contents);

@@ -15,6 +15,7 @@
 // Every failure throws std::runtime_error "cannot write 'PATH': reason" with the path as given.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -57,6 +58,22 @@ class AtomicFile {
   int fd_ = -1;
   unsigned mode_ = 0;  // permissions of the file being replaced, or 0 for a new file
   bool committed_ = false;
+};
+
+// A streamed output named on a command line: a file (AtomicFile's rules) or "-" for standard
+// output. The CLI's run, sweep and merge stream their rows through it.
+class OutputStream {
+ public:
+  explicit OutputStream(const std::string& path);  // throws as AtomicFile does
+  ~OutputStream();
+  void write(std::string_view data);  // buffered; throws on a write error
+  void commit();                      // AtomicFile::commit, or standard output flushed; throws
+  bool toStdout() const { return !file_; }
+  bool isFile() const { return file_ && file_->isFile(); }  // a record may go beside it
+
+ private:
+  std::unique_ptr<AtomicFile> file_;  // null: standard output
+  std::string buffer_;                // standard output's
 };
 
 // One whole output: AtomicFile, write, commit.

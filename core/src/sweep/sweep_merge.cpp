@@ -158,42 +158,26 @@ MergeSummary mergeSweepShards(const std::vector<std::string>& paths, const std::
   MergeSummary summary;
   std::string h2;
   auto shards = openShards(paths, &h2);
-  const bool to_stdout = out == "-";
-  std::unique_ptr<AtomicFile> file;
-  if (!to_stdout) file = std::make_unique<AtomicFile>(out);
-  std::string buf = header + "\n";
-  auto flush = [&] {
-    if (file) {
-      file->write(buf);
-    } else if (std::fwrite(buf.data(), 1, buf.size(), stdout) != buf.size()) {
-      throw std::runtime_error("cannot write to standard output");
-    }
-    buf.clear();
-  };
+  OutputStream stream(out);
+  stream.write(header + "\n");
   walk(shards, runs, [&](const std::string& rec) {
-    buf += rec;
-    buf += '\n';
+    stream.write(rec);
+    stream.write("\n");
     ++summary.rows;
-    if (buf.size() > (1 << 16)) flush();
   });
-  flush();
   nlohmann::ordered_json record;
   record["sweep"] = identity;
   nlohmann::ordered_json o;
   o["shard"] = "1/1";
-  o["csv"] = to_stdout ? "-" : std::filesystem::path(out).filename().string();
+  o["csv"] = stream.toStdout() ? "-" : std::filesystem::path(out).filename().string();
   o["rows"] = summary.rows;
   o["merged_from"] = sources;
   o["version"] = version;
   o["wall_clock_s"] = wall;  // the shards' sum
   record["output"] = o;
   summary.record = record;
-  if (file) {
-    writeFileAtomically(recordPathFor(out), record.dump(2) + "\n");
-    file->commit();
-  } else if (std::fflush(stdout) != 0) {
-    throw std::runtime_error("cannot write to standard output");
-  }
+  if (!stream.toStdout()) writeFileAtomically(recordPathFor(out), record.dump(2) + "\n");
+  stream.commit();
   return summary;
 }
 
