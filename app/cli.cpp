@@ -58,6 +58,15 @@ bool figurePathOk(const std::string& path) {
   return ext == ".png" || ext == ".svg";
 }
 
+// --plot FILE of run and measure: a PNG or SVG name, in a build that can draw.
+void checkPlotPath(const std::string& path) {
+  if (!figurePathOk(path))
+    throw ScenarioError("plot", "--plot = '" + path + "' must end in .png or .svg");
+#ifndef IMPLAB_WITH_UI
+  throw ScenarioError("plot", "--plot needs the Qt build (this one was built without Qt)");
+#endif
+}
+
 // --scenario, then every --set in order, then the shorthand flags, which win; the scenario's (or
 // record's) events are validated against the result.
 Experiment buildExperiment(const RunArgs& a) {
@@ -155,12 +164,7 @@ int runCommand(const RunArgs& a) {
     exp = buildExperiment(a);
     sc = exp.scenario;
     sampleStride(a.sample, sc.sim.step);  // refuses a --sample that is not a multiple of the step
-    if (!a.plot.empty() && !figurePathOk(a.plot))
-      throw ScenarioError("plot", "--plot = '" + a.plot + "' must end in .png or .svg");
-#ifndef IMPLAB_WITH_UI
-    if (!a.plot.empty())
-      throw ScenarioError("plot", "--plot needs the Qt build (this one was built without Qt)");
-#endif
+    if (!a.plot.empty()) checkPlotPath(a.plot);
     for (const auto& [name, tol] :
          {std::pair{"--tolerance-m", a.tol_m}, {"--tolerance-n", a.tol_n}}) {
       if (!tol) continue;
@@ -313,12 +317,7 @@ int measureCommand(MeasureArgs a) {
     sc = commandLineScenario(a, loadExperimentSource(a.scenario).scenario);
     a.opts.axis = a.axis == "y" ? 1 : 0;
     a.opts.probe = a.probe == "step" ? ProbeKind::kStep : ProbeKind::kChirp;
-    if (!a.plot.empty() && !figurePathOk(a.plot))
-      throw ScenarioError("plot", "--plot = '" + a.plot + "' must end in .png or .svg");
-#ifndef IMPLAB_WITH_UI
-    if (!a.plot.empty())
-      throw ScenarioError("plot", "--plot needs the Qt build (this one was built without Qt)");
-#endif
+    if (!a.plot.empty()) checkPlotPath(a.plot);
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
     return kExitBadInput;

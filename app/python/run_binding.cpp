@@ -104,37 +104,30 @@ py::dict runScenario(py::handle source, double sample) {
   return out;
 }
 
+// A table of columns (CSV or metrics) as a list of dicts: name, unit, and help where it has one.
+template <class Columns>
+py::list describe(const Columns& columns) {
+  py::list out;
+  for (const auto& c : columns) {
+    py::dict d;
+    d["name"] = c.name;
+    d["unit"] = c.unit;
+    if constexpr (requires { c.help; }) d["help"] = c.help;
+    out.append(d);
+  }
+  return out;
+}
+
 }  // namespace
 
 void bindRun(py::module_& m) {
   m.def("run", &runScenario, py::arg("sc"), py::arg("sample") = 1e-3, kRunDoc);
   m.def(
-      "columns",
-      [] {
-        py::list out;
-        for (const CsvColumn& c : csvColumns()) {
-          py::dict d;
-          d["name"] = c.name;
-          d["unit"] = c.unit;
-          out.append(d);
-        }
-        return out;
-      },
+      "columns", [] { return describe(csvColumns()); },
       "The columns of run()'s result and of the CLI's CSV, in order: a list of dicts with "
       "\"name\" and \"unit\".");
   m.def(
-      "metrics",
-      [] {
-        py::list out;
-        for (const MetricColumn& c : metricColumns()) {
-          py::dict d;
-          d["name"] = c.name;
-          d["unit"] = c.unit;
-          d["help"] = c.help;
-          out.append(d);
-        }
-        return out;
-      },
+      "metrics", [] { return describe(metricColumns()); },
       "The per-run metrics of run()'s \"metrics\" and sweep()'s columns, in the sweep CSV's "
       "order: a list of dicts with \"name\", \"unit\" and \"help\".");
 }
