@@ -4,6 +4,8 @@
 #include <map>
 #include <sstream>
 
+#include "implab/kept_runs.h"
+
 namespace implab {
 
 namespace {
@@ -31,6 +33,7 @@ Scenario scenarioFromJson(const nlohmann::json& in) {
   Scenario sc;
   std::vector<std::pair<std::string, nlohmann::json>> values;
   for (auto it = j.begin(); it != j.end(); ++it) {
+    if (it.key() == "kept_runs") continue;  // checked below, against the scenario
     if (it.key() == "name" || it.key() == "description") {
       if (!it->is_string()) throw ScenarioError(it.key(), it.key() + " must be a string");
       (it.key() == "name" ? sc.name : sc.description) = it->get<std::string>();
@@ -42,6 +45,8 @@ Scenario scenarioFromJson(const nlohmann::json& in) {
   }
   for (const auto& [key, value] : values) setParameter(sc, key, value);
   validate(sc);
+  // The desktop program's kept runs: ignored here, but a malformed list is refused.
+  if (j.contains("kept_runs")) keptRunsFromJson(j["kept_runs"], sc);
   return sc;
 }
 

@@ -190,6 +190,22 @@ TEST_F(Cli, ScenarioFileWithUnknownKeyIsRefused) {
   EXPECT_NE(r.err.find("unknown key 'wall.stiffness'"), std::string::npos) << r.err;
 }
 
+// The desktop program saves its kept runs in the scenario file: the CLI runs the scenario and
+// ignores them, but refuses a malformed list, naming it, and writes nothing.
+TEST_F(Cli, ScenarioFileWithKeptRunsRunsAndAMalformedListIsRefused) {
+  std::ofstream(path("ks.json")) << R"({"impedance": {"kt": 90}, "sim": {"duration": 0.05},
+      "kept_runs": [{"name": "Kt=45", "set": {"impedance.kt": 45}}]})";
+  EXPECT_EQ(run("run --scenario " + path("ks.json") + " --csv " + path("k.csv") + " -q").code, 0);
+  std::ofstream(path("bad.json")) << R"({"sim": {"duration": 0.05},
+      "kept_runs": [{"name": "Kt=45", "set": {"impedance.kt": "stiff"}}]})";
+  fs::remove(path("k.csv"));
+  fs::remove(path("k.json"));
+  const Result r = run("run --scenario " + path("bad.json") + " --csv " + path("b.csv"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("kept_runs[0].set"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("b.csv")));
+}
+
 TEST_F(Cli, CsvInAMissingFolderExitsFourAndCreatesNothing) {
   const Result r = run("run --csv " + path("no-such-folder/out.csv"));
   EXPECT_EQ(r.code, 4);
