@@ -8,11 +8,14 @@ qt_add_library(implab_ui STATIC
   figure.cpp figure.h
   frame_renderer.cpp frame_renderer.h
   help_overlay.cpp help_overlay.h
+  kept_runs.cpp kept_runs.h
   labeled_slider.cpp labeled_slider.h
   main_window.cpp main_window.h
   parameter_panel.cpp parameter_panel.h
+  overlay_trace.h
   plot_panel.cpp plot_panel.h
   run_recorder.cpp run_recorder.h
+  runs_table.cpp runs_table.h
   stability_panel.cpp stability_panel.h
   sweep_map_view.cpp sweep_map_view.h
   sweep_panel.cpp sweep_panel.h

@@ -43,6 +43,7 @@ LabeledSlider::LabeledSlider(const QString& name, const QString& unit, double mi
     field_->setValue(v);
     emit valueChanged(field_->value());
   });
+  connect(slider_, &QSlider::sliderReleased, this, &LabeledSlider::released);
   // QDoubleSpinBox silently refuses out-of-range input; say so, naming the range.
   connect(field_->findChild<QLineEdit*>(), &QLineEdit::textEdited, this, [this](const QString& t) {
     bool ok = false;

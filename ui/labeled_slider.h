@@ -29,6 +29,8 @@ class LabeledSlider : public QWidget {
   void valueChanged(double value);
   // A typed value outside the row's range was refused; the text says why.
   void refused(const QString& reason);
+  // The user let go of the slider (the end of a drag), after its last valueChanged.
+  void released();
 
  private:
   int toSlider(double v) const;

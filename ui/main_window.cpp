@@ -35,9 +35,12 @@
 #include "export.h"
 #include "help_overlay.h"
 #include "implab/atomic_file.h"
+#include "implab/kept_runs.h"
 #include "implab/scenario_io.h"
+#include "kept_runs.h"
 #include "parameter_panel.h"
 #include "plot_panel.h"
+#include "runs_table.h"
 #include "stability_panel.h"
 #include "sweep_panel.h"
 #include "timeline_bar.h"
@@ -108,7 +111,20 @@ void MainWindow::buildLayout() {
   // so the sliders and the scene stay in view while the map fills in.
   sweep_ = new SweepPanel(this);
   right_tabs_ = new QTabWidget(this);
-  right_tabs_->addTab(plots_, tr("Plots"));
+  // Under the plots: the kept runs' table (kept_runs.h, runs_table.h).
+  kept_ = new KeptRuns(this);
+  keep_action_ = new QAction(tr("Keep this run"), this);
+  keep_action_->setShortcut(Qt::Key_K);
+  keep_action_->setToolTip(tr("Keep the current run as a trace to compare with (K)"));
+  auto_keep_action_ = new QAction(tr("Keep at each slider release"), this);
+  auto_keep_action_->setCheckable(true);
+  runs_table_ = new RunsTable(kept_, keep_action_, auto_keep_action_, this);
+  auto* plots_split = new QSplitter(Qt::Vertical, this);
+  plots_split->addWidget(plots_);
+  plots_split->addWidget(runs_table_);
+  plots_split->setStretchFactor(0, 5);
+  plots_split->setStretchFactor(1, 1);
+  right_tabs_->addTab(plots_split, tr("Plots"));
   right_tabs_->addTab(sweep_, tr("Sweep map"));
   auto* split = new QSplitter(Qt::Horizontal, this);
   split->addWidget(view_);
@@ -148,6 +164,12 @@ void MainWindow::buildLayout() {
   dock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
   addDockWidget(Qt::LeftDockWidgetArea, dock);
   connect(sweep_, &SweepPanel::pointChosen, this, &MainWindow::apply);
+  connect(kept_, &KeptRuns::changed, this, [this] { plots_->setKeptRuns(kept_->traces()); });
+  connect(kept_, &KeptRuns::visibilityChanged, plots_, &PlotPanel::setKeptVisible);
+  connect(plots_, &PlotPanel::keptVisibilityToggled, kept_, &KeptRuns::setVisible);
+  connect(params_, &ParameterPanel::sliderReleased, this, [this] {
+    if (auto_keep_action_->isChecked()) keepRun();
+  });
 
   st_time_ = new QLabel(this);
   st_rtf_ = new QLabel(this);
@@ -238,6 +260,10 @@ void MainWindow::buildActions() {
   auto* shot =
       act(tr("Screenshot…"), QKeySequence(Qt::CTRL | Qt::Key_P), [this] { screenshotDialog(); });
   auto* help = act(tr("Keys (F1)"), Qt::Key_F1, [this] { help_->toggle(); });
+  keep_action_->setShortcutContext(Qt::WindowShortcut);
+  connect(keep_action_, &QAction::triggered, this, &MainWindow::keepRun);
+  addAction(keep_action_);
+  addAction(auto_keep_action_);
   auto* quit = act(tr("Quit"), QKeySequence::Quit, [this] { close(); });
   auto* fit =
       act(tr("Fit scene"), QKeySequence(Qt::CTRL | Qt::Key_0), [this] { view_->fitWorkspace(); });
@@ -251,6 +277,9 @@ void MainWindow::buildActions() {
   file->addAction(quit);
   QMenu* run = menuBar()->addMenu(tr("&Run"));
   for (QAction* a : {run_action_, step, reset, slower, faster}) run->addAction(a);
+  run->addSeparator();
+  run->addAction(keep_action_);
+  run->addAction(auto_keep_action_);
   run->addSeparator();
   for (QAction* a : {back, frame_back, frame_fwd, to_start, to_latest}) run->addAction(a);
   QMenu* presets = menuBar()->addMenu(tr("&Presets"));
@@ -275,6 +304,8 @@ void MainWindow::buildActions() {
   bar->setObjectName("toolbar");
   bar->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
   for (QAction* a : {run_action_, back, step, reset}) bar->addAction(a);
+  bar->addSeparator();
+  bar->addAction(keep_action_);
   bar->addSeparator();
   bar->addAction(slower);
   bar->addAction(faster);
@@ -423,6 +454,8 @@ Experiment MainWindow::recordedExperiment() const {
   return runner_->timeline().experiment(record_.lastStep());
 }
 
+void MainWindow::keepRun() { kept_->keep(recordedExperiment()); }
+
 void MainWindow::updateStatus(const RunnerStatus& st, const Snapshot& s) {
   st_time_->setText(tr("t = %1 s").arg(st.t, 0, 'f', 3));
   QString rtf = tr("%1× (set %2×)").arg(st.measured_rtf, 0, 'f', 2).arg(st.speed, 0, 'g', 3);
@@ -475,14 +508,32 @@ void MainWindow::openScenario() {
       this, tr("Open scenario"), settings.lastFolder(), tr("Scenarios (*.json)"));
   if (path.isEmpty()) return;
   settings.setLastFolder(QFileInfo(path).path());
+  QString err;
+  if (!openScenarioFile(path, &err)) QMessageBox::warning(this, tr("Cannot open scenario"), err);
+}
+
+bool MainWindow::openScenarioFile(const QString& path, QString* error) {
   try {
-    Experiment exp = loadExperiment(path.toStdString());  // with its events, scheduled
+    const std::string file = QFile::encodeName(path).toStdString();
+    Experiment exp = loadExperiment(file);  // with its events, scheduled
+    std::vector<KeptRunSpec> kept = loadKeptRuns(file);
     QString err;
     if (!loadScenario(exp.scenario, &err, std::move(exp.events)))
       throw ScenarioError("", err.toStdString());
+    kept_->clear();
+    for (const KeptRunSpec& k : kept) kept_->keep(k.experiment, QString::fromStdString(k.name));
+    return true;
   } catch (const ScenarioError& e) {
-    QMessageBox::warning(this, tr("Cannot open scenario"), QString::fromStdString(e.what()));
+    if (error) *error = QString::fromStdString(e.what());
+    return false;
   }
+}
+
+std::string MainWindow::scenarioFileText() const {
+  const Scenario sc = runner_->scenario();
+  nlohmann::ordered_json j = orderedScenarioJson(sc);
+  if (!kept_->runs().empty()) j["kept_runs"] = kept_->toJson(sc);
+  return j.dump(2) + "\n";
 }
 
 void MainWindow::saveScenario() {
@@ -492,7 +543,7 @@ void MainWindow::saveScenario() {
                                                     tr("Scenarios (*.json)"));
   if (path.isEmpty()) return;
   try {
-    writeFileAtomically(QFile::encodeName(path).toStdString(), scenarioToText(runner_->scenario()));
+    writeFileAtomically(QFile::encodeName(path).toStdString(), scenarioFileText());
   } catch (const std::exception& e) {
     QMessageBox::warning(this, tr("Cannot save scenario"), QString::fromStdString(e.what()));
   }
@@ -524,6 +575,10 @@ QStringList MainWindow::exportRun(const ExportRequest& req) {
       saveSvg(stem + ".svg", QSize(1200, 400), req.name, paint);
       written << stem + ".png" << stem + ".svg";
     }
+  }
+  if (!kept_->runs().empty()) {  // the kept runs' table beside the figures
+    kept_->writeCsv(QFile::encodeName(base + "-runs.csv").toStdString());
+    written << base + "-runs.csv";
   }
   if (req.data) {
     const std::vector<Snapshot> rows(record_.rows().begin(), record_.rows().end());

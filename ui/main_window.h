@@ -22,6 +22,8 @@ namespace implab::ui {
 
 class ArmView;
 class HelpOverlay;
+class KeptRuns;
+class RunsTable;
 class ParameterPanel;
 class PlotPanel;
 class StabilityPanel;
@@ -78,6 +80,16 @@ class MainWindow : public QMainWindow {
   // last row, and the events up to it (what `impedance-lab-cli run --scenario RECORD.json` runs).
   Experiment recordedExperiment() const;
   const std::vector<double>& frameMilliseconds() const { return frame_ms_; }
+  // Keep this run (K): the recorded experiment, replayed in the background into the kept runs.
+  void keepRun();
+  KeptRuns* keptRuns() const { return kept_; }
+  RunsTable* runsTable() const { return runs_table_; }
+  QAction* autoKeepAction() const { return auto_keep_action_; }
+  // The scenario file Save writes: the running scenario and the kept runs ("kept_runs").
+  std::string scenarioFileText() const;
+  // Open: the file's scenario and events, then its kept runs, re-run. Returns false, with the
+  // reason, changing nothing, when the file is refused.
+  bool openScenarioFile(const QString& path, QString* error = nullptr);
   bool bannerVisible() const;
 
  protected:
@@ -113,6 +125,9 @@ class MainWindow : public QMainWindow {
   QLabel* banner_text_ = nullptr;
   QLabel *st_time_, *st_rtf_, *st_fps_, *st_plant_, *st_contact_, *st_force_;
   QAction *run_action_ = nullptr, *dark_action_ = nullptr;
+  QAction *keep_action_ = nullptr, *auto_keep_action_ = nullptr;
+  KeptRuns* kept_ = nullptr;
+  RunsTable* runs_table_ = nullptr;
   QTimer* frame_timer_ = nullptr;
   RunRecorder record_;
   long seen_scenario_serial_ = 0;

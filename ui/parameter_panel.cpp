@@ -95,6 +95,7 @@ void ParameterPanel::build() {
       emit edited(sc);
     });
     connect(row, &LabeledSlider::refused, this, &ParameterPanel::showError);
+    connect(row, &LabeledSlider::released, this, &ParameterPanel::sliderReleased);
   };
   // With damping shown as ζ (Dt / (2 √(Mt Kt)), and Kv / (2 √Kp) for the inner loop's unit
   // mass), ζ is what the user holds: Dt (and Kv) follow Mt, Kt (and Kp).

@@ -38,6 +38,8 @@ class ParameterPanel : public QWidget {
   void speedChanged(double speed);
   void ghostToggled(bool on);
   void paperValuesRequested();
+  // A parameter slider (not the speed) was let go, after its last edited().
+  void sliderReleased();
 
  private:
   void build();

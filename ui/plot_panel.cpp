@@ -5,6 +5,8 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPainter>
+#include <QPixmap>
+#include <QSignalBlocker>
 #include <QVBoxLayout>
 #include <QWheelEvent>
 #include <QtCharts/QChart>
@@ -13,6 +15,7 @@
 #include <QtCharts/QLegendMarker>
 #include <QtCharts/QLineSeries>
 #include <QtCharts/QValueAxis>
+#include <QtCharts/QXYSeries>
 #include <algorithm>
 #include <cmath>
 
@@ -330,6 +333,7 @@ void PlotPanel::refreshCharts(int only) {
   t1 = std::max(t1, t0 + 1e-3);
   fill(pts, t0, t1, only);
   fillPrevious(t0, t1, only);
+  fillKept(t0, t1, only);
   for (int c = 0; c < charts_.size(); ++c)
     if (only < 0 || only == c) placeCursor(c);
 }
@@ -477,6 +481,138 @@ void PlotPanel::renderTo(QPainter* painter, const QRectF& target) {
   for (int i = 0; i < n; ++i) {
     const QRectF r(target.x(), target.y() + i * h, target.width(), h);
     views_[i]->render(painter, r, views_[i]->viewport()->rect());
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Kept runs
+
+void PlotPanel::setKeptRuns(const std::vector<OverlayTrace>& runs) {
+  for (Kept& k : kept_) {
+    for (int c = 0; c < k.series.size(); ++c) {
+      charts_[c]->removeSeries(k.series[c]);
+      delete k.series[c];
+    }
+    delete k.box;
+  }
+  kept_.clear();
+  if (!kept_bar_) {
+    kept_bar_ = new QWidget(this);
+    auto* l = new QHBoxLayout(kept_bar_);
+    l->setContentsMargins(4, 0, 4, 0);
+    l->addWidget(new QLabel(tr("Kept runs:"), kept_bar_));
+    l->addStretch(1);
+    static_cast<QVBoxLayout*>(layout())->insertWidget(opts_.controls ? 1 : 0, kept_bar_);
+  }
+  auto* bar = static_cast<QHBoxLayout*>(kept_bar_->layout());
+  for (const OverlayTrace& t : runs) {
+    Kept k{t, {}, nullptr};
+    for (int c = 0; c < charts_.size(); ++c) {
+      const QString name = chart_kind_[c] == 2 ? t.name + QStringLiteral(" |f|") : t.name;
+      QLineSeries* s = makeSeries(name, t.colour, Qt::SolidLine, 2.2);
+      charts_[c]->addSeries(s);
+      for (QAbstractAxis* a : charts_[c]->axes()) s->attachAxis(a);
+      s->setVisible(t.visible);
+      k.series.append(s);
+    }
+    if (opts_.controls) {
+      k.box = new QCheckBox(t.name, kept_bar_);
+      QPixmap swatch(14, 14);
+      swatch.fill(t.colour);
+      k.box->setIcon(QIcon(swatch));
+      k.box->setChecked(t.visible);
+      const int id = t.id;
+      connect(k.box, &QCheckBox::toggled, this, [this, id](bool on) {
+        setKeptVisible(id, on);
+        emit keptVisibilityToggled(id, on);
+      });
+      bar->insertWidget(bar->count() - 1, k.box);
+    }
+    kept_.push_back(std::move(k));
+  }
+  kept_bar_->setVisible(!kept_.empty() && opts_.controls);
+  raiseLiveSeries();
+  refresh();
+}
+
+void PlotPanel::setKeptVisible(int id, bool visible) {
+  for (Kept& k : kept_) {
+    if (k.trace.id != id) continue;
+    k.trace.visible = visible;
+    for (QLineSeries* s : k.series) s->setVisible(visible);
+    if (k.box) {
+      const QSignalBlocker block(k.box);
+      k.box->setChecked(visible);
+    }
+  }
+  refresh();
+}
+
+QLineSeries* PlotPanel::keptSeries(int id, int chart) const {
+  for (const Kept& k : kept_)
+    if (k.trace.id == id && chart >= 0 && chart < k.series.size()) return k.series[chart];
+  return nullptr;
+}
+
+void PlotPanel::raiseLiveSeries() {
+  // Qt Charts stacks series in the order they were added: add the live ones again, last.
+  for (int c = 0; c < charts_.size(); ++c) {
+    QList<QLineSeries*> live;
+    switch (chart_kind_[c]) {
+      case 0: live = {x_, xd_, xr_}; break;
+      case 1: live = {y_, yd_, yr_}; break;
+      default: live = {fx_, fy_, fpred_, gfx_}; break;
+    }
+    if (c < cursor_lines_.size()) live.append(cursor_lines_[c]);
+    for (QLineSeries* s : live) {
+      const QList<QAbstractAxis*> axes = s->attachedAxes();
+      charts_[c]->removeSeries(s);
+      charts_[c]->addSeries(s);
+      for (QAbstractAxis* a : axes) s->attachAxis(a);
+    }
+    for (QLegendMarker* m : charts_[c]->legend()->markers())
+      if (m->series()->name() == QStringLiteral("cursor")) m->setVisible(false);
+  }
+}
+
+// Each visible kept run over [t0, t1], min/max per bucket like the live series; the Y axes grow
+// to show them whole.
+void PlotPanel::fillKept(double t0, double t1, int only) {
+  const double bucket = (t1 - t0) / kBuckets;
+  for (const Kept& k : kept_) {
+    if (!k.trace.visible || !k.trace.points) continue;
+    const std::vector<OverlayPoint>& pts = *k.trace.points;
+    for (int c = 0; c < charts_.size() && c < k.series.size(); ++c) {
+      if (only >= 0 && only != c) continue;
+      const int kind = chart_kind_[c];
+      auto value = [kind](const OverlayPoint& p) {
+        return double(kind == 0 ? p.x : kind == 1 ? p.y : p.force);
+      };
+      QList<QPointF> out;
+      double lo = 1e300, hi = -1e300;
+      auto it = std::lower_bound(pts.begin(), pts.end(), t0,
+                                 [](const OverlayPoint& p, double t) { return p.t < t; });
+      while (it != pts.end() && it->t <= t1) {
+        const double end = t0 + (std::floor((it->t - t0) / bucket) + 1) * bucket;
+        auto a = it, b = it, p = it;
+        for (; p != pts.end() && (p == it || p->t < end) && p->t <= t1; ++p) {
+          if (value(*p) < value(*a)) a = p;
+          if (value(*p) > value(*b)) b = p;
+        }
+        if (b->t < a->t) std::swap(a, b);
+        out.append({a->t, value(*a)});
+        if (a != b) out.append({b->t, value(*b)});
+        lo = std::min({lo, value(*a), value(*b)});
+        hi = std::max({hi, value(*a), value(*b)});
+        it = p;
+      }
+      k.series[c]->replace(out);
+      if (out.isEmpty()) continue;
+      auto* ay = static_cast<QValueAxis*>(charts_[c]->axes(Qt::Vertical).front());
+      if (lo >= ay->min() && hi <= ay->max()) continue;
+      const double a = std::min(lo, ay->min()), b = std::max(hi, ay->max());
+      setNiceRange(ay, a - 0.05 * (b - a), b + 0.05 * (b - a));
+    }
   }
 }
 

@@ -20,6 +20,7 @@
 
 #include "implab/scenario.h"
 #include "implab/sim_runner.h"
+#include "overlay_trace.h"
 
 class QChart;
 class QChartView;
@@ -72,6 +73,17 @@ class PlotPanel : public QWidget {
   QList<QChartView*> views() const { return views_; }
   size_t bufferedPoints() const { return recent_.size() + whole_.size(); }
 
+  // Kept runs, drawn under the live run: one series per run in each chart (X, Y, |f|) in the
+  // run's colour, and a check box per run above the charts that shows or hides it. Replaces the
+  // set shown before.
+  void setKeptRuns(const std::vector<OverlayTrace>& runs);
+  void setKeptVisible(int id, bool visible);
+  // Kept run id's series in chart i (views() order), nullptr if none (tests, exports).
+  QLineSeries* keptSeries(int id, int chart) const;
+
+ signals:
+  void keptVisibilityToggled(int id, bool visible);  // a kept run's check box, by the user
+
  private:
   struct Point {
     double t;
@@ -84,6 +96,13 @@ class PlotPanel : public QWidget {
   void fill(const std::deque<Point>& pts, double t0, double t1, int only);
   void fillPrevious(double t0, double t1, int only);
   void placeCursor(int chart);
+  struct Kept {
+    OverlayTrace trace;
+    QList<QLineSeries*> series;  // one per chart
+    QCheckBox* box = nullptr;
+  };
+  void fillKept(double t0, double t1, int only);
+  void raiseLiveSeries();  // the live run drawn over everything added after it
 
   Options opts_;
   Scenario sc_;
@@ -103,6 +122,8 @@ class PlotPanel : public QWidget {
   QLineSeries *x_, *xd_, *xr_, *y_, *yd_, *yr_, *fx_, *fy_, *fpred_, *gfx_;
   QCheckBox* whole_box_ = nullptr;
   QDoubleSpinBox* window_box_ = nullptr;
+  std::vector<Kept> kept_;
+  QWidget* kept_bar_ = nullptr;  // the kept runs' check boxes
 };
 
 }  // namespace implab::ui

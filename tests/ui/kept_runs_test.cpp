@@ -1,0 +1,247 @@
+// Kept runs as a user keeps them, offscreen: the default name, metrics equal to core's headless
+// runMetrics of the same experiment (a second path, exactly), the trace equal to the rows the
+// window recorded, numeric sorting in the Runs table, the exported CSV, Save + Open restoring them,
+// hiding a run hiding its series, and a malformed kept_runs refused.
+#include "kept_runs.h"
+
+#include <gtest/gtest.h>
+
+#include <QFile>
+#include <QSortFilterProxyModel>
+#include <QTableView>
+#include <QTemporaryDir>
+#include <QtCharts/QLineSeries>
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "implab/atomic_file.h"
+#include "implab/scenario_io.h"
+#include "implab/sweep.h"
+#include "main_window.h"
+#include "plot_panel.h"
+#include "runs_table.h"
+#include "window_fixture.h"
+
+namespace implab::ui {
+namespace {
+
+using test::settle;
+using test::waitUntil;
+
+// The paper's ramp started 1 cm from the wall: contact at 0.5 s, a short run with an impact.
+Scenario contactScenario(double kt) {
+  Scenario sc = builtinScenario("paper");
+  sc.trajectory.x0 = 0.19;
+  sc.impedance.kt.setConstant(kt);
+  sc.sim.duration = 1.2;
+  return sc;
+}
+
+// The window runs sc from t = 0 for n steps (paused, stepping), then keeps the run.
+void runAndKeep(MainWindow& w, const Scenario& sc, long n) {
+  ASSERT_TRUE(w.loadScenario(sc));
+  w.runner().stepBy(n);
+  ASSERT_TRUE(waitUntil([&] {
+    settle(w);
+    return !w.recorded().empty() && w.recorded().back().step == n;
+  }));
+  const size_t before = w.keptRuns()->runs().size();
+  w.keepRun();
+  ASSERT_TRUE(waitUntil([&] { return w.keptRuns()->runs().size() == before + 1; }));
+}
+
+void expectSameMetrics(const RunMetrics& a, const RunMetrics& b) {
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.first_contact_s, b.first_contact_s);
+  EXPECT_EQ(a.peak_force_n, b.peak_force_n);
+  EXPECT_EQ(a.impact_peak_n, b.impact_peak_n);
+  EXPECT_EQ(a.final_force_n, b.final_force_n);
+  EXPECT_EQ(a.final_error_n, b.final_error_n);
+  EXPECT_EQ(a.overshoot_n, b.overshoot_n);
+  EXPECT_EQ(a.settling_time_s, b.settling_time_s);
+  EXPECT_EQ(a.contact_losses, b.contact_losses);
+  EXPECT_EQ(a.max_penetration_m, b.max_penetration_m);
+}
+
+std::vector<std::string> splitCsv(const std::string& line) {  // no quoted fields here
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string f;
+  while (std::getline(ss, f, ',')) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
+}
+
+TEST(KeptRunsWindow, DefaultNameListsTheParametersThatDifferFromThePaper) {
+  auto w = test::makeWindow(/*paused=*/true);
+  Scenario sc = builtinScenario("paper");
+  sc.impedance.kt.setConstant(45);
+  sc.impedance.dt.setConstant(20);
+  runAndKeep(*w, sc, 200);
+  EXPECT_EQ(w->keptRuns()->runs().back().name, "Kt=45 Dt=20");
+  runAndKeep(*w, builtinScenario("paper"), 100);
+  EXPECT_EQ(w->keptRuns()->runs().back().name, "paper");
+  sc = builtinScenario("paper");
+  sc.impedance.kt = Eigen::Vector2d(45, 90);
+  sc.wall.ke = 5000;
+  EXPECT_EQ(KeptRuns::defaultName(sc), "Kt=(45, 90) Ke=5000");
+}
+
+TEST(KeptRunsWindow, MetricsAreCoresRunMetricsAndTheTraceIsWhatTheWindowRecorded) {
+  auto w = test::makeWindow(/*paused=*/true);
+  const long n = 12000;  // 1.2 s
+  runAndKeep(*w, contactScenario(45), n);
+  const KeptRun& k = w->keptRuns()->runs().back();
+  // The second path: core's single-run metrics of the same scenario, built here.
+  Scenario sc = contactScenario(45);
+  sc.sim.duration = n * sc.sim.step;
+  const RunMetrics ref = runMetrics(sc);
+  ASSERT_TRUE(ref.first_contact_s) << "the test run must reach the wall";
+  EXPECT_GT(ref.peak_force_n, 0.0);
+  expectSameMetrics(k.metrics, ref);
+  // The trace: the recorded rows, one per ms.
+  ASSERT_EQ(k.points->size(), w->recorded().size());
+  for (size_t i = 0; i < k.points->size(); ++i) {
+    const Snapshot& s = w->recorded()[i];
+    const OverlayPoint& p = (*k.points)[i];
+    ASSERT_EQ(p.t, s.t);
+    ASSERT_EQ(p.x, float(s.x(0)));
+    ASSERT_EQ(p.y, float(s.x(1)));
+    ASSERT_EQ(p.force, float(s.f.norm()));
+  }
+}
+
+class KeptRunsTable : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    w_ = test::makeWindow(/*paused=*/true);
+    for (double kt : {9.0, 300.0, 45.0, 1000.0}) {
+      Experiment e{contactScenario(kt), {}};
+      w_->keptRuns()->keep(e);
+    }
+    ASSERT_TRUE(waitUntil([&] { return w_->keptRuns()->runs().size() == 4; }));
+  }
+  std::unique_ptr<MainWindow> w_;
+};
+
+TEST_F(KeptRunsTable, SortingByAMetricOrdersRowsNumerically) {
+  RunsTable* t = w_->runsTable();
+  QSortFilterProxyModel* m = t->proxy();
+  ASSERT_EQ(m->rowCount(), 4);
+  for (const char* metric : {"peak_force_n", "max_penetration_m", "overshoot_n"}) {
+    const int col = t->columnOf(metric);
+    ASSERT_GE(col, 0) << metric;
+    for (Qt::SortOrder order : {Qt::AscendingOrder, Qt::DescendingOrder}) {
+      t->view()->sortByColumn(col, order);
+      std::vector<double> shown, expect;
+      for (int r = 0; r < 4; ++r)
+        shown.push_back(metricValue(w_->keptRuns()->find(t->idAtRow(r))->metrics, metric).value());
+      for (const KeptRun& k : w_->keptRuns()->runs())
+        expect.push_back(metricValue(k.metrics, metric).value());
+      std::sort(expect.begin(), expect.end());
+      if (order == Qt::DescendingOrder) std::reverse(expect.begin(), expect.end());
+      EXPECT_EQ(shown, expect) << metric;
+    }
+  }
+  // The parameter column sorts by value too: 9 < 45 < 300 < 1000 (as text 1000 < 300 < 45 < 9).
+  const int kt = t->columnOf("impedance.kt");
+  ASSERT_GE(kt, 0);
+  t->view()->sortByColumn(kt, Qt::AscendingOrder);
+  std::vector<double> kts;
+  for (int r = 0; r < 4; ++r)
+    kts.push_back(w_->keptRuns()->find(t->idAtRow(r))->final_values.impedance.kt(0));
+  EXPECT_EQ(kts, (std::vector<double>{9, 45, 300, 1000}));
+}
+
+TEST_F(KeptRunsTable, ExportedCsvHoldsTheMetrics) {
+  QTemporaryDir dir;
+  ExportRequest req{dir.path(), "k", 400, true, false, false, false};
+  const QStringList files = w_->exportRun(req);
+  ASSERT_TRUE(files.contains(dir.path() + "/k-runs.csv")) << files.join(", ").toStdString();
+  std::ifstream in((dir.path() + "/k-runs.csv").toStdString());
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  const std::vector<std::string> header = splitCsv(line);
+  std::map<std::string, size_t> col;
+  for (size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
+  ASSERT_TRUE(col.count("name") && col.count("impedance.kt"));
+  int rows = 0;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> f = splitCsv(line);
+    ASSERT_EQ(f.size(), header.size()) << line;
+    const KeptRun& k = w_->keptRuns()->runs()[rows++];
+    EXPECT_EQ(f[col["name"]], k.name.toStdString());
+    EXPECT_EQ(std::stod(f[col["impedance.kt"]]), k.final_values.impedance.kt(0));
+    for (const std::string& m : KeptRuns::metricColumns()) {
+      ASSERT_TRUE(col.count(m)) << m;
+      const double v = metricValue(k.metrics, m).value();
+      if (std::isnan(v))
+        EXPECT_EQ(f[col[m]], "") << m;
+      else
+        EXPECT_EQ(std::stod(f[col[m]]), v) << m;  // shortest round-trip: exact
+    }
+  }
+  EXPECT_EQ(rows, 4);
+}
+
+TEST_F(KeptRunsTable, SaveAndOpenRestoreTheKeptRuns) {
+  w_->keptRuns()->rename(w_->keptRuns()->runs()[1].id, "stiff one");
+  QTemporaryDir dir;
+  const QString path = dir.path() + "/s.json";
+  writeFileAtomically(path.toStdString(), w_->scenarioFileText());
+  auto w2 = test::makeWindow(/*paused=*/true);
+  QString err;
+  ASSERT_TRUE(w2->openScenarioFile(path, &err)) << err.toStdString();
+  ASSERT_TRUE(waitUntil([&] { return w2->keptRuns()->runs().size() == 4; }));
+  for (size_t i = 0; i < 4; ++i) {
+    const KeptRun &a = w_->keptRuns()->runs()[i], &b = w2->keptRuns()->runs()[i];
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(scenarioToText(a.experiment.scenario), scenarioToText(b.experiment.scenario));
+    expectSameMetrics(a.metrics, b.metrics);
+  }
+  EXPECT_EQ(w2->keptRuns()->runs()[1].name, "stiff one");
+}
+
+TEST_F(KeptRunsTable, HidingAKeptRunHidesItsSeries) {
+  RunsTable* t = w_->runsTable();
+  t->view()->sortByColumn(-1, Qt::AscendingOrder);
+  const int id = t->idAtRow(2), other = t->idAtRow(0);
+  const int charts = int(w_->plots()->views().size());
+  ASSERT_GE(charts, 3);
+  for (int c = 0; c < charts; ++c) {
+    ASSERT_NE(w_->plots()->keptSeries(id, c), nullptr);
+    EXPECT_TRUE(w_->plots()->keptSeries(id, c)->isVisible());
+  }
+  // Untick its box in the table.
+  QSortFilterProxyModel* m = t->proxy();
+  ASSERT_TRUE(
+      m->setData(m->index(2, RunsTable::kVisibleColumn), Qt::Unchecked, Qt::CheckStateRole));
+  for (int c = 0; c < charts; ++c) {
+    EXPECT_FALSE(w_->plots()->keptSeries(id, c)->isVisible()) << c;
+    EXPECT_TRUE(w_->plots()->keptSeries(other, c)->isVisible()) << c;
+  }
+  EXPECT_FALSE(w_->keptRuns()->find(id)->visible);
+  // Removing a run removes its series.
+  w_->keptRuns()->remove(id);
+  EXPECT_EQ(w_->plots()->keptSeries(id, 0), nullptr);
+  EXPECT_EQ(t->proxy()->rowCount(), 3);
+}
+
+TEST_F(KeptRunsTable, MalformedKeptRunsInAFileAreRefused) {
+  QTemporaryDir dir;
+  const QString path = dir.path() + "/bad.json";
+  std::ofstream(path.toStdString())
+      << R"({"impedance": {"kt": 45}, "kept_runs": [{"name": "a", "set": {"wall.ke": -1}}]})";
+  const std::string before = scenarioToText(w_->runner().scenario());
+  QString err;
+  EXPECT_FALSE(w_->openScenarioFile(path, &err));
+  EXPECT_TRUE(err.contains("kept_runs[0].set")) << err.toStdString();
+  EXPECT_EQ(w_->keptRuns()->runs().size(), 4u);  // nothing changed
+  EXPECT_EQ(scenarioToText(w_->runner().scenario()), before);
+}
+
+}  // namespace
+}  // namespace implab::ui

@@ -1,0 +1,282 @@
+#include "runs_table.h"
+
+#include <QAbstractTableModel>
+#include <QAction>
+#include <QCheckBox>
+#include <QFileDialog>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QShortcut>
+#include <QSortFilterProxyModel>
+#include <QTableView>
+#include <QToolButton>
+#include <QVBoxLayout>
+#include <cmath>
+
+#include "app_settings.h"
+#include "implab/metrics.h"
+#include "kept_runs.h"
+
+namespace implab::ui {
+
+namespace {
+constexpr int kSortRole = Qt::UserRole;
+
+const MetricColumn* metricInfo(const std::string& name) {
+  for (const MetricColumn& c : implab::metricColumns())
+    if (name == c.name) return &c;
+  return nullptr;
+}
+
+// "settling_time_s" → "settling time [s]"
+QString metricHeader(const std::string& name) {
+  QString label = QString::fromStdString(name);
+  for (const char* suffix : {"_n", "_s", "_m"})
+    if (label.endsWith(suffix)) label.chop(2);
+  label.replace('_', ' ');
+  const MetricColumn* info = metricInfo(name);
+  if (info && *info->unit) label += QStringLiteral(" [%1]").arg(QString::fromUtf8(info->unit));
+  return label;
+}
+
+double sortNumber(const nlohmann::json& v) {
+  if (v.is_number()) return v.get<double>();
+  if (v.is_boolean()) return v.get<bool>() ? 1.0 : 0.0;
+  if (v.is_array() && !v.empty() && v[0].is_number()) return v[0].get<double>();
+  return NAN;
+}
+
+// Numbers by value, empty values (NaN) last whichever the order, words as text.
+class NumericSortProxy : public QSortFilterProxyModel {
+ public:
+  using QSortFilterProxyModel::QSortFilterProxyModel;
+
+ protected:
+  bool lessThan(const QModelIndex& a, const QModelIndex& b) const override {
+    const QVariant va = a.data(kSortRole), vb = b.data(kSortRole);
+    if (va.typeId() == QMetaType::Double && vb.typeId() == QMetaType::Double) {
+      const double x = va.toDouble(), y = vb.toDouble();
+      const bool descending = sortOrder() == Qt::DescendingOrder;
+      if (std::isnan(x) || std::isnan(y))
+        return descending ? std::isnan(x) && !std::isnan(y) : !std::isnan(x) && std::isnan(y);
+      return x < y;
+    }
+    return QString::localeAwareCompare(va.toString(), vb.toString()) < 0;
+  }
+};
+}  // namespace
+
+// The kept runs as a table model; rebuilt whenever the list changes (its columns may too).
+class KeptRunsModel : public QAbstractTableModel {
+ public:
+  explicit KeptRunsModel(KeptRuns* runs, QObject* parent)
+      : QAbstractTableModel(parent), runs_(runs) {
+    rebuild();
+    connect(runs_, &KeptRuns::changed, this, [this] {
+      beginResetModel();
+      rebuild();
+      endResetModel();
+    });
+    connect(runs_, &KeptRuns::visibilityChanged, this, [this](int id, bool) {
+      for (int r = 0; r < rowCount({}); ++r)
+        if (runs_->runs()[r].id == id) emit dataChanged(index(r, 0), index(r, 0));
+    });
+  }
+  int columnOf(const std::string& key) const {
+    for (size_t i = 0; i < params_.size(); ++i)
+      if (params_[i] == key) return 2 + int(i);
+    const auto& m = KeptRuns::metricColumns();
+    for (size_t i = 0; i < m.size(); ++i)
+      if (m[i] == key) return 2 + int(params_.size() + i);
+    return -1;
+  }
+  int rowCount(const QModelIndex& parent) const override {
+    return parent.isValid() ? 0 : int(runs_->runs().size());
+  }
+  int columnCount(const QModelIndex& parent) const override {
+    return parent.isValid() ? 0 : 2 + int(params_.size() + KeptRuns::metricColumns().size());
+  }
+  QVariant headerData(int section, Qt::Orientation o, int role) const override {
+    if (o != Qt::Horizontal) return {};
+    if (role == Qt::DisplayRole) {
+      if (section == RunsTable::kVisibleColumn) return tr("show");
+      if (section == RunsTable::kNameColumn) return tr("name");
+      if (const std::string* p = param(section)) {
+        const ParamKey* k = findParameterKey(*p);
+        QString h = KeptRuns::shortLabel(*p);
+        if (k && *k->unit) h += QStringLiteral(" [%1]").arg(QString::fromUtf8(k->unit));
+        return h;
+      }
+      if (const std::string* m = metric(section)) return metricHeader(*m);
+    }
+    if (role == Qt::ToolTipRole) {
+      if (const std::string* p = param(section)) {
+        const ParamKey* k = findParameterKey(*p);
+        return QString::fromStdString(*p + (k ? std::string(": ") + k->help : ""));
+      }
+      if (const std::string* m = metric(section)) {
+        const MetricColumn* c = metricInfo(*m);
+        return QString::fromStdString(*m + (c ? std::string(": ") + c->help : ""));
+      }
+    }
+    return {};
+  }
+  QVariant data(const QModelIndex& i, int role) const override {
+    if (!i.isValid() || i.row() >= rowCount({})) return {};
+    const KeptRun& r = runs_->runs()[i.row()];
+    const int c = i.column();
+    if (c == RunsTable::kVisibleColumn) {
+      if (role == Qt::CheckStateRole) return r.visible ? Qt::Checked : Qt::Unchecked;
+      if (role == kSortRole) return double(r.visible);
+      return {};
+    }
+    if (c == RunsTable::kNameColumn) {
+      if (role == Qt::DisplayRole || role == Qt::EditRole || role == kSortRole) return r.name;
+      if (role == Qt::DecorationRole) return r.colour;
+      if (role == Qt::ToolTipRole) return tr("double-click to rename");
+      return {};
+    }
+    if (const std::string* p = param(c)) {
+      const nlohmann::json v = getParameter(r.final_values, *findParameterKey(*p));
+      if (role == Qt::DisplayRole) return KeptRuns::valueText(v);
+      if (role == kSortRole) {
+        const double x = sortNumber(v);
+        return std::isnan(x) ? QVariant(KeptRuns::valueText(v)) : QVariant(x);
+      }
+      if (role == Qt::TextAlignmentRole) return int(Qt::AlignRight | Qt::AlignVCenter);
+      return {};
+    }
+    if (const std::string* m = metric(c)) {
+      const double v = metricValue(r.metrics, *m).value_or(NAN);
+      if (role == Qt::DisplayRole)
+        return std::isnan(v) ? QStringLiteral("—") : QString::number(v, 'g', 5);
+      if (role == kSortRole) return v;
+      if (role == Qt::TextAlignmentRole) return int(Qt::AlignRight | Qt::AlignVCenter);
+      if (role == Qt::ToolTipRole && r.metrics.status != RunStatus::kOk)
+        return QString::fromStdString(r.metrics.message);
+      return {};
+    }
+    return {};
+  }
+  Qt::ItemFlags flags(const QModelIndex& i) const override {
+    Qt::ItemFlags f = QAbstractTableModel::flags(i);
+    if (i.column() == RunsTable::kVisibleColumn) f |= Qt::ItemIsUserCheckable;
+    if (i.column() == RunsTable::kNameColumn) f |= Qt::ItemIsEditable;
+    return f;
+  }
+  bool setData(const QModelIndex& i, const QVariant& v, int role) override {
+    if (!i.isValid() || i.row() >= rowCount({})) return false;
+    const int id = runs_->runs()[i.row()].id;
+    if (i.column() == RunsTable::kVisibleColumn && role == Qt::CheckStateRole) {
+      runs_->setVisible(id, v.toInt() == Qt::Checked);
+      return true;
+    }
+    if (i.column() == RunsTable::kNameColumn && role == Qt::EditRole) {
+      runs_->rename(id, v.toString());
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  void rebuild() { params_ = runs_->parameterColumns(); }
+  const std::string* param(int c) const {
+    const int k = c - 2;
+    return k >= 0 && k < int(params_.size()) ? &params_[k] : nullptr;
+  }
+  const std::string* metric(int c) const {
+    const int k = c - 2 - int(params_.size());
+    const auto& m = KeptRuns::metricColumns();
+    return k >= 0 && k < int(m.size()) ? &m[k] : nullptr;
+  }
+
+  KeptRuns* runs_;
+  std::vector<std::string> params_;
+};
+
+RunsTable::RunsTable(KeptRuns* runs, QAction* keep, QAction* auto_keep, QWidget* parent)
+    : QWidget(parent), runs_(runs) {
+  auto* root = new QVBoxLayout(this);
+  root->setContentsMargins(2, 2, 2, 2);
+  root->setSpacing(2);
+  auto* bar = new QHBoxLayout;
+  auto* title = new QLabel(tr("<b>Kept runs</b>"), this);
+  bar->addWidget(title);
+  auto* keep_button = new QToolButton(this);
+  keep_button->setDefaultAction(keep);
+  keep_button->setToolButtonStyle(Qt::ToolButtonTextOnly);
+  bar->addWidget(keep_button);
+  auto* auto_box = new QCheckBox(auto_keep->text(), this);
+  auto_box->setChecked(auto_keep->isChecked());
+  connect(auto_box, &QCheckBox::toggled, auto_keep, &QAction::setChecked);
+  connect(auto_keep, &QAction::toggled, auto_box, &QCheckBox::setChecked);
+  bar->addWidget(auto_box);
+  auto* remove = new QPushButton(tr("Remove"), this);
+  remove->setToolTip(tr("Remove the selected kept runs (Delete)"));
+  auto* save = new QPushButton(tr("Export CSV…"), this);
+  bar->addWidget(remove);
+  bar->addWidget(save);
+  status_ = new QLabel(this);
+  status_->setEnabled(false);
+  bar->addWidget(status_);
+  bar->addStretch(1);
+  root->addLayout(bar);
+
+  model_ = new KeptRunsModel(runs, this);
+  proxy_ = new NumericSortProxy(this);
+  proxy_->setSourceModel(model_);
+  proxy_->setSortRole(kSortRole);
+  view_ = new QTableView(this);
+  view_->setModel(proxy_);
+  view_->setSortingEnabled(true);
+  view_->sortByColumn(-1, Qt::AscendingOrder);  // kept order until a header is clicked
+  view_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  view_->setEditTriggers(QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed);
+  view_->verticalHeader()->hide();
+  view_->verticalHeader()->setDefaultSectionSize(view_->fontMetrics().height() + 6);
+  view_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  view_->horizontalHeader()->setStretchLastSection(true);
+  view_->setAlternatingRowColors(true);
+  root->addWidget(view_, 1);
+
+  auto* del = new QShortcut(QKeySequence::Delete, view_, nullptr, nullptr, Qt::WidgetShortcut);
+  connect(del, &QShortcut::activated, this, &RunsTable::removeSelected);
+  connect(remove, &QPushButton::clicked, this, &RunsTable::removeSelected);
+  connect(save, &QPushButton::clicked, this, &RunsTable::exportCsv);
+  auto showPending = [this](int n) {
+    status_->setText(n > 0 ? tr("replaying %n run(s)…", "", n) : QString());
+  };
+  connect(runs_, &KeptRuns::pendingChanged, this, showPending);
+  connect(runs_, &KeptRuns::failed, this, [this](const QString& m) { status_->setText(m); });
+}
+
+int RunsTable::columnOf(const std::string& key) const { return model_->columnOf(key); }
+
+int RunsTable::idAtRow(int row) const {
+  const QModelIndex src = proxy_->mapToSource(proxy_->index(row, 0));
+  return src.isValid() ? runs_->runs()[src.row()].id : 0;
+}
+
+void RunsTable::removeSelected() {
+  std::vector<int> ids;
+  for (const QModelIndex& i : view_->selectionModel()->selectedRows())
+    ids.push_back(idAtRow(i.row()));
+  for (int id : ids) runs_->remove(id);
+}
+
+void RunsTable::exportCsv() {
+  AppSettings settings;
+  const QString path = QFileDialog::getSaveFileName(
+      this, tr("Export kept runs"), settings.lastFolder() + "/runs.csv", tr("CSV files (*.csv)"));
+  if (path.isEmpty()) return;
+  try {
+    runs_->writeCsv(QFile::encodeName(path).toStdString());
+  } catch (const std::exception& e) {
+    QMessageBox::warning(this, tr("Cannot export"), QString::fromStdString(e.what()));
+  }
+}
+
+}  // namespace implab::ui

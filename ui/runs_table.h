@@ -1,0 +1,43 @@
+// The Runs table: one row per kept run (kept_runs.h) with its visibility, its name (editable),
+// the parameters that differ from the paper (the union over kept runs) and core's metrics, with
+// units in the headers. Click a header to sort (numerically); Delete or the Remove button drops
+// the selected runs; Export CSV writes the table. The buttons above it keep the current run and
+// switch keeping at each slider release (actions the main window owns and hands in).
+#pragma once
+
+#include <QWidget>
+
+class QAction;
+class QLabel;
+class QSortFilterProxyModel;
+class QTableView;
+
+namespace implab::ui {
+
+class KeptRuns;
+class KeptRunsModel;
+
+class RunsTable : public QWidget {
+  Q_OBJECT
+ public:
+  // Column indices: 0 visible, 1 name, then the parameters, then the metrics.
+  static constexpr int kVisibleColumn = 0, kNameColumn = 1;
+
+  RunsTable(KeptRuns* runs, QAction* keep, QAction* auto_keep, QWidget* parent = nullptr);
+  QTableView* view() const { return view_; }
+  QSortFilterProxyModel* proxy() const { return proxy_; }
+  // The column of a header key: a parameter key (impedance.kt) or a metric (peak_force_n); −1.
+  int columnOf(const std::string& key) const;
+  int idAtRow(int row) const;  // the kept run shown in a (sorted) row
+  void removeSelected();
+  void exportCsv();  // asks for a path
+
+ private:
+  KeptRuns* runs_;
+  KeptRunsModel* model_;
+  QSortFilterProxyModel* proxy_;
+  QTableView* view_;
+  QLabel* status_;
+};
+
+}  // namespace implab::ui
