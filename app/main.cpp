@@ -17,8 +17,10 @@
 
 #include "implab/atomic_file.h"
 #include "implab/event.h"
+#include "implab/kept_runs.h"
 #include "implab/scenario_io.h"
 #include "implab_version.h"
+#include "kept_runs.h"
 #include "main_window.h"
 
 namespace {
@@ -76,10 +78,12 @@ int main(int argc, char** argv) {
   const bool profiling = cl.isSet("profile"), shooting = cl.isSet("screenshot");
   opts.use_settings = !profiling && !shooting;
   if (profiling || shooting) opts.scenario = implab::builtinScenario("paper");
-  std::vector<implab::Event> scheduled;  // a scenario file's events, run when reached
+  std::vector<implab::Event> scheduled;   // a scenario file's events, run when reached
+  std::vector<implab::KeptRunSpec> kept;  // and its kept runs, re-run
   if (cl.isSet("scenario")) {
     try {
       implab::Experiment exp = implab::loadExperiment(cl.value("scenario").toStdString());
+      kept = implab::loadKeptRuns(cl.value("scenario").toStdString());
       opts.scenario = exp.scenario;
       scheduled = std::move(exp.events);
     } catch (const implab::ScenarioError& e) {
@@ -95,6 +99,8 @@ int main(int argc, char** argv) {
 
   implab::ui::MainWindow w(opts);
   if (!scheduled.empty()) w.loadScenario(*opts.scenario, nullptr, std::move(scheduled));
+  for (const implab::KeptRunSpec& k : kept)
+    w.keptRuns()->keep(k.experiment, QString::fromStdString(k.name));
   w.resize(1600, 1000);
   if (cl.isSet("dark")) w.setDark(true);
   if (cl.isSet("ghost")) w.setGhost(true);

@@ -103,8 +103,9 @@ QString KeptRuns::defaultName(const Scenario& sc) {
 }
 
 QColor KeptRuns::paletteColour(int index) {
-  // Okabe & Ito (2008), distinguishable with every common colour-vision deficiency.
-  static const QColor kOkabeIto[] = {QColor("#E69F00"), QColor("#56B4E9"), QColor("#CC79A7"),
+  // Okabe & Ito (2008), distinguishable with every common colour-vision deficiency; the hues
+  // least like the live run's (navy X, blue desired, orange modified, red fx, teal fy) first.
+  static const QColor kOkabeIto[] = {QColor("#CC79A7"), QColor("#56B4E9"), QColor("#E69F00"),
                                      QColor("#009E73"), QColor("#0072B2"), QColor("#D55E00"),
                                      QColor("#F0E442"), QColor("#000000")};
   return kOkabeIto[index % int(std::size(kOkabeIto))];

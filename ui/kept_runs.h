@@ -52,7 +52,7 @@ class KeptRuns : public QObject {
   static QString defaultName(const Scenario& sc);
   static QString shortLabel(const std::string& key);  // impedance.kt → "Kt"; others as they are
   static QString valueText(const nlohmann::json& v);  // compact: 45, 0.125, (45, 90), on
-  static QColor paletteColour(int index);             // Okabe–Ito, without yellow and black first
+  static QColor paletteColour(int index);             // Okabe–Ito, yellow and black last
 
   // Replays exp on the background thread and appends it when done (added()); name empty: the
   // default name.

@@ -122,8 +122,9 @@ void MainWindow::buildLayout() {
   auto* plots_split = new QSplitter(Qt::Vertical, this);
   plots_split->addWidget(plots_);
   plots_split->addWidget(runs_table_);
-  plots_split->setStretchFactor(0, 5);
+  plots_split->setStretchFactor(0, 4);
   plots_split->setStretchFactor(1, 1);
+  runs_table_->setMinimumHeight(150);
   right_tabs_->addTab(plots_split, tr("Plots"));
   right_tabs_->addTab(sweep_, tr("Sweep map"));
   auto* split = new QSplitter(Qt::Horizontal, this);
@@ -454,7 +455,13 @@ Experiment MainWindow::recordedExperiment() const {
   return runner_->timeline().experiment(record_.lastStep());
 }
 
-void MainWindow::keepRun() { kept_->keep(recordedExperiment()); }
+void MainWindow::keepRun() {
+  if (record_.lastStep() <= 0) {  // a run of no steps has nothing to compare
+    statusBar()->showMessage(tr("Nothing to keep yet: run the simulation first"), 5000);
+    return;
+  }
+  kept_->keep(recordedExperiment());
+}
 
 void MainWindow::updateStatus(const RunnerStatus& st, const Snapshot& s) {
   st_time_->setText(tr("t = %1 s").arg(st.t, 0, 'f', 3));

@@ -80,7 +80,8 @@ class MainWindow : public QMainWindow {
   // last row, and the events up to it (what `impedance-lab-cli run --scenario RECORD.json` runs).
   Experiment recordedExperiment() const;
   const std::vector<double>& frameMilliseconds() const { return frame_ms_; }
-  // Keep this run (K): the recorded experiment, replayed in the background into the kept runs.
+  // Keep this run (K): the recorded experiment, replayed in the background into the kept runs
+  // (nothing, with a word in the status bar, before the first step).
   void keepRun();
   KeptRuns* keptRuns() const { return kept_; }
   RunsTable* runsTable() const { return runs_table_; }

@@ -7,9 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <QFile>
+#include <QSlider>
 #include <QSortFilterProxyModel>
 #include <QTableView>
 #include <QTemporaryDir>
+#include <QTest>
 #include <QtCharts/QLineSeries>
 #include <algorithm>
 #include <cmath>
@@ -20,7 +22,9 @@
 #include "implab/atomic_file.h"
 #include "implab/scenario_io.h"
 #include "implab/sweep.h"
+#include "labeled_slider.h"
 #include "main_window.h"
+#include "parameter_panel.h"
 #include "plot_panel.h"
 #include "runs_table.h"
 #include "window_fixture.h"
@@ -84,6 +88,9 @@ TEST(KeptRunsWindow, DefaultNameListsTheParametersThatDifferFromThePaper) {
   EXPECT_EQ(w->keptRuns()->runs().back().name, "Kt=45 Dt=20");
   runAndKeep(*w, builtinScenario("paper"), 100);
   EXPECT_EQ(w->keptRuns()->runs().back().name, "paper");
+  // The key K keeps the run too.
+  QTest::keyClick(w.get(), Qt::Key_K);
+  ASSERT_TRUE(waitUntil([&] { return w->keptRuns()->runs().size() == 3; }));
   sc = builtinScenario("paper");
   sc.impedance.kt = Eigen::Vector2d(45, 90);
   sc.wall.ke = 5000;
@@ -112,6 +119,30 @@ TEST(KeptRunsWindow, MetricsAreCoresRunMetricsAndTheTraceIsWhatTheWindowRecorded
     ASSERT_EQ(p.y, float(s.x(1)));
     ASSERT_EQ(p.force, float(s.f.norm()));
   }
+}
+
+TEST(KeptRunsWindow, KeepAtEachSliderReleaseIsAnOptionOffByDefault) {
+  auto w = test::makeWindow(/*paused=*/true);
+  ASSERT_TRUE(w->autoKeepAction()->isCheckable());
+  EXPECT_FALSE(w->autoKeepAction()->isChecked());
+  w->runner().stepBy(100);
+  ASSERT_TRUE(waitUntil([&] {
+    settle(*w);
+    return !w->recorded().empty() && w->recorded().back().step == 100;
+  }));
+  QSlider* kt = w->parameters()->kt()->slider();
+  emit kt->sliderReleased();
+  EXPECT_EQ(w->keptRuns()->pending(), 0);  // off: nothing kept
+  w->autoKeepAction()->setChecked(true);
+  QString failure;
+  QObject::connect(w->keptRuns(), &KeptRuns::failed, [&](const QString& m) { failure = m; });
+  emit kt->sliderReleased();
+  EXPECT_EQ(w->keptRuns()->pending(), 1);
+  ASSERT_TRUE(waitUntil([&] { return w->keptRuns()->runs().size() == 1 || !failure.isEmpty(); }));
+  EXPECT_EQ(failure.toStdString(), "");
+  // The speed slider is not a parameter of the run.
+  emit w->parameters()->speed()->slider()->sliderReleased();
+  EXPECT_EQ(w->keptRuns()->pending(), 0);
 }
 
 class KeptRunsTable : public ::testing::Test {
