@@ -18,7 +18,10 @@ qt_add_library(implab_ui STATIC
   sweep_panel.cpp sweep_panel.h
   video_export_dialog.cpp video_export_dialog.h
   video_recorder.cpp video_recorder.h
+  scenario_command.cpp scenario_command.h
+  scenario_history.cpp scenario_history.h
   timeline_bar.cpp timeline_bar.h
+  undo_history_dock.cpp undo_history_dock.h
   view_transform.h)
 target_include_directories(implab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(implab_ui PUBLIC implab_core Qt6::Widgets Qt6::Charts Qt6::Svg

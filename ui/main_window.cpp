@@ -38,9 +38,11 @@
 #include "implab/scenario_io.h"
 #include "parameter_panel.h"
 #include "plot_panel.h"
+#include "scenario_history.h"
 #include "stability_panel.h"
 #include "sweep_panel.h"
 #include "timeline_bar.h"
+#include "undo_history_dock.h"
 #include "video_export_dialog.h"
 
 namespace implab::ui {
@@ -169,7 +171,7 @@ void MainWindow::buildLayout() {
     const Scenario now = runner_->scenario();
     sc.sim.step = now.sim.step;  // a live change: the run's step and length stay
     sc.sim.duration = now.sim.duration;
-    apply(sc);
+    applyChange(sc, tr("Paper values"));
   });
   connect(view_, &ArmView::wallMoved, this, [this](double x, double y) {
     Scenario sc = runner_->scenario();
@@ -189,6 +191,13 @@ void MainWindow::buildLayout() {
   });
   connect(view_, &ArmView::perturbationChanged, this,
           [this](const Perturbation& p) { runner_->setPerturbation(p); });
+
+  history_ = new ScenarioHistory([this](const Scenario& sc) { return applyLive(sc); }, this);
+  history_->watchPanel(params_);
+  history_->watchDrags(view_);
+  history_dock_ = new UndoHistoryDock(history_->stack(), this);
+  addDockWidget(Qt::RightDockWidgetArea, history_dock_);
+  history_dock_->hide();
 }
 
 void MainWindow::buildActions() {
@@ -249,6 +258,11 @@ void MainWindow::buildActions() {
   for (QAction* a : {open, save, exp, video, shot}) file->addAction(a);
   file->addSeparator();
   file->addAction(quit);
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  for (QAction* a : {history_->createUndoAction(this), history_->createRedoAction(this)}) {
+    edit->addAction(a);
+    addAction(a);
+  }
   QMenu* run = menuBar()->addMenu(tr("&Run"));
   for (QAction* a : {run_action_, step, reset, slower, faster}) run->addAction(a);
   run->addSeparator();
@@ -268,6 +282,9 @@ void MainWindow::buildActions() {
   });
   view->addAction(sweep);
   view->addAction(dark_action_);
+  QAction* history = history_dock_->toggleViewAction();
+  history->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_H));
+  view->addAction(history);
   QMenu* helpm = menuBar()->addMenu(tr("&Help"));
   helpm->addAction(help);
 
@@ -295,7 +312,16 @@ void MainWindow::showScenario(const Scenario& sc) {
   sweep_->setLiveScenario(sc);
 }
 
-bool MainWindow::apply(const Scenario& sc) {
+bool MainWindow::apply(const Scenario& sc) { return applyChange(sc, {}); }
+
+bool MainWindow::applyChange(const Scenario& sc, const QString& label) {
+  const Scenario before = runner_->scenario();
+  if (!applyLive(sc)) return false;
+  history_->record(before, sc, label);
+  return true;
+}
+
+bool MainWindow::applyLive(const Scenario& sc) {
   try {
     runner_->setScenario(sc);
   } catch (const ScenarioError& e) {
@@ -316,6 +342,7 @@ bool MainWindow::loadScenario(const Scenario& sc, QString* error, std::vector<Ev
     return false;
   }
   record_.clear();
+  history_->clear();  // a new experiment: undo does not reach into the previous one
   plots_->clear();
   timeline_->setPreviousBranch(false);
   view_->clearTrails();

@@ -24,9 +24,11 @@ class ArmView;
 class HelpOverlay;
 class ParameterPanel;
 class PlotPanel;
+class ScenarioHistory;
 class StabilityPanel;
 class SweepPanel;
 class TimelineBar;
+class UndoHistoryDock;
 
 struct ExportRequest {
   QString folder, name;  // files are <folder>/<name>.csv, <name>.json, <name>-plots.png, ...
@@ -54,7 +56,8 @@ class MainWindow : public QMainWindow {
   // false, changing nothing, if invalid.
   bool loadScenario(const Scenario& sc, QString* error = nullptr,
                     std::vector<Event> scheduled = {});
-  // Applies a live change; on refusal shows the reason and keeps the running values.
+  // Applies a live change made by the user, undoable (Edit > Undo); on refusal shows the reason,
+  // keeps the running values and records nothing.
   bool apply(const Scenario& sc);
   // Writes the requested files; throws std::runtime_error. Returns the paths written.
   QStringList exportRun(const ExportRequest& req);
@@ -73,6 +76,8 @@ class MainWindow : public QMainWindow {
   SweepPanel* sweep() const { return sweep_; }
   void showSweepMap() const;  // brings the sweep map's tab to the front
   TimelineBar* timelineBar() const { return timeline_; }
+  ScenarioHistory* history() const { return history_; }
+  UndoHistoryDock* historyDock() const { return history_dock_; }
   const std::deque<Snapshot>& recorded() const { return record_.rows(); }
   // The recorded experiment of the exported rows: the scenario at t = 0 with the duration of the
   // last row, and the events up to it (what `impedance-lab-cli run --scenario RECORD.json` runs).
@@ -95,6 +100,10 @@ class MainWindow : public QMainWindow {
   void exportVideoDialog();
   void screenshotDialog();
   void showScenario(const Scenario& sc);  // mirrors sc in every panel
+  // apply() with the name the history gives the change ("Paper values"); applyLive() is the live
+  // change itself, unrecorded (undo and redo use it).
+  bool applyChange(const Scenario& sc, const QString& label);
+  bool applyLive(const Scenario& sc);
   void updateStatus(const RunnerStatus& st, const Snapshot& s);
   void updateTimeline(const RunnerFrame& f);
   void stepWhilePaused(long steps);  // Left/Right, Shift+Left/Right
@@ -109,6 +118,8 @@ class MainWindow : public QMainWindow {
   PlotPanel* plots_ = nullptr;
   HelpOverlay* help_ = nullptr;
   TimelineBar* timeline_ = nullptr;
+  ScenarioHistory* history_ = nullptr;
+  UndoHistoryDock* history_dock_ = nullptr;
   QWidget* banner_ = nullptr;
   QLabel* banner_text_ = nullptr;
   QLabel *st_time_, *st_rtf_, *st_fps_, *st_plant_, *st_contact_, *st_force_;

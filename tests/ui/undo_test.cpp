@@ -1,0 +1,197 @@
+// Undo and redo of the user's scenario changes: a slider drag is one command; undo restores the
+// exact previous scenario (every field, per-axis values and values no control shows) and redo the
+// exact new one; a wall drag is undoable; undoing during a run is a live change recorded in the
+// timeline; a refused change records nothing; the history list and Edit menu show the texts.
+#include <gtest/gtest.h>
+
+#include <QAction>
+#include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QLineEdit>
+#include <QMenuBar>
+#include <QSlider>
+#include <QTest>
+#include <QUndoStack>
+#include <QUndoView>
+#include <nlohmann/json.hpp>
+
+#include "arm_view.h"
+#include "implab/event.h"
+#include "implab/scenario_io.h"
+#include "labeled_slider.h"
+#include "main_window.h"
+#include "parameter_panel.h"
+#include "scenario_history.h"
+#include "undo_history_dock.h"
+#include "window_fixture.h"
+
+namespace implab::ui {
+namespace {
+
+using test::makeWindow;
+using test::settle;
+using test::waitUntil;
+
+// Every key of the parameter table, the name and the description, bit for bit (the JSON text
+// writes each double in its shortest form that reads back to the same bits).
+void expectSameScenario(const Scenario& a, const Scenario& b) {
+  EXPECT_EQ(scenarioToText(a), scenarioToText(b));
+  EXPECT_TRUE(diffEvent(a, b).set.empty());
+}
+
+// The paper with values the panel cannot show: Kt per axis (it shows X) and Be below the log
+// slider's minimum of 0.001 N·s/m.
+Scenario unusualScenario() {
+  Scenario sc = builtinScenario("paper");
+  sc.impedance.kt = Eigen::Vector2d(90.0, 61.25);
+  sc.wall.be = 1.2345678901234567e-4;
+  return sc;
+}
+
+QUndoStack& stackOf(MainWindow& w) { return *w.history()->stack(); }
+
+TEST(Undo, SliderDragIsOneCommandAndUndoRedoRestoreTheExactScenarios) {
+  auto w = makeWindow(true);
+  ASSERT_TRUE(w->loadScenario(unusualScenario()));
+  settle(*w);
+  const Scenario a = w->runner().appliedScenario();
+  ASSERT_EQ(a.impedance.kt, Eigen::Vector2d(90.0, 61.25));
+
+  // A drag, as QSlider's own mouse handling does it: down, positions (each emits valueChanged,
+  // each applied live), up.
+  QSlider* s = w->parameters()->kt()->slider();
+  const int p0 = s->value();
+  s->setSliderDown(true);
+  for (int dp : {-10, -25, -40, -60}) s->setSliderPosition(p0 + dp);
+  s->setSliderDown(false);
+  settle(*w);
+  const double shown = w->parameters()->kt()->value();
+  const Scenario b = w->runner().appliedScenario();
+  EXPECT_EQ(b.impedance.kt, Eigen::Vector2d(shown, shown));
+  EXPECT_EQ(b.wall.be, a.wall.be);
+  ASSERT_EQ(stackOf(*w).count(), 1);
+  EXPECT_EQ(stackOf(*w).text(0), QStringLiteral("Kt [90, 61.25] → %1 N/m").arg(shown));
+
+  stackOf(*w).undo();
+  settle(*w);
+  expectSameScenario(w->runner().appliedScenario(), a);
+  EXPECT_EQ(w->runner().appliedScenario().impedance.kt, Eigen::Vector2d(90.0, 61.25));
+  EXPECT_EQ(w->runner().appliedScenario().wall.be, 1.2345678901234567e-4);
+  EXPECT_EQ(w->parameters()->kt()->value(), 90.0);  // the panel follows
+
+  stackOf(*w).redo();
+  settle(*w);
+  expectSameScenario(w->runner().appliedScenario(), b);
+
+  // A drag that ends where it began leaves no command.
+  s->setSliderDown(true);
+  s->setSliderPosition(s->value() + 30);
+  s->setSliderPosition(p0 - 60);
+  s->setSliderDown(false);
+  settle(*w);
+  EXPECT_EQ(stackOf(*w).count(), 1);
+  expectSameScenario(w->runner().appliedScenario(), b);
+}
+
+TEST(Undo, WallDragInTheArmViewIsOneUndoableCommand) {
+  auto w = makeWindow(true);
+  ArmView* view = w->armView();
+  const Scenario a = w->runner().appliedScenario();
+  const QPoint start = view->wallFaceOnScreen().toPoint() + QPoint(0, 40);  // on the face
+  QTest::mousePress(view, Qt::LeftButton, Qt::NoModifier, start);
+  for (int dx : {-10, -20, -30, -40}) QTest::mouseMove(view, start + QPoint(dx, 0));
+  QTest::mouseRelease(view, Qt::LeftButton, Qt::NoModifier, start + QPoint(-40, 0));
+  settle(*w);
+  const Scenario b = w->runner().appliedScenario();
+  ASSERT_NE(b.wall.x, a.wall.x);
+  ASSERT_EQ(stackOf(*w).count(), 1);
+  EXPECT_EQ(stackOf(*w).text(0), QStringLiteral("Move wall to x = %1 m").arg(b.wall.x, 0, 'g', 6));
+
+  stackOf(*w).undo();
+  settle(*w);
+  expectSameScenario(w->runner().appliedScenario(), a);
+  stackOf(*w).redo();
+  settle(*w);
+  expectSameScenario(w->runner().appliedScenario(), b);
+}
+
+TEST(Undo, UndoDuringARunIsALiveChangeInTheTimeline) {
+  auto w = makeWindow(false);  // running
+  ASSERT_TRUE(waitUntil([&] { return w->runner().status().t > 0.05; }));
+  w->parameters()->kt()->field()->setValue(45.0);  // typed: one command
+  ASSERT_TRUE(waitUntil([&] { return w->runner().timeline().events.size() == 1; }));
+  ASSERT_EQ(stackOf(*w).text(0), "Kt 90 → 45 N/m");
+  const long k_change = w->runner().timeline().events.back().step;
+  ASSERT_TRUE(waitUntil([&] { return w->runner().status().position_k > k_change + 100; }));
+
+  stackOf(*w).undo();
+  ASSERT_TRUE(waitUntil([&] { return w->runner().timeline().events.size() == 2; }));
+  const Event undo = w->runner().timeline().events.back();
+  EXPECT_EQ(undo.kind, Event::Kind::kSet);
+  ASSERT_EQ(undo.set.size(), 1u);
+  EXPECT_EQ(undo.set[0].first, "impedance.kt");
+  EXPECT_EQ(undo.set[0].second, nlohmann::json(90.0));  // the old value
+  EXPECT_GT(undo.step, k_change);                       // later, while running
+  settle(*w);
+  EXPECT_EQ(w->runner().appliedScenario().impedance.kt, Eigen::Vector2d(90.0, 90.0));
+  EXPECT_FALSE(w->runner().status().paused);
+}
+
+TEST(Undo, ARefusedChangeRecordsNothing) {
+  auto w = makeWindow(true);
+  w->parameters()->kt()->field()->setValue(45.0);
+  settle(*w);
+  ASSERT_EQ(stackOf(*w).count(), 1);
+  const Scenario before = w->runner().scenario();
+  Scenario bad = before;
+  bad.impedance.mt = Eigen::Vector2d(-1.0, 2.0);  // below impedance.mt's minimum
+  EXPECT_FALSE(w->apply(bad));
+  settle(*w);
+  EXPECT_EQ(stackOf(*w).count(), 1);
+  EXPECT_EQ(stackOf(*w).index(), 1);
+  expectSameScenario(w->runner().scenario(), before);
+  Scenario same = before;  // nothing differs: nothing to undo
+  EXPECT_TRUE(w->apply(same));
+  EXPECT_EQ(stackOf(*w).count(), 1);
+}
+
+TEST(Undo, HistoryListAndEditMenuShowTheTextsAndALoadClearsThem) {
+  auto w = makeWindow(true);
+  w->parameters()->kt()->field()->setValue(45.0);
+  w->parameters()->wallToggle()->click();
+  settle(*w);
+  QAbstractItemModel* rows = w->historyDock()->view()->model();
+  ASSERT_EQ(rows->rowCount(), 3);
+  EXPECT_EQ(rows->index(0, 0).data().toString(), "Scenario as loaded");
+  EXPECT_EQ(rows->index(1, 0).data().toString(), "Kt 90 → 45 N/m");
+  EXPECT_EQ(rows->index(2, 0).data().toString(), "Wall off");
+
+  QAction* undo = nullptr;
+  for (QAction* a : w->menuBar()->actions())
+    if (a->text() == "&Edit") undo = a->menu()->actions().value(0);
+  ASSERT_NE(undo, nullptr);
+  EXPECT_EQ(undo->text(), "Undo Wall off");
+  undo->trigger();
+  settle(*w);
+  EXPECT_TRUE(w->runner().appliedScenario().wall.enabled);
+
+  // Ctrl+Z in the focused Kt field undoes the scenario change, not the field's text.
+  w->activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(w.get()));
+  QLineEdit* field = w->parameters()->kt()->field()->findChild<QLineEdit*>();
+  field->setFocus();
+  QTest::keyClick(field, Qt::Key_Z, Qt::ControlModifier);
+  settle(*w);
+  EXPECT_EQ(stackOf(*w).index(), 0);
+  EXPECT_EQ(w->runner().appliedScenario().impedance.kt(0), 90.0);
+  QTest::keyClick(field, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+  settle(*w);
+  EXPECT_EQ(stackOf(*w).index(), 1);
+  EXPECT_EQ(w->runner().appliedScenario().impedance.kt(0), 45.0);
+
+  ASSERT_TRUE(w->loadScenario(builtinScenario("paper")));  // a new experiment from t = 0
+  EXPECT_EQ(stackOf(*w).count(), 0);
+}
+
+}  // namespace
+}  // namespace implab::ui

@@ -1,0 +1,99 @@
+#include "scenario_history.h"
+
+#include <QAbstractSlider>
+#include <QAbstractSpinBox>
+#include <QAction>
+#include <QEvent>
+#include <QKeyEvent>
+#include <QLineEdit>
+#include <QUndoStack>
+#include <QWidget>
+
+namespace implab::ui {
+
+namespace {
+const QKeySequence kRedoKeys[] = {QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z),
+                                  QKeySequence(Qt::CTRL | Qt::Key_Y)};
+
+bool isUndoKey(const QKeyEvent* e) {
+  const QKeySequence k(e->keyCombination());
+  if (k == QKeySequence(Qt::CTRL | Qt::Key_Z)) return true;
+  for (const QKeySequence& r : kRedoKeys)
+    if (k == r) return true;
+  return false;
+}
+}  // namespace
+
+ScenarioHistory::ScenarioHistory(ScenarioCommand::Apply apply, QObject* parent)
+    : QObject(parent), stack_(new QUndoStack(this)), apply_(std::move(apply)) {}
+
+void ScenarioHistory::record(const Scenario& before, const Scenario& after, const QString& label) {
+  auto* cmd = new ScenarioCommand(before, after, label, open_ ? gesture_ : -1, apply_);
+  if (cmd->text().isEmpty()) {  // no parameter differs
+    delete cmd;
+    return;
+  }
+  stack_->push(cmd);  // merges into the open gesture's command, if it is on top
+}
+
+void ScenarioHistory::clear() { stack_->clear(); }
+
+void ScenarioHistory::watchPanel(QWidget* panel) {
+  for (QAbstractSlider* s : panel->findChildren<QAbstractSlider*>()) {
+    connect(s, &QAbstractSlider::sliderPressed, this, &ScenarioHistory::beginGesture);
+    connect(s, &QAbstractSlider::sliderReleased, this, &ScenarioHistory::endGesture);
+  }
+  for (QAbstractSpinBox* b : panel->findChildren<QAbstractSpinBox*>()) b->installEventFilter(this);
+  for (QLineEdit* e : panel->findChildren<QLineEdit*>()) e->installEventFilter(this);
+}
+
+void ScenarioHistory::watchDrags(QWidget* view) { view->installEventFilter(this); }
+
+bool ScenarioHistory::eventFilter(QObject* watched, QEvent* event) {
+  switch (event->type()) {
+    case QEvent::MouseButtonPress:
+      if (!qobject_cast<QLineEdit*>(watched)) beginGesture();
+      break;
+    case QEvent::MouseButtonRelease:
+      if (!qobject_cast<QLineEdit*>(watched)) endGesture();
+      break;
+    case QEvent::ShortcutOverride:
+      // Not overridden: the window's Undo / Redo shortcut fires instead of the field's own.
+      // (A spin box hands the event to its line edit directly, so both are watched.)
+      if (isUndoKey(static_cast<QKeyEvent*>(event))) {
+        event->ignore();
+        return true;
+      }
+      break;
+    default: break;
+  }
+  return QObject::eventFilter(watched, event);
+}
+
+void ScenarioHistory::beginGesture() {
+  if (open_) return;
+  open_ = true;
+  ++gesture_;
+}
+
+void ScenarioHistory::endGesture() {
+  if (!open_) return;
+  open_ = false;
+  ++gesture_;
+}
+
+QAction* ScenarioHistory::createUndoAction(QObject* parent) const {
+  QAction* a = stack_->createUndoAction(parent, tr("Undo"));
+  a->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Z));
+  a->setShortcutContext(Qt::WindowShortcut);
+  return a;
+}
+
+QAction* ScenarioHistory::createRedoAction(QObject* parent) const {
+  QAction* a = stack_->createRedoAction(parent, tr("Redo"));
+  a->setShortcuts(QList<QKeySequence>(std::begin(kRedoKeys), std::end(kRedoKeys)));
+  a->setShortcutContext(Qt::WindowShortcut);
+  return a;
+}
+
+}  // namespace implab::ui
