@@ -39,9 +39,12 @@ void ScenarioHistory::record(const Scenario& before, const Scenario& after, cons
 void ScenarioHistory::clear() { stack_->clear(); }
 
 void ScenarioHistory::watchPanel(QWidget* panel) {
+  // The handle's drag (sliderPressed/Released, also when set from code) and the mouse held on
+  // the groove, whose page steps repeat (mouse events).
   for (QAbstractSlider* s : panel->findChildren<QAbstractSlider*>()) {
     connect(s, &QAbstractSlider::sliderPressed, this, &ScenarioHistory::beginGesture);
     connect(s, &QAbstractSlider::sliderReleased, this, &ScenarioHistory::endGesture);
+    s->installEventFilter(this);
   }
   for (QAbstractSpinBox* b : panel->findChildren<QAbstractSpinBox*>()) b->installEventFilter(this);
   for (QLineEdit* e : panel->findChildren<QLineEdit*>()) e->installEventFilter(this);

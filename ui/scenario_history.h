@@ -2,9 +2,10 @@
 // makes a drag one command. The main window records each change it applied (record) and clears
 // the history when a new experiment starts (a preset or a file: undo does not cross it).
 //
-// Gestures: a slider held down, a mouse press on a spin box (its arrows repeat) or on a watched
-// view (the wall's drag and turn in the arm view) opens a gesture; the release closes it. The
-// changes made while a gesture is open merge into one command.
+// Gestures: a slider's handle held down, a mouse press on a slider (its groove's page steps
+// repeat), on a spin box (its arrows repeat) or on a watched view (the wall's drag and turn in the
+// arm view) opens a gesture; the release closes it. The changes made while a gesture is open merge
+// into one command.
 //
 // Keys: Ctrl+Z and Ctrl+Shift+Z / Ctrl+Y are the window's even when a numeric field has the focus
 // (its line edit would otherwise take them for its own text undo).

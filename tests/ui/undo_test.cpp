@@ -93,6 +93,22 @@ TEST(Undo, SliderDragIsOneCommandAndUndoRedoRestoreTheExactScenarios) {
   expectSameScenario(w->runner().appliedScenario(), b);
 }
 
+// Holding the mouse on the groove repeats page steps, each applied live: one command too.
+TEST(Undo, HoldingTheMouseOnASliderGrooveIsOneCommand) {
+  auto w = makeWindow(true);
+  QSlider* s = w->parameters()->kt()->slider();
+  const int p0 = s->value();
+  const QPoint end(s->width() - 2, s->height() / 2);  // far right of the handle
+  QTest::mousePress(s, Qt::LeftButton, Qt::NoModifier, end);
+  ASSERT_TRUE(waitUntil([&] { return s->value() >= p0 + 3 * s->pageStep(); }));
+  QTest::mouseRelease(s, Qt::LeftButton, Qt::NoModifier, end);
+  settle(*w);
+  EXPECT_EQ(stackOf(*w).count(), 1);
+  stackOf(*w).undo();
+  settle(*w);
+  EXPECT_EQ(w->runner().appliedScenario().impedance.kt, Eigen::Vector2d(90.0, 90.0));
+}
+
 TEST(Undo, WallDragInTheArmViewIsOneUndoableCommand) {
   auto w = makeWindow(true);
   ArmView* view = w->armView();
