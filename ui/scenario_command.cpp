@@ -100,6 +100,8 @@ QString describeChange(const Scenario& before, const Scenario& after, const QStr
       parts << oneChange(*k, getParameter(before, *k), to);
     }
     what = parts.join(", ");
+  } else if (!label.isEmpty()) {
+    what = QStringLiteral("%1 parameters").arg(keys.size());
   } else {
     QStringList names;
     for (const std::string& k : keys) names << shortName(k);

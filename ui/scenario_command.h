@@ -19,8 +19,9 @@
 namespace implab::ui {
 
 // "Kt 90 → 45 N/m", "Move wall to x = 0.25 m", "Wall off", "Plant analytic → box2d"; several
-// parameters are joined with ", " (or counted when there are many). A non-empty label names the
-// change ("Paper values") and the parameters follow it. Empty when nothing differs.
+// parameters are joined with ", " (or counted and named when there are many). A non-empty label
+// names the change and the parameters follow it ("Paper values: 6 parameters"). Empty when
+// nothing differs.
 QString describeChange(const Scenario& before, const Scenario& after, const QString& label = {});
 
 class ScenarioCommand : public QUndoCommand {

@@ -25,7 +25,9 @@ bool isUndoKey(const QKeyEvent* e) {
 }  // namespace
 
 ScenarioHistory::ScenarioHistory(ScenarioCommand::Apply apply, QObject* parent)
-    : QObject(parent), stack_(new QUndoStack(this)), apply_(std::move(apply)) {}
+    : QObject(parent), stack_(new QUndoStack(this)), apply_(std::move(apply)) {
+  stack_->setUndoLimit(kMaxCommands);
+}
 
 void ScenarioHistory::record(const Scenario& before, const Scenario& after, const QString& label) {
   auto* cmd = new ScenarioCommand(before, after, label, open_ ? gesture_ : -1, apply_);

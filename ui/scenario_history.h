@@ -24,6 +24,8 @@ namespace implab::ui {
 class ScenarioHistory : public QObject {
   Q_OBJECT
  public:
+  static constexpr int kMaxCommands = 1000;  // the oldest are dropped beyond (2 scenarios each)
+
   ScenarioHistory(ScenarioCommand::Apply apply, QObject* parent);
 
   QUndoStack* stack() const { return stack_; }
