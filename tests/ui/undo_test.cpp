@@ -21,6 +21,7 @@
 #include "labeled_slider.h"
 #include "main_window.h"
 #include "parameter_panel.h"
+#include "scenario_command.h"
 #include "scenario_history.h"
 #include "undo_history_dock.h"
 #include "window_fixture.h"
@@ -207,6 +208,39 @@ TEST(Undo, HistoryListAndEditMenuShowTheTextsAndALoadClearsThem) {
 
   ASSERT_TRUE(w->loadScenario(builtinScenario("paper")));  // a new experiment from t = 0
   EXPECT_EQ(stackOf(*w).count(), 0);
+}
+
+// The texts, written out by hand for each kind of change.
+TEST(Undo, DescribesEachKindOfChange) {
+  const Scenario a = builtinScenario("paper");
+  Scenario b = a;
+  EXPECT_EQ(describeChange(a, b), "");
+  b.name = "renamed";  // not a parameter
+  EXPECT_EQ(describeChange(a, b), "");
+  b = a;
+  b.wall.x = 0.25;
+  b.wall.y = 0.1;
+  EXPECT_EQ(describeChange(a, b), "Move wall to (x, y) = (0.25, 0.1) m");
+  b = a;
+  b.wall.normal_deg = 150.0;
+  EXPECT_EQ(describeChange(a, b), "Wall normal 180 → 150 deg");
+  b = a;
+  b.wall.enabled = false;
+  EXPECT_EQ(describeChange(a, b), "Wall off");
+  b = a;
+  b.sim.plant = PlantKind::kBox2D;
+  b.wall.rigid = true;
+  EXPECT_EQ(describeChange(a, b), "Plant analytic → box2d (rigid wall)");
+  b = a;
+  b.impedance.dt = Eigen::Vector2d(20.0, 20.0);
+  b.control.kp = 2500.0;
+  EXPECT_EQ(describeChange(a, b), "Kp 4000 → 2500 1/s², Dt 2 → 20 N·s/m");
+  EXPECT_EQ(describeChange(b, a, "Paper values"),
+            "Paper values: Kp 2500 → 4000 1/s², Dt 20 → 2 N·s/m");
+  b.impedance.kt = Eigen::Vector2d(45.0, 45.0);
+  b.wall.ke = 5000.0;
+  EXPECT_EQ(describeChange(b, a, "Paper values"), "Paper values: 4 parameters");
+  EXPECT_EQ(describeChange(a, b), "4 parameters (Kp, Dt, Kt, Ke)");
 }
 
 }  // namespace
