@@ -34,6 +34,8 @@ class ScenarioCommand : public QUndoCommand {
   // nothing. gesture < 0: never merges.
   ScenarioCommand(Scenario before, Scenario after, QString label, long gesture, Apply apply);
 
+  // Each applies its scenario as a live change. Both ran before, so neither should be refused;
+  // if one were, the stack still moves and the panel shows the reason.
   void undo() override;
   void redo() override;
   int id() const override { return gesture_ >= 0 ? kMergeId : -1; }
