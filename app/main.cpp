@@ -1,5 +1,5 @@
 // impedance-lab: the interactive desktop simulator.
-//   impedance-lab [--scenario NAME|FILE] [--paused]
+//   impedance-lab [--scenario NAME|FILE] [--paused] [--reference REF.csv]
 //   impedance-lab --profile SECONDS --stats FILE.json    measure speed on the paper scenario
 //   impedance-lab --screenshot FILE.png [--after SECONDS] a picture of the window, then quit
 //   impedance-lab --version                              the release and the commit, then quit
@@ -20,6 +20,7 @@
 #include "implab/scenario_io.h"
 #include "implab_version.h"
 #include "main_window.h"
+#include "reference_panel.h"
 
 namespace {
 
@@ -64,6 +65,10 @@ int main(int argc, char** argv) {
   cl.addOption({"paused", "Start paused."});
   cl.addOption({"dark", "Dark theme."});
   cl.addOption({"ghost", "Run the ghost (the same run without the filter) alongside."});
+  cl.addOption({"reference",
+                "A reference curve (CSV: t or time, and any of x, y, fx, fy) over the plots, with "
+                "the run's error against it.",
+                "REF.csv"});
   cl.addOption(
       {"profile", "Run the paper scenario for SECONDS, then write --stats and quit.", "SECONDS"});
   cl.addOption({"stats", "Where --profile writes its figures (JSON).", "FILE"});
@@ -98,6 +103,13 @@ int main(int argc, char** argv) {
   w.resize(1600, 1000);
   if (cl.isSet("dark")) w.setDark(true);
   if (cl.isSet("ghost")) w.setGhost(true);
+  if (cl.isSet("reference")) {
+    implab::ui::ReferencePanel* ref = w.referencePanel();
+    if (!ref->load(cl.value("reference"))) {
+      std::fprintf(stderr, "impedance-lab: %s\n", qPrintable(ref->refusal()));
+      return 2;
+    }
+  }
   w.show();
 
   if (profiling) {

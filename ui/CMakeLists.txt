@@ -12,6 +12,8 @@ qt_add_library(implab_ui STATIC
   main_window.cpp main_window.h
   parameter_panel.cpp parameter_panel.h
   plot_panel.cpp plot_panel.h
+  reference_mapping_dialog.cpp reference_mapping_dialog.h
+  reference_panel.cpp reference_panel.h
   run_recorder.cpp run_recorder.h
   stability_panel.cpp stability_panel.h
   sweep_map_view.cpp sweep_map_view.h
@@ -19,7 +21,8 @@ qt_add_library(implab_ui STATIC
   video_export_dialog.cpp video_export_dialog.h
   video_recorder.cpp video_recorder.h
   timeline_bar.cpp timeline_bar.h
-  view_transform.h)
+  view_transform.h
+  xy_path_plot.cpp xy_path_plot.h)
 target_include_directories(implab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(implab_ui PUBLIC implab_core Qt6::Widgets Qt6::Charts Qt6::Svg
   PRIVATE implab_warnings)

@@ -38,10 +38,12 @@
 #include "implab/scenario_io.h"
 #include "parameter_panel.h"
 #include "plot_panel.h"
+#include "reference_panel.h"
 #include "stability_panel.h"
 #include "sweep_panel.h"
 #include "timeline_bar.h"
 #include "video_export_dialog.h"
+#include "xy_path_plot.h"
 
 namespace implab::ui {
 
@@ -107,9 +109,22 @@ void MainWindow::buildLayout() {
   // Beside the scene: the plots, and the sweep map as a second tab (View > Sweep map, Ctrl+M),
   // so the sliders and the scene stay in view while the map fills in.
   sweep_ = new SweepPanel(this);
+  reference_ = new ReferencePanel(this);
+  xy_ = new XyPathPlot(this);
+  auto* plots_page = new QWidget(this);
+  auto* pl = new QVBoxLayout(plots_page);
+  pl->setContentsMargins(0, 0, 0, 0);
+  pl->setSpacing(0);
+  pl->addWidget(plots_, 1);
+  pl->addWidget(reference_);
   right_tabs_ = new QTabWidget(this);
-  right_tabs_->addTab(plots_, tr("Plots"));
+  right_tabs_->addTab(plots_page, tr("Plots"));
+  right_tabs_->addTab(xy_, tr("XY path"));
   right_tabs_->addTab(sweep_, tr("Sweep map"));
+  connect(reference_, &ReferencePanel::referenceChanged, this, [this] {
+    plots_->setReference(reference_->reference());
+    reference_->compareWith(record_.rows(), /*force=*/true);
+  });
   auto* split = new QSplitter(Qt::Horizontal, this);
   split->addWidget(view_);
   split->addWidget(right_tabs_);
@@ -248,6 +263,9 @@ void MainWindow::buildActions() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
   for (QAction* a : {open, save, exp, video, shot}) file->addAction(a);
   file->addSeparator();
+  file->addAction(tr("Load reference curve…"), this, [this] { loadReferenceDialog(); });
+  file->addAction(tr("Clear reference curve"), this, [this] { reference_->clear(); });
+  file->addSeparator();
   file->addAction(quit);
   QMenu* run = menuBar()->addMenu(tr("&Run"));
   for (QAction* a : {run_action_, step, reset, slower, faster}) run->addAction(a);
@@ -264,9 +282,15 @@ void MainWindow::buildActions() {
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->addAction(fit);
   auto* sweep = act(tr("Sweep map / plots"), QKeySequence(Qt::CTRL | Qt::Key_M), [this] {
-    right_tabs_->setCurrentIndex(right_tabs_->currentWidget() == sweep_ ? 0 : 1);
+    right_tabs_->setCurrentIndex(
+        right_tabs_->currentWidget() == sweep_ ? 0 : right_tabs_->indexOf(sweep_));
   });
   view->addAction(sweep);
+  auto* xy = act(tr("XY path / plots"), QKeySequence(Qt::CTRL | Qt::Key_J), [this] {
+    right_tabs_->setCurrentIndex(right_tabs_->currentWidget() == xy_ ? 0
+                                                                     : right_tabs_->indexOf(xy_));
+  });
+  view->addAction(xy);
   view->addAction(dark_action_);
   QMenu* helpm = menuBar()->addMenu(tr("&Help"));
   helpm->addAction(help);
@@ -291,6 +315,7 @@ void MainWindow::showScenario(const Scenario& sc) {
   params_->setScenario(sc);
   view_->setScenario(sc);
   plots_->setScenario(sc);
+  xy_->setScenario(sc);
   stability_->setScenario(sc);
   sweep_->setLiveScenario(sc);
 }
@@ -317,6 +342,7 @@ bool MainWindow::loadScenario(const Scenario& sc, QString* error, std::vector<Ev
   }
   record_.clear();
   plots_->clear();
+  xy_->clear();
   timeline_->setPreviousBranch(false);
   view_->clearTrails();
   showScenario(sc);
@@ -350,6 +376,7 @@ void MainWindow::tick() {
   if (f.branch_k >= 0) {                  // the future after branch_k is now the previous branch
     record_.truncateAfter(f.branch_k);
     plots_->branchAt(record_.empty() ? 0.0 : record_.rows().back().t);
+    xy_->truncateAfter(record_.empty() ? 0.0 : record_.rows().back().t);
     timeline_->setPreviousBranch(plots_->hasPreviousBranch());
   }
   const std::vector<RunnerSample>& samples = f.samples;
@@ -365,6 +392,8 @@ void MainWindow::tick() {
     }
   }
   plots_->append(samples);
+  xy_->append(samples);
+  reference_->compareWith(record_.rows());  // at most every ReferencePanel::kMinUpdateMs
 
   const Snapshot& s = f.latest;
   const RunnerStatus& st = f.status;
@@ -372,6 +401,7 @@ void MainWindow::tick() {
   updateTimeline(f);
   plots_->setPaused(st.paused);
   QChartView* refreshed = plots_->refreshNext();
+  xy_->refresh();
   if (st.diverged) {
     banner_text_->setText(tr("The simulation stopped: %1").arg(QString::fromStdString(st.message)));
     banner_->show();
@@ -438,6 +468,8 @@ void MainWindow::updateStatus(const RunnerStatus& st, const Snapshot& s) {
 
 void MainWindow::showSweepMap() const { right_tabs_->setCurrentWidget(sweep_); }
 
+void MainWindow::showXyPath() const { right_tabs_->setCurrentWidget(xy_); }
+
 bool MainWindow::bannerVisible() const { return !banner_->isHidden(); }
 
 void MainWindow::setDark(bool dark) {
@@ -445,6 +477,7 @@ void MainWindow::setDark(bool dark) {
   dark_action_->setChecked(dark);
   view_->setDark(dark);
   plots_->setDark(dark);
+  xy_->setDark(dark);
   // The window's own palette follows, so panels and charts match.
   QPalette pal;
   if (dark) {
@@ -503,14 +536,19 @@ QStringList MainWindow::exportRun(const ExportRequest& req) {
   const QString base = req.folder + "/" + req.name;
   QStringList written;
   const int w = req.png_width;
-  const QSize all_size(w, int(w * 0.9));
-  auto paintAll = [this](QPainter* p, const QRectF& r) { plots_->renderTo(p, r); };
+  // All plots: the time plots stacked on the left, the XY path (equal scales) on the right.
+  const QSize all_size(w, int(w * 0.6));
+  auto paintAll = [this](QPainter* p, const QRectF& r) {
+    const double split = std::round(r.width() * 0.62);
+    plots_->renderTo(p, QRectF(r.x(), r.y(), split, r.height()));
+    xy_->renderTo(p, QRectF(r.x() + split, r.y(), r.width() - split, r.height()));
+  };
   if (req.plots_png) {
     savePng(base + "-plots.png", all_size, paintAll);
     written << base + "-plots.png";
   }
   if (req.plots_svg) {
-    saveSvg(base + "-plots.svg", QSize(1200, 1080), req.name, paintAll);
+    saveSvg(base + "-plots.svg", QSize(1200, 720), req.name, paintAll);
     written << base + "-plots.svg";
   }
   if (req.each_plot) {
@@ -524,6 +562,10 @@ QStringList MainWindow::exportRun(const ExportRequest& req) {
       saveSvg(stem + ".svg", QSize(1200, 400), req.name, paint);
       written << stem + ".png" << stem + ".svg";
     }
+    auto paint_xy = [this](QPainter* p, const QRectF& r) { xy_->renderTo(p, r); };
+    savePng(base + "-xy.png", QSize(w, int(w * 0.8)), paint_xy);
+    saveSvg(base + "-xy.svg", QSize(1000, 800), req.name, paint_xy);
+    written << base + "-xy.png" << base + "-xy.svg";
   }
   if (req.data) {
     const std::vector<Snapshot> rows(record_.rows().begin(), record_.rows().end());
@@ -619,6 +661,16 @@ void MainWindow::screenshotDialog() {
   } catch (const std::exception& e) {
     QMessageBox::warning(this, tr("Screenshot failed"), QString::fromStdString(e.what()));
   }
+}
+
+void MainWindow::loadReferenceDialog() {
+  AppSettings settings;
+  const QString path =
+      QFileDialog::getOpenFileName(this, tr("Load reference curve"), settings.lastFolder(),
+                                   tr("CSV files (*.csv);;All files (*)"));
+  if (path.isEmpty()) return;
+  settings.setLastFolder(QFileInfo(path).path());
+  reference_->loadInteractive(path);  // refused: the reason shows under the plots
 }
 
 void MainWindow::resizeEvent(QResizeEvent* e) {

@@ -24,9 +24,11 @@ class ArmView;
 class HelpOverlay;
 class ParameterPanel;
 class PlotPanel;
+class ReferencePanel;
 class StabilityPanel;
 class SweepPanel;
 class TimelineBar;
+class XyPathPlot;
 
 struct ExportRequest {
   QString folder, name;  // files are <folder>/<name>.csv, <name>.json, <name>-plots.png, ...
@@ -69,6 +71,9 @@ class MainWindow : public QMainWindow {
   ArmView* armView() const { return view_; }
   ParameterPanel* parameters() const { return params_; }
   PlotPanel* plots() const { return plots_; }
+  ReferencePanel* referencePanel() const { return reference_; }
+  XyPathPlot* xyPath() const { return xy_; }
+  void showXyPath() const;  // brings the XY path's tab to the front
   StabilityPanel* stability() const { return stability_; }
   SweepPanel* sweep() const { return sweep_; }
   void showSweepMap() const;  // brings the sweep map's tab to the front
@@ -94,6 +99,7 @@ class MainWindow : public QMainWindow {
   void exportDialog();
   void exportVideoDialog();
   void screenshotDialog();
+  void loadReferenceDialog();
   void showScenario(const Scenario& sc);  // mirrors sc in every panel
   void updateStatus(const RunnerStatus& st, const Snapshot& s);
   void updateTimeline(const RunnerFrame& f);
@@ -107,6 +113,8 @@ class MainWindow : public QMainWindow {
   SweepPanel* sweep_ = nullptr;
   QTabWidget* right_tabs_ = nullptr;  // the plots and the sweep map
   PlotPanel* plots_ = nullptr;
+  ReferencePanel* reference_ = nullptr;  // under the plots, while a reference is loaded
+  XyPathPlot* xy_ = nullptr;
   HelpOverlay* help_ = nullptr;
   TimelineBar* timeline_ = nullptr;
   QWidget* banner_ = nullptr;

@@ -330,6 +330,7 @@ void PlotPanel::refreshCharts(int only) {
   t1 = std::max(t1, t0 + 1e-3);
   fill(pts, t0, t1, only);
   fillPrevious(t0, t1, only);
+  fillReference(t0, t1, only);
   for (int c = 0; c < charts_.size(); ++c)
     if (only < 0 || only == c) placeCursor(c);
 }
@@ -468,6 +469,84 @@ void PlotPanel::fill(const std::deque<Point>& pts, double t0, double t1, int onl
     setNiceRange(static_cast<QValueAxis*>(charts_[c]->axes(Qt::Horizontal).front()), t0, t1);
     setNiceRange(static_cast<QValueAxis*>(charts_[c]->axes(Qt::Vertical).front()), y.first,
                  y.second);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The reference curve
+
+void PlotPanel::setReference(const ReferenceCurve* ref) {
+  for (ReferenceTrack& r : reference_) {
+    if (r.series->chart()) r.series->chart()->removeSeries(r.series);
+    delete r.series;
+  }
+  reference_.clear();
+  if (!ref) return;
+  bool fx = false, fy = false;
+  for (RefQuantity q : ref->quantities) {
+    fx = fx || q == RefQuantity::kFx;
+    fy = fy || q == RefQuantity::kFy;
+  }
+  for (size_t c = 0; c < ref->quantities.size(); ++c) {
+    const RefQuantity q = ref->quantities[c];
+    const int kind = q == RefQuantity::kX ? 0 : q == RefQuantity::kY ? 1 : 2;
+    const int chart = int(chart_kind_.indexOf(kind));
+    if (chart < 0) continue;  // this panel has no such chart
+    QString name = tr("reference");
+    if (kind == 2 && fx && fy) name += q == RefQuantity::kFx ? " fx" : " fy";
+    const QColor colour = q == RefQuantity::kFy ? QColor("#b7950b") : QColor("#8e44ad");
+    QLineSeries* s = makeSeries(name, colour, Qt::DashLine, 1.8);
+    QChart* ch = charts_[chart];
+    ch->addSeries(s);
+    s->attachAxis(ch->axes(Qt::Horizontal).front());
+    s->attachAxis(ch->axes(Qt::Vertical).front());
+    reference_.push_back({s, kind, ref->t, ref->values[c]});
+  }
+  setDark(dark_);  // the new legend entries in the theme's colours
+  refresh();
+}
+
+QList<QLineSeries*> PlotPanel::referenceSeries() const {
+  QList<QLineSeries*> out;
+  for (const ReferenceTrack& r : reference_) out.append(r.series);
+  return out;
+}
+
+// The reference over [t0, t1], min/max per bucket; the value axis widened to show it whole.
+void PlotPanel::fillReference(double t0, double t1, int only) {
+  const int kind_only = only < 0 ? -1 : chart_kind_[only];
+  const double bucket = (t1 - t0) / kBuckets;
+  for (ReferenceTrack& r : reference_) {
+    if (kind_only >= 0 && r.kind != kind_only) continue;
+    QList<QPointF> out;
+    // From the last point before t0 to the first after t1, so the dashes reach the edges.
+    size_t i = size_t(std::lower_bound(r.t.begin(), r.t.end(), t0) - r.t.begin());
+    if (i > 0) --i;
+    double lo = 1e300, hi = -1e300;
+    while (i < r.t.size()) {
+      const double end = t0 + (std::floor((r.t[i] - t0) / bucket) + 1) * bucket;
+      size_t a = i, b = i, j = i;
+      for (; j < r.t.size() && (j == i || r.t[j] < end); ++j) {
+        if (r.v[j] < r.v[a]) a = j;
+        if (r.v[j] > r.v[b]) b = j;
+      }
+      out.append({r.t[std::min(a, b)], r.v[std::min(a, b)]});
+      if (a != b) out.append({r.t[std::max(a, b)], r.v[std::max(a, b)]});
+      lo = std::min(lo, r.v[a]);
+      hi = std::max(hi, r.v[b]);
+      const bool past = r.t[i] > t1;
+      i = j;
+      if (past) break;
+    }
+    r.series->replace(out);
+    if (out.isEmpty()) continue;
+    for (int c = 0; c < charts_.size(); ++c) {
+      if (chart_kind_[c] != r.kind) continue;
+      auto* ay = static_cast<QValueAxis*>(charts_[c]->axes(Qt::Vertical).front());
+      if (lo >= ay->min() && hi <= ay->max()) continue;
+      const double a = std::min(lo, ay->min()), b = std::max(hi, ay->max());
+      setNiceRange(ay, a - 0.05 * (b - a), b + 0.05 * (b - a));
+    }
   }
 }
 

@@ -18,6 +18,7 @@
 #include <optional>
 #include <vector>
 
+#include "implab/reference_curve.h"
 #include "implab/scenario.h"
 #include "implab/sim_runner.h"
 
@@ -72,6 +73,12 @@ class PlotPanel : public QWidget {
   QList<QChartView*> views() const { return views_; }
   size_t bufferedPoints() const { return recent_.size() + whole_.size(); }
 
+  // A reference curve (reference_curve.h) dashed over the plots: x and y on the position charts
+  // (named "reference"), fx and fy on the force chart ("reference fx", "reference fy"), each
+  // min/max-decimated over the shown window like the live series; nullptr removes it.
+  void setReference(const ReferenceCurve* ref);
+  QList<QLineSeries*> referenceSeries() const;
+
  private:
   struct Point {
     double t;
@@ -84,6 +91,7 @@ class PlotPanel : public QWidget {
   void fill(const std::deque<Point>& pts, double t0, double t1, int only);
   void fillPrevious(double t0, double t1, int only);
   void placeCursor(int chart);
+  void fillReference(double t0, double t1, int only);
 
   Options opts_;
   Scenario sc_;
@@ -103,6 +111,12 @@ class PlotPanel : public QWidget {
   QLineSeries *x_, *xd_, *xr_, *y_, *yd_, *yr_, *fx_, *fy_, *fpred_, *gfx_;
   QCheckBox* whole_box_ = nullptr;
   QDoubleSpinBox* window_box_ = nullptr;
+  struct ReferenceTrack {
+    QLineSeries* series;
+    int kind;  // the chart_kind_ it is drawn in
+    std::vector<double> t, v;
+  };
+  std::vector<ReferenceTrack> reference_;
 };
 
 }  // namespace implab::ui

@@ -120,12 +120,13 @@ TEST(MainWindow, ExportWritesValidPngSvgAndTheCliCsv) {
   QTemporaryDir dir;
   ExportRequest req{dir.path(), "run", 1200, true, true, true, true};
   const QStringList files = w->exportRun(req);
-  EXPECT_EQ(files.size(), 10);
+  EXPECT_EQ(files.size(), 12);  // all plots (PNG, SVG), x, y, force, xy (each both), CSV, JSON
   QImage png(dir.path() + "/run-plots.png");
   EXPECT_FALSE(png.isNull());
   EXPECT_EQ(png.width(), 1200);
   EXPECT_TRUE(QSvgRenderer(dir.path() + "/run-plots.svg").isValid());
   EXPECT_FALSE(QImage(dir.path() + "/run-force.png").isNull());
+  EXPECT_FALSE(QImage(dir.path() + "/run-xy.png").isNull());
   // The same run from the command line gives the same bytes.
   const QString cli_csv = dir.path() + "/cli.csv";
   const std::string cmd = std::string(IMPLAB_CLI) + " run --scenario paper --duration 1 -q --csv " +

@@ -1,0 +1,83 @@
+// The XY path: the run in the plane, Y against X with equal scales (one metre is as many pixels
+// across as up), so a slide along the wall and the reach clamp show at a glance.
+//
+// Drawn with QPainter: the end effector X, the desired point Pd and the modified point Pr as
+// paths; the wall's face (the line through p_w perpendicular to its normal, the wall's side
+// shaded); the reach circles |l1 − l2| and l1 + l2 around the base (the origin, MODEL.md).
+// The view fits the paths (or, with "whole workspace", the outer reach circle as well).
+//
+// Samples arrive in batches (append) like the time plots'. A sample is kept when one of X, Pd,
+// Pr has moved at least `spacing` from the last kept sample, so a resting arm adds nothing; the
+// latest sample is always drawn. Past kMaxPoints the kept samples are thinned to every other one
+// and the spacing doubled, so a frame's cost stays bounded whatever the run's length.
+#pragma once
+
+#include <QLineF>
+#include <QList>
+#include <QPointF>
+#include <QWidget>
+#include <vector>
+
+#include "implab/scenario.h"
+#include "implab/sim_runner.h"
+#include "view_transform.h"
+
+class QCheckBox;
+
+namespace implab::ui {
+
+class XyPathPlot : public QWidget {
+  Q_OBJECT
+ public:
+  enum class Track { kX = 0, kPd, kPr };
+  static constexpr size_t kMaxPoints = 6000;
+  static constexpr double kInitialSpacing = 1e-4;  // [m]
+
+  explicit XyPathPlot(QWidget* parent = nullptr);
+
+  void setScenario(const Scenario& sc);  // the wall and the arm
+  void append(const std::vector<RunnerSample>& samples);
+  void truncateAfter(double t);  // a branch at t: the samples after it go
+  void clear();
+  // Repaints when new data came in since the last call and the widget is shown (the frame).
+  void refresh();
+  void setDark(bool dark);
+  void setWholeWorkspace(bool on);
+
+  // The plot drawn into any painter over a rectangle (the widget, PNG or SVG export).
+  void renderTo(QPainter* painter, const QRectF& target) const;
+
+  // ---- What is drawn, in metres (for tests and the export) ----
+  QList<QPointF> path(Track which) const;  // kept samples in time order, then the latest
+  QList<double> pathTimes() const;         // their times [s]
+  // The wall face as drawn: a segment of the line through p_w along the face, clipped to the
+  // view (empty when the wall is off).
+  QLineF wallFace() const;
+  QList<double> reachRadii() const;  // l1 + l2, then |l1 − l2| when that is > 0 [m]
+  // World ↔ pixels of the widget's plot area, one scale for both axes.
+  ViewTransform transform() const { return viewFor(plotArea(QRectF(rect()))); }
+  double spacing() const { return spacing_; }
+
+ protected:
+  void paintEvent(QPaintEvent*) override;
+
+ private:
+  struct Sample {
+    double t;
+    QPointF x, pd, pr;
+  };
+  QRectF plotArea(const QRectF& target) const;  // inside the axes' labels
+  ViewTransform viewFor(const QRectF& area) const;
+  QRectF worldBounds() const;  // what the view must show [m]
+  QLineF faceWithin(const QRectF& world) const;
+
+  Scenario sc_;
+  std::vector<Sample> kept_;
+  Sample latest_{};
+  bool have_latest_ = false;
+  double spacing_ = kInitialSpacing;
+  bool dirty_ = true, dark_ = false, whole_ = false;
+  QCheckBox* whole_box_ = nullptr;
+};
+
+}  // namespace implab::ui
