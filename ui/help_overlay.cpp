@@ -15,6 +15,7 @@ const char* const kLines[][2] = {
     {"Ctrl+O / Ctrl+S", "open / save a scenario (JSON)"},
     {"Ctrl+E", "export plots (PNG, SVG) and data (CSV + JSON)"},
     {"Ctrl+P", "screenshot of the window (PNG)"},
+    {"Ctrl+J", "the XY path / the plots"},
     {"F1", "this help"},
     {"", ""},
     {"drag the wall", "move it along its normal"},

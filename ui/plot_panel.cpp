@@ -496,6 +496,10 @@ void PlotPanel::setReference(const ReferenceCurve* ref) {
     if (kind == 2 && fx && fy) name += q == RefQuantity::kFx ? " fx" : " fy";
     const QColor colour = q == RefQuantity::kFy ? QColor("#b7950b") : QColor("#8e44ad");
     QLineSeries* s = makeSeries(name, colour, Qt::DashLine, 1.8);
+    // Long dashes: a dashed stroke costs per dash, and these are on top of the live series.
+    QPen pen = s->pen();
+    pen.setDashPattern({5.0, 3.0});
+    s->setPen(pen);
     QChart* ch = charts_[chart];
     ch->addSeries(s);
     s->attachAxis(ch->axes(Qt::Horizontal).front());

@@ -16,9 +16,18 @@ namespace {
 constexpr double kLeft = 62, kRight = 14, kTop = 34, kBottom = 44;
 constexpr double kMinSpan = 0.02;   // the view never shows less than 2 cm across [m]
 constexpr double kTickPixels = 70;  // about one tick per this many pixels
+constexpr double kMinPixels = 1.0;  // drawn points at least this far apart [px]
 
 QColor kReach() { return QColor("#7f8c8d"); }
 QColor kWall() { return QColor("#6e2c00"); }
+
+// "reach l1 + l2 = 0.32 m", or both radii for unequal links.
+QString reachLabel(const QList<double>& radii) {
+  if (radii.size() == 1) return XyPathPlot::tr("reach l1 + l2 = %1 m").arg(radii[0], 0, 'g', 4);
+  return XyPathPlot::tr("reach |l1 − l2| = %1, l1 + l2 = %2 m")
+      .arg(radii[1], 0, 'g', 4)
+      .arg(radii[0], 0, 'g', 4);
+}
 
 double distance(QPointF a, QPointF b) { return std::hypot(a.x() - b.x(), a.y() - b.y()); }
 
@@ -63,14 +72,16 @@ void XyPathPlot::append(const std::vector<RunnerSample>& samples) {
     const Sample p{s.t, {s.x(0), s.x(1)}, {s.pd(0), s.pd(1)}, {s.pr(0), s.pr(1)}};
     latest_ = p;
     have_latest_ = true;
-    dirty_ = true;
     if (!kept_.empty()) {
       const Sample& last = kept_.back();
+      // Not kept: within a spacing of the last kept sample (a fraction of a pixel), so the
+      // picture does not change and no repaint is asked for; a resting arm costs nothing.
       if (distance(p.x, last.x) < spacing_ && distance(p.pd, last.pd) < spacing_ &&
           distance(p.pr, last.pr) < spacing_)
         continue;
     }
     kept_.push_back(p);
+    dirty_ = true;
   }
   if (kept_.size() > kMaxPoints) {  // every other sample, and twice the spacing from now on
     std::vector<Sample> thin;
@@ -78,11 +89,13 @@ void XyPathPlot::append(const std::vector<RunnerSample>& samples) {
     for (size_t i = 0; i < kept_.size(); i += 2) thin.push_back(kept_[i]);
     kept_.swap(thin);
     spacing_ *= 2;
+    ++generation_;
   }
 }
 
 void XyPathPlot::truncateAfter(double t) {
   while (!kept_.empty() && kept_.back().t > t) kept_.pop_back();
+  ++generation_;
   have_latest_ = !kept_.empty();
   if (have_latest_) latest_ = kept_.back();
   dirty_ = true;
@@ -90,6 +103,7 @@ void XyPathPlot::truncateAfter(double t) {
 
 void XyPathPlot::clear() {
   kept_.clear();
+  ++generation_;
   have_latest_ = false;
   spacing_ = kInitialSpacing;
   dirty_ = true;
@@ -155,8 +169,12 @@ QRectF XyPathPlot::worldBounds() const {
     grow({-r, -r});
     grow({r, r});
   }
-  const double margin = 0.06 * std::max(x1 - x0, y1 - y0);
-  QRectF b(QPointF(x0 - margin, y0 - margin), QPointF(x1 + margin, y1 + margin));
+  // With a margin, out to a round grid: the view changes in steps as the path grows, not at
+  // every frame (a steadier picture, and the widget's layer of strokes stays valid).
+  const double span = std::max({x1 - x0, y1 - y0, kMinSpan});
+  const double margin = 0.06 * span, g = niceStep(span / 4);
+  QRectF b(QPointF(std::floor((x0 - margin) / g) * g, std::floor((y0 - margin) / g) * g),
+           QPointF(std::ceil((x1 + margin) / g) * g, std::ceil((y1 + margin) / g) * g));
   const QPointF c = b.center();
   if (b.width() < kMinSpan) b.setWidth(kMinSpan);
   if (b.height() < kMinSpan) b.setHeight(kMinSpan);
@@ -203,12 +221,101 @@ QLineF XyPathPlot::wallFace() const {
 
 void XyPathPlot::paintEvent(QPaintEvent*) {
   QPainter p(this);
-  whole_box_->move(int(width() - whole_box_->sizeHint().width() - kRight), 6);
-  renderTo(&p, QRectF(rect()));
+  // Bottom right, below the tick labels and clear of the legend.
+  const QSize box = whole_box_->sizeHint();
+  whole_box_->move(int(width() - box.width() - kRight), height() - box.height() - 2);
+  paint(p, QRectF(rect()), /*layer=*/true);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The paths
+
+namespace {
+struct TrackStyle {
+  XyPathPlot::Track track;
+  QColor colour;
+  double width;
+};
+// Pd and Pr one pixel wide: Qt's raster engine has a fast path for those (many times faster than
+// a wider antialiased stroke); X wider, so it reads as the path. Pd under Pr under X.
+constexpr int kTracks = 3;
+TrackStyle trackStyle(int i, bool dark) {
+  using namespace colours;
+  if (i == 0) return {XyPathPlot::Track::kPd, kDesired, 1.0};
+  if (i == 1) return {XyPathPlot::Track::kPr, kModified, 1.0};
+  return {XyPathPlot::Track::kX, dark ? QColor("#d5d8dc") : kActual, 2.0};
+}
+}  // namespace
+
+QPointF XyPathPlot::at(const Sample& s, Track which) {
+  return which == Track::kX ? s.x : which == Track::kPd ? s.pd : s.pr;
+}
+
+void XyPathPlot::strokeKept(QPainter& p, QPointF origin, const ViewTransform& v,
+                            std::array<size_t, 3>& last) const {
+  if (kept_.empty()) return;
+  for (int k = 0; k < kTracks; ++k) {
+    const TrackStyle st = trackStyle(k, dark_);
+    // From the last point drawn, the kept samples at least kMinPixels on from the one before.
+    QPolygonF poly;
+    poly << origin + v.toScreen(at(kept_[last[k]], st.track));
+    for (size_t i = last[k] + 1; i < kept_.size(); ++i) {
+      const QPointF q = origin + v.toScreen(at(kept_[i], st.track));
+      if (distance(q, poly.back()) < kMinPixels) continue;
+      poly << q;
+      last[k] = i;
+    }
+    if (poly.size() < 2) continue;
+    p.setPen(QPen(st.colour, st.width, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+    p.drawPolyline(poly);
+  }
+}
+
+void XyPathPlot::strokeTail(QPainter& p, QPointF origin, const ViewTransform& v,
+                            const std::array<size_t, 3>& last) const {
+  if (!have_latest_) return;
+  for (int k = 0; k < kTracks; ++k) {
+    const TrackStyle st = trackStyle(k, dark_);
+    QPolygonF poly;
+    if (!kept_.empty())
+      for (size_t i = last[k]; i < kept_.size(); ++i)
+        poly << origin + v.toScreen(at(kept_[i], st.track));
+    poly << origin + v.toScreen(at(latest_, st.track));
+    p.setPen(QPen(st.colour, st.width, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+    if (poly.size() > 1) p.drawPolyline(poly);
+    p.setBrush(st.colour);
+    p.drawEllipse(poly.back(), 3.5, 3.5);
+    p.setBrush(Qt::NoBrush);
+  }
+}
+
+void XyPathPlot::updateLayer(const QRectF& area, const ViewTransform& v, qreal dpr) const {
+  const QSize size = (area.size() * dpr).toSize();
+  Layer& l = layer_;
+  if (l.image.size() != size || l.scale != v.scale || l.center != v.center || l.dark != dark_ ||
+      l.generation != generation_ || l.drawn > kept_.size()) {
+    l.image = QImage(size, QImage::Format_ARGB32_Premultiplied);
+    l.image.setDevicePixelRatio(dpr);
+    l.image.fill(Qt::transparent);
+    l.scale = v.scale;
+    l.center = v.center;
+    l.dark = dark_;
+    l.generation = generation_;
+    l.drawn = 0;
+    l.last = {0, 0, 0};
+  }
+  if (l.drawn == kept_.size()) return;
+  QPainter lp(&l.image);
+  lp.setRenderHint(QPainter::Antialiasing, qEnvironmentVariableIsEmpty("IMPLAB_NO_AA"));
+  strokeKept(lp, QPointF(0, 0), v, l.last);
+  l.drawn = kept_.size();
 }
 
 void XyPathPlot::renderTo(QPainter* painter, const QRectF& target) const {
-  QPainter& p = *painter;
+  paint(*painter, target, /*layer=*/false);
+}
+
+void XyPathPlot::paint(QPainter& p, const QRectF& target, bool layer) const {
   p.save();
   p.setRenderHint(QPainter::Antialiasing, qEnvironmentVariableIsEmpty("IMPLAB_NO_AA"));
   const QColor bg = dark_ ? QColor("#1e2227") : QColor("#ffffff");
@@ -280,27 +387,16 @@ void XyPathPlot::renderTo(QPainter* painter, const QRectF& target) const {
   p.drawLine(base - QPointF(5, 0), base + QPointF(5, 0));
   p.drawLine(base - QPointF(0, 5), base + QPointF(0, 5));
 
-  // The paths, Pd under Pr under X.
-  using namespace colours;
-  struct Style {
-    Track track;
-    QColor colour;
-    double width;
-  };
-  const Style styles[] = {
-      {Track::kPd, kDesired, 1.4}, {Track::kPr, kModified, 1.6}, {Track::kX, kActual, 2.2}};
-  for (const Style& s : styles) {
-    const QList<QPointF> pts = path(s.track);
-    if (pts.isEmpty()) continue;
-    QPolygonF poly;
-    poly.reserve(pts.size());
-    for (QPointF q : pts) poly << screen(q);
-    const QColor c = dark_ && s.track == Track::kX ? QColor("#d5d8dc") : s.colour;
-    p.setPen(QPen(c, s.width));
-    p.drawPolyline(poly);
-    p.setBrush(c);
-    p.drawEllipse(poly.back(), 3.5, 3.5);
-    p.setBrush(Qt::NoBrush);
+  // The paths, Pd under Pr under X: the widget keeps what it drew in a layer and strokes only
+  // the new samples; an export strokes them all.
+  if (layer) {
+    updateLayer(area, v, devicePixelRatioF());
+    p.drawImage(area.topLeft(), layer_.image);
+    strokeTail(p, area.topLeft(), v, layer_.last);
+  } else {
+    std::array<size_t, 3> last{0, 0, 0};
+    strokeKept(p, area.topLeft(), v, last);
+    strokeTail(p, area.topLeft(), v, last);
   }
   p.setClipping(false);
   p.setPen(QPen(fg, 1));
@@ -311,11 +407,12 @@ void XyPathPlot::renderTo(QPainter* painter, const QRectF& target) const {
     QString name;
     QPen pen;
   };
-  const Entry entries[] = {{tr("X (end effector)"), QPen(dark_ ? QColor("#d5d8dc") : kActual, 2.2)},
-                           {tr("Pd"), QPen(kDesired, 1.4)},
-                           {tr("Pr"), QPen(kModified, 1.6)},
-                           {tr("wall face"), QPen(dark_ ? kWall().lighter(180) : kWall(), 2.5)},
-                           {tr("reach |l1−l2|, l1+l2"), QPen(kReach(), 1.4, Qt::DashLine)}};
+  const Entry entries[] = {
+      {tr("X (end effector)"), QPen(dark_ ? QColor("#d5d8dc") : colours::kActual, 2.0)},
+      {tr("Pd"), QPen(colours::kDesired, 1.5)},
+      {tr("Pr"), QPen(colours::kModified, 1.5)},
+      {tr("wall face"), QPen(dark_ ? kWall().lighter(180) : kWall(), 2.5)},
+      {reachLabel(reachRadii()), QPen(kReach(), 1.4, Qt::DashLine)}};
   double lx = area.left();
   const double ly = target.top() + kTop / 2;
   for (const Entry& e : entries) {

@@ -8,14 +8,17 @@
 //
 // Samples arrive in batches (append) like the time plots'. A sample is kept when one of X, Pd,
 // Pr has moved at least `spacing` from the last kept sample, so a resting arm adds nothing; the
-// latest sample is always drawn. Past kMaxPoints the kept samples are thinned to every other one
-// and the spacing doubled, so a frame's cost stays bounded whatever the run's length.
+// latest sample is always drawn, and a repaint is asked for only when a sample was kept. Past
+// kMaxPoints the kept samples are thinned to every other one and the spacing doubled, so a frame's
+// cost stays bounded whatever the run's length.
 #pragma once
 
+#include <QImage>
 #include <QLineF>
 #include <QList>
 #include <QPointF>
 #include <QWidget>
+#include <array>
 #include <vector>
 
 #include "implab/scenario.h"
@@ -30,7 +33,7 @@ class XyPathPlot : public QWidget {
   Q_OBJECT
  public:
   enum class Track { kX = 0, kPd, kPr };
-  static constexpr size_t kMaxPoints = 6000;
+  static constexpr size_t kMaxPoints = 4000;
   static constexpr double kInitialSpacing = 1e-4;  // [m]
 
   explicit XyPathPlot(QWidget* parent = nullptr);
@@ -70,12 +73,34 @@ class XyPathPlot : public QWidget {
   ViewTransform viewFor(const QRectF& area) const;
   QRectF worldBounds() const;  // what the view must show [m]
   QLineF faceWithin(const QRectF& world) const;
+  void paint(QPainter& p, const QRectF& target, bool layer) const;
+  static QPointF at(const Sample& s, Track which);
+  // Strokes the kept samples after last[track] (the index of the last point drawn, updated);
+  // then the tail from there to the latest sample, with the markers.
+  void strokeKept(QPainter& p, QPointF origin, const ViewTransform& v,
+                  std::array<size_t, 3>& last) const;
+  void strokeTail(QPainter& p, QPointF origin, const ViewTransform& v,
+                  const std::array<size_t, 3>& last) const;
+  void updateLayer(const QRectF& area, const ViewTransform& v, qreal dpr) const;
+
+  // What the widget has stroked: valid for one view, theme and generation of kept_.
+  struct Layer {
+    QImage image;
+    double scale = 0;
+    QPointF center;
+    bool dark = false;
+    long generation = -1;
+    size_t drawn = 0;  // kept samples stroked
+    std::array<size_t, 3> last{0, 0, 0};
+  };
 
   Scenario sc_;
   std::vector<Sample> kept_;
   Sample latest_{};
   bool have_latest_ = false;
   double spacing_ = kInitialSpacing;
+  long generation_ = 0;  // bumped whenever kept_ changes other than by appending
+  mutable Layer layer_;
   bool dirty_ = true, dark_ = false, whole_ = false;
   QCheckBox* whole_box_ = nullptr;
 };

@@ -121,7 +121,8 @@ TEST(ReferenceGui, OffsetAndRampGiveTheHandComputedFiguresAsTheRunProceeds) {
   w->plots()->refresh();
   for (QLineSeries* s : series) {
     EXPECT_EQ(s->name(), "reference");
-    EXPECT_EQ(s->pen().style(), Qt::DashLine);
+    const Qt::PenStyle style = s->pen().style();  // dashed (a longer pattern than DashLine's)
+    EXPECT_TRUE(style == Qt::DashLine || style == Qt::CustomDashLine) << int(style);
     EXPECT_GT(s->count(), 10);
   }
   const QPointF p = series[0]->at(0);  // the first reference point shown: x + 1 mm at its time
