@@ -42,10 +42,7 @@ ReferencePanel::ReferencePanel(QWidget* parent) : QWidget(parent) {
   error_->setStyleSheet("color: #c0392b; font-weight: bold;");
   error_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   root->addWidget(error_);
-  connect(clear_, &QPushButton::clicked, this, [this] {
-    clear();
-    emit clearRequested();
-  });
+  connect(clear_, &QPushButton::clicked, this, &ReferencePanel::clear);
   clear();
 }
 
@@ -123,7 +120,9 @@ void ReferencePanel::clear() {
   figures_->clear();
   figures_->hide();
   clear_->setEnabled(false);
-  if (refusal_.isEmpty()) hide();
+  refusal_.clear();
+  error_->hide();
+  hide();  // nothing to show until a reference is loaded, or refused
   if (had) emit referenceChanged();
 }
 

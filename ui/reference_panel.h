@@ -55,7 +55,6 @@ class ReferencePanel : public QWidget {
 
  signals:
   void referenceChanged();  // loaded or cleared: reference() is the new curve or nullptr
-  void clearRequested();
 
  private:
   void showFigures();

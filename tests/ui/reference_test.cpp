@@ -134,6 +134,7 @@ TEST(ReferenceGui, OffsetAndRampGiveTheHandComputedFiguresAsTheRunProceeds) {
   panel->clear();
   EXPECT_TRUE(w->plots()->referenceSeries().isEmpty());
   EXPECT_FALSE(panel->hasReference());
+  EXPECT_FALSE(panel->isVisibleTo(w.get()));
 }
 
 TEST(ReferenceGui, MappedColumnsGiveTheSameFiguresAsStandardNames) {
