@@ -376,7 +376,7 @@ void XyPathPlot::paint(QPainter& p, const QRectF& target, bool layer) const {
     p.setBrush(shade);
     p.drawPolygon(inside);
     p.setBrush(Qt::NoBrush);
-    p.setPen(QPen(dark_ ? kWall().lighter(180) : kWall(), 2.5));
+    p.setPen(QPen(dark_ ? QColor("#d7bfa6") : kWall(), 2.5));
     p.drawLine(screen(face.p1()), screen(face.p2()));
   }
   // Reach circles around the base.
@@ -411,7 +411,7 @@ void XyPathPlot::paint(QPainter& p, const QRectF& target, bool layer) const {
       {tr("X (end effector)"), QPen(dark_ ? QColor("#d5d8dc") : colours::kActual, 2.0)},
       {tr("Pd"), QPen(colours::kDesired, 1.5)},
       {tr("Pr"), QPen(colours::kModified, 1.5)},
-      {tr("wall face"), QPen(dark_ ? kWall().lighter(180) : kWall(), 2.5)},
+      {tr("wall face"), QPen(dark_ ? QColor("#d7bfa6") : kWall(), 2.5)},
       {reachLabel(reachRadii()), QPen(kReach(), 1.4, Qt::DashLine)}};
   double lx = area.left();
   const double ly = target.top() + kTop / 2;
