@@ -14,6 +14,8 @@ qt_add_library(implab_ui STATIC
   parameter_panel.cpp parameter_panel.h
   overlay_trace.h
   plot_panel.cpp plot_panel.h
+  reference_mapping_dialog.cpp reference_mapping_dialog.h
+  reference_panel.cpp reference_panel.h
   run_recorder.cpp run_recorder.h
   runs_table.cpp runs_table.h
   stability_panel.cpp stability_panel.h
@@ -25,7 +27,8 @@ qt_add_library(implab_ui STATIC
   scenario_history.cpp scenario_history.h
   timeline_bar.cpp timeline_bar.h
   undo_history_dock.cpp undo_history_dock.h
-  view_transform.h)
+  view_transform.h
+  xy_path_plot.cpp xy_path_plot.h)
 target_include_directories(implab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(implab_ui PUBLIC implab_core Qt6::Widgets Qt6::Charts Qt6::Svg
   PRIVATE implab_warnings)

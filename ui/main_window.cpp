@@ -40,6 +40,7 @@
 #include "kept_runs.h"
 #include "parameter_panel.h"
 #include "plot_panel.h"
+#include "reference_panel.h"
 #include "runs_table.h"
 #include "scenario_history.h"
 #include "stability_panel.h"
@@ -47,6 +48,7 @@
 #include "timeline_bar.h"
 #include "undo_history_dock.h"
 #include "video_export_dialog.h"
+#include "xy_path_plot.h"
 
 namespace implab::ui {
 
@@ -112,6 +114,14 @@ void MainWindow::buildLayout() {
   // Beside the scene: the plots, and the sweep map as a second tab (View > Sweep map, Ctrl+M),
   // so the sliders and the scene stay in view while the map fills in.
   sweep_ = new SweepPanel(this);
+  reference_ = new ReferencePanel(this);
+  xy_ = new XyPathPlot(this);
+  auto* plots_page = new QWidget(this);
+  auto* pl = new QVBoxLayout(plots_page);
+  pl->setContentsMargins(0, 0, 0, 0);
+  pl->setSpacing(0);
+  pl->addWidget(plots_, 1);
+  pl->addWidget(reference_);
   right_tabs_ = new QTabWidget(this);
   // Under the plots: the kept runs' table (kept_runs.h, runs_table.h).
   kept_ = new KeptRuns(this);
@@ -122,13 +132,18 @@ void MainWindow::buildLayout() {
   auto_keep_action_->setCheckable(true);
   runs_table_ = new RunsTable(kept_, keep_action_, auto_keep_action_, this);
   auto* plots_split = new QSplitter(Qt::Vertical, this);
-  plots_split->addWidget(plots_);
+  plots_split->addWidget(plots_page);  // the plots and the reference strip
   plots_split->addWidget(runs_table_);
   plots_split->setStretchFactor(0, 4);
   plots_split->setStretchFactor(1, 1);
   runs_table_->setMinimumHeight(150);
   right_tabs_->addTab(plots_split, tr("Plots"));
+  right_tabs_->addTab(xy_, tr("XY path"));
   right_tabs_->addTab(sweep_, tr("Sweep map"));
+  connect(reference_, &ReferencePanel::referenceChanged, this, [this] {
+    plots_->setReference(reference_->reference());
+    reference_->compareWith(record_.rows(), /*force=*/true);
+  });
   auto* split = new QSplitter(Qt::Horizontal, this);
   split->addWidget(view_);
   split->addWidget(right_tabs_);
@@ -284,6 +299,9 @@ void MainWindow::buildActions() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
   for (QAction* a : {open, save, exp, video, shot}) file->addAction(a);
   file->addSeparator();
+  file->addAction(tr("Load reference curve…"), this, [this] { loadReferenceDialog(); });
+  file->addAction(tr("Clear reference curve"), this, [this] { reference_->clear(); });
+  file->addSeparator();
   file->addAction(quit);
   QMenu* edit = menuBar()->addMenu(tr("&Edit"));
   for (QAction* a : {history_->createUndoAction(this), history_->createRedoAction(this)}) {
@@ -308,9 +326,15 @@ void MainWindow::buildActions() {
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->addAction(fit);
   auto* sweep = act(tr("Sweep map / plots"), QKeySequence(Qt::CTRL | Qt::Key_M), [this] {
-    right_tabs_->setCurrentIndex(right_tabs_->currentWidget() == sweep_ ? 0 : 1);
+    right_tabs_->setCurrentIndex(
+        right_tabs_->currentWidget() == sweep_ ? 0 : right_tabs_->indexOf(sweep_));
   });
   view->addAction(sweep);
+  auto* xy = act(tr("XY path / plots"), QKeySequence(Qt::CTRL | Qt::Key_J), [this] {
+    right_tabs_->setCurrentIndex(right_tabs_->currentWidget() == xy_ ? 0
+                                                                     : right_tabs_->indexOf(xy_));
+  });
+  view->addAction(xy);
   view->addAction(dark_action_);
   QAction* history = history_dock_->toggleViewAction();
   history->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_H));
@@ -340,6 +364,7 @@ void MainWindow::showScenario(const Scenario& sc) {
   params_->setScenario(sc);
   view_->setScenario(sc);
   plots_->setScenario(sc);
+  xy_->setScenario(sc);
   stability_->setScenario(sc);
   sweep_->setLiveScenario(sc);
 }
@@ -376,6 +401,7 @@ bool MainWindow::loadScenario(const Scenario& sc, QString* error, std::vector<Ev
   record_.clear();
   history_->clear();  // a new experiment: undo does not reach into the previous one
   plots_->clear();
+  xy_->clear();
   timeline_->setPreviousBranch(false);
   view_->clearTrails();
   showScenario(sc);
@@ -409,6 +435,7 @@ void MainWindow::tick() {
   if (f.branch_k >= 0) {                  // the future after branch_k is now the previous branch
     record_.truncateAfter(f.branch_k);
     plots_->branchAt(record_.empty() ? 0.0 : record_.rows().back().t);
+    xy_->truncateAfter(record_.empty() ? 0.0 : record_.rows().back().t);
     timeline_->setPreviousBranch(plots_->hasPreviousBranch());
   }
   const std::vector<RunnerSample>& samples = f.samples;
@@ -424,6 +451,8 @@ void MainWindow::tick() {
     }
   }
   plots_->append(samples);
+  xy_->append(samples);
+  reference_->compareWith(record_.rows());  // at most every ReferencePanel::kMinUpdateMs
 
   const Snapshot& s = f.latest;
   const RunnerStatus& st = f.status;
@@ -431,6 +460,7 @@ void MainWindow::tick() {
   updateTimeline(f);
   plots_->setPaused(st.paused);
   QChartView* refreshed = plots_->refreshNext();
+  xy_->refresh();
   if (st.diverged) {
     banner_text_->setText(tr("The simulation stopped: %1").arg(QString::fromStdString(st.message)));
     banner_->show();
@@ -505,6 +535,8 @@ void MainWindow::updateStatus(const RunnerStatus& st, const Snapshot& s) {
 
 void MainWindow::showSweepMap() const { right_tabs_->setCurrentWidget(sweep_); }
 
+void MainWindow::showXyPath() const { right_tabs_->setCurrentWidget(xy_); }
+
 bool MainWindow::bannerVisible() const { return !banner_->isHidden(); }
 
 void MainWindow::setDark(bool dark) {
@@ -512,6 +544,7 @@ void MainWindow::setDark(bool dark) {
   dark_action_->setChecked(dark);
   view_->setDark(dark);
   plots_->setDark(dark);
+  xy_->setDark(dark);
   // The window's own palette follows, so panels and charts match.
   QPalette pal;
   if (dark) {
@@ -588,14 +621,19 @@ QStringList MainWindow::exportRun(const ExportRequest& req) {
   const QString base = req.folder + "/" + req.name;
   QStringList written;
   const int w = req.png_width;
-  const QSize all_size(w, int(w * 0.9));
-  auto paintAll = [this](QPainter* p, const QRectF& r) { plots_->renderTo(p, r); };
+  // All plots: the time plots stacked on the left, the XY path (equal scales) on the right.
+  const QSize all_size(w, int(w * 0.6));
+  auto paintAll = [this](QPainter* p, const QRectF& r) {
+    const double split = std::round(r.width() * 0.62);
+    plots_->renderTo(p, QRectF(r.x(), r.y(), split, r.height()));
+    xy_->renderTo(p, QRectF(r.x() + split, r.y(), r.width() - split, r.height()));
+  };
   if (req.plots_png) {
     savePng(base + "-plots.png", all_size, paintAll);
     written << base + "-plots.png";
   }
   if (req.plots_svg) {
-    saveSvg(base + "-plots.svg", QSize(1200, 1080), req.name, paintAll);
+    saveSvg(base + "-plots.svg", QSize(1200, 720), req.name, paintAll);
     written << base + "-plots.svg";
   }
   if (req.each_plot) {
@@ -609,6 +647,10 @@ QStringList MainWindow::exportRun(const ExportRequest& req) {
       saveSvg(stem + ".svg", QSize(1200, 400), req.name, paint);
       written << stem + ".png" << stem + ".svg";
     }
+    auto paint_xy = [this](QPainter* p, const QRectF& r) { xy_->renderTo(p, r); };
+    savePng(base + "-xy.png", QSize(w, int(w * 0.8)), paint_xy);
+    saveSvg(base + "-xy.svg", QSize(1000, 800), req.name, paint_xy);
+    written << base + "-xy.png" << base + "-xy.svg";
   }
   if (!kept_->runs().empty()) {  // the kept runs' table beside the figures
     kept_->writeCsv(QFile::encodeName(base + "-runs.csv").toStdString());
@@ -708,6 +750,16 @@ void MainWindow::screenshotDialog() {
   } catch (const std::exception& e) {
     QMessageBox::warning(this, tr("Screenshot failed"), QString::fromStdString(e.what()));
   }
+}
+
+void MainWindow::loadReferenceDialog() {
+  AppSettings settings;
+  const QString path =
+      QFileDialog::getOpenFileName(this, tr("Load reference curve"), settings.lastFolder(),
+                                   tr("CSV files (*.csv);;All files (*)"));
+  if (path.isEmpty()) return;
+  settings.setLastFolder(QFileInfo(path).path());
+  reference_->loadInteractive(path);  // refused: the reason shows under the plots
 }
 
 void MainWindow::resizeEvent(QResizeEvent* e) {

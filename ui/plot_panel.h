@@ -18,6 +18,7 @@
 #include <optional>
 #include <vector>
 
+#include "implab/reference_curve.h"
 #include "implab/scenario.h"
 #include "implab/sim_runner.h"
 #include "overlay_trace.h"
@@ -81,6 +82,12 @@ class PlotPanel : public QWidget {
   // Kept run id's series in chart i (views() order), nullptr if none (tests, exports).
   QLineSeries* keptSeries(int id, int chart) const;
 
+  // A reference curve (reference_curve.h) dashed over the plots: x and y on the position charts
+  // (named "reference"), fx and fy on the force chart ("reference fx", "reference fy"), each
+  // min/max-decimated over the shown window like the live series; nullptr removes it.
+  void setReference(const ReferenceCurve* ref);
+  QList<QLineSeries*> referenceSeries() const;
+
  signals:
   void keptVisibilityToggled(int id, bool visible);  // a kept run's check box, by the user
 
@@ -103,6 +110,7 @@ class PlotPanel : public QWidget {
   };
   void fillKept(double t0, double t1, int only);
   void raiseLiveSeries();  // the live run drawn over everything added after it
+  void fillReference(double t0, double t1, int only);
 
   Options opts_;
   Scenario sc_;
@@ -124,6 +132,12 @@ class PlotPanel : public QWidget {
   QDoubleSpinBox* window_box_ = nullptr;
   std::vector<Kept> kept_;
   QWidget* kept_bar_ = nullptr;  // the kept runs' check boxes
+  struct ReferenceTrack {
+    QLineSeries* series;
+    int kind;  // the chart_kind_ it is drawn in
+    std::vector<double> t, v;
+  };
+  std::vector<ReferenceTrack> reference_;
 };
 
 }  // namespace implab::ui
