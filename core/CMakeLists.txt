@@ -22,6 +22,7 @@ add_library(implab_core STATIC
   src/batch/batch_engine.cpp
   src/batch/lane_kernel.cpp
   src/batch/lane_loader.cpp
+  src/batch/lane_metrics.cpp
   src/box2d_plant.cpp
   src/computed_torque.cpp
   src/environment.cpp

@@ -8,7 +8,9 @@
 #include <cmath>
 
 #include "implab/batch_engine.h"
+#include "implab/run.h"
 #include "implab/scenario_io.h"
+#include "implab/sweep.h"
 
 namespace implab {
 namespace {
@@ -63,6 +65,34 @@ BENCHMARK(BM_BatchInContactNoMetrics)->Arg(64)->Unit(benchmark::kMillisecond);
 // The sweep's own runs: 15 s from t = 0, free motion for the first 5 s, then contact.
 void BM_BatchPaper15s(benchmark::State& s) { batch(s, false, true); }
 BENCHMARK(BM_BatchPaper15s)->Arg(64)->Unit(benchmark::kMillisecond);
+
+// The CLI's own path for the 50 × 50 sweep (`sweep --grid impedance.kt=log:10:1000:50 --grid
+// wall.ke=log:100:100000:50`): runSweep on one thread (spec, chunks, scenarios, batch engine,
+// metrics, rows in order), over the slice of runs [range(0), range(0) + range(1)) of its 2,500.
+void BM_Sweep50x50Slice(benchmark::State& state) {
+  SweepSpec spec;
+  spec.base = builtinScenario("paper");
+  spec.axes.push_back(parseGridSpec("impedance.kt=log:10:1000:50", spec.base));
+  spec.axes.push_back(parseGridSpec("wall.ke=log:100:100000:50", spec.base));
+  validateSweep(spec);
+  SweepOptions opts;
+  opts.jobs = 1;
+  opts.begin = state.range(0);
+  opts.end = state.range(0) + state.range(1);
+  const long steps = state.range(1) * stepCount(spec.base.sim.duration, spec.base.sim.step);
+  long rows = 0;
+  opts.on_row = [&](const SweepRow& row) { rows += row.metrics.status == RunStatus::kOk; };
+  for (auto _ : state) {
+    runSweep(spec, opts);
+    benchmark::DoNotOptimize(rows);
+  }
+  state.counters["ns_per_run_step"] =
+      benchmark::Counter(double(steps) * double(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.SetLabel(batchTarget());
+}
+// 64 runs (one chunk) from the middle of the map: Kt ≈ 100 N/m, Ke from 100 to 1e5 N/m.
+BENCHMARK(BM_Sweep50x50Slice)->Args({1225, 64})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace implab

@@ -130,6 +130,13 @@ void expectMatchesSimulatorAll(const std::vector<Scenario>& runs, const std::str
     EXPECT_NEAR(m.max_penetration_m, e.max_penetration_m, kTolM);
     EXPECT_NEAR(m.out_of_reach_s, e.out_of_reach_s, 1e-12);
     EXPECT_NEAR(m.max_tracking_error_m, e.max_tracking_error_m, kTolM);
+    // Stronger again: the lanes accumulate the metrics with add()'s own operations, in SIMD
+    // (lane_metrics.cpp), so every figure has the accumulator's bits.
+    for (const MetricColumn& c : metricColumns()) {
+      const double x = *metricValue(m, c.name), y = *metricValue(e, c.name);
+      EXPECT_TRUE(std::memcmp(&x, &y, sizeof x) == 0 || (std::isnan(x) && std::isnan(y)))
+          << c.name << ": " << x << " vs " << y;
+    }
   }
 }
 

@@ -91,11 +91,38 @@ const std::vector<MetricColumn>& metricColumns();
 // A metric by column name, as a number (NaN when empty, e.g. no contact); nullopt if unknown.
 std::optional<double> metricValue(const RunMetrics& m, const std::string& name);
 
+// What add() keeps between samples and finish() reads. The batch engine's lanes
+// (core/src/batch/lane_metrics.cpp) apply add() to many runs at once in SIMD, with the same
+// operations, and hand a run's state back through restore() for finish().
+struct MetricsState {
+  RunMetrics m;  // the figures so far (final_error_n, out_of_reach_s and settling: by finish())
+  bool in_contact = false;
+  long reach_samples = 0;
+  bool settle_started = false;  // a sample after first contact was inside the band
+  double settle_start_t = 0.0;  // first sample of the last unbroken in-band stretch [s]
+  bool last_outside = false;    // the latest sample after first contact was outside the band
+};
+
 class MetricsAccumulator {
  public:
+  // The definitions' constants: times compare with kTimeSlack [s] (t is k·h in floating point).
+  static constexpr double kTimeSlack = 1e-9;
+  static constexpr double kImpactWindow = 0.5;   // [s] after first contact
+  static constexpr double kTrackingStart = 0.5;  // [s]
+  static constexpr double kBandRelative = 0.02;
+  static constexpr double kBandFloor = 0.05;  // [N]
+
   explicit MetricsAccumulator(const Scenario& sc);  // reads h, the wall and Kt along its normal
   void add(const MetricSample& s);
   RunMetrics finish(RunStatus status = RunStatus::kOk, std::string message = {}) const;
+
+  // f_pred = seriesStiffness() · max(0, −normal()·(Pd − wallPoint())), 0 when !hasWall().
+  bool hasWall() const { return wall_; }
+  const Eigen::Vector2d& normal() const { return n_; }
+  const Eigen::Vector2d& wallPoint() const { return pw_; }
+  double seriesStiffness() const { return k_series_; }  // Kt·Ke/(Kt+Ke) along n [N/m]
+  const MetricsState& state() const { return st_; }
+  void restore(const MetricsState& s) { st_ = s; }  // as if add() had been fed to reach s
 
  private:
   double predicted(const Eigen::Vector2d& pd) const;  // f_pred at this Pd [N]
@@ -103,14 +130,8 @@ class MetricsAccumulator {
   double h_ = 1e-4;
   bool wall_ = false;
   Eigen::Vector2d n_ = Eigen::Vector2d(-1.0, 0.0), pw_ = Eigen::Vector2d::Zero();
-  double k_series_ = 0.0;  // Kt·Ke/(Kt+Ke) along n [N/m]
-  RunMetrics m_;
-  bool any_ = false, in_contact_ = false;
-  long reach_samples_ = 0;
-  bool settle_started_ = false;  // a sample after first contact was inside the band
-  double settle_start_t_ = 0.0;  // first sample of the last unbroken in-band stretch [s]
-  bool last_outside_ = false;    // the latest sample after first contact was outside the band
-  double last_t_ = 0.0;
+  double k_series_ = 0.0;
+  MetricsState st_;
 };
 
 }  // namespace implab

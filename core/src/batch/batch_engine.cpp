@@ -3,11 +3,13 @@
 // result does not depend on which runs share its batch (every lane is computed on its own).
 #include "implab/batch_engine.h"
 
-#include <cmath>
+#include <algorithm>
+#include <limits>
 #include <optional>
 
 #include "batch/lane_arrays.h"
 #include "batch/lane_loader.h"
+#include "batch/lane_metrics.h"
 #include "implab/run.h"
 #include "implab/simulator.h"
 
@@ -24,9 +26,7 @@ MetricSample metricSampleOf(const batch::LaneArrays& a, std::size_t i) {
   using namespace batch;
   MetricSample m;
   m.step = static_cast<long>(a.at(kK, i));
-  // t_k as the kernel and Simulator::evaluate compute it: k h on h's decimal grid.
-  const double scale = a.at(kTScale, i), raw = a.at(kK, i) * a.at(kH, i);
-  m.t = scale > 0.0 && std::abs(raw * scale) < 1e15 ? std::round(raw * scale) / scale : raw;
+  m.t = a.at(kTime, i);  // t_k on h's decimal grid, as the kernel computed it
   m.x = pair(a, kX1, kX2, i);
   m.pd = pair(a, kPd1, kPd2, i);
   m.pr = pair(a, kPr1, kPr2, i);
@@ -106,10 +106,15 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchO
   }
   if (lane_runs.empty()) return out;
   LaneArrays a(kLanes);
-  std::vector<long> run_of(kLanes, -1), steps(kLanes, 0);
+  std::vector<long> run_of(kLanes, -1);
+  // A lane's sample k comes from stepLanes call number c0 + k, c0 the calls made when it took its
+  // run: its last sample (k = n) is in the lanes once c0 + n + 1 calls are made.
+  std::vector<long> end_calls(kLanes, std::numeric_limits<long>::max());
   std::vector<std::optional<MetricsAccumulator>> acc(kLanes);
   std::size_t next = 0, busy = 0;
+  long calls = 0;
   auto take = [&](std::size_t lane) {
+    end_calls[lane] = std::numeric_limits<long>::max();
     if (next == lane_runs.size()) {
       run_of[lane] = -1;
       clearLane(a, lane);
@@ -118,13 +123,17 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchO
     const Scenario& sc = runs[lane_runs[next]];
     loadLane(a, lane, sc);
     run_of[lane] = static_cast<long>(lane_runs[next]);
-    steps[lane] = stepCount(sc.sim.duration, sc.sim.step);
-    if (opts.metrics) acc[lane].emplace(sc);
+    end_calls[lane] = calls + stepCount(sc.sim.duration, sc.sim.step) + 1;
+    if (opts.metrics) {
+      acc[lane].emplace(sc);
+      loadLaneMetrics(a, lane, *acc[lane]);
+    }
     ++next, ++busy;
   };
   auto finish = [&](std::size_t lane, RunStatus status, std::string message) {
     RunMetrics& m = out[static_cast<std::size_t>(run_of[lane])];
     if (opts.metrics) {
+      acc[lane]->restore(laneMetricsState(a, lane));
       m = acc[lane]->finish(status, std::move(message));
     } else {
       m.status = status;
@@ -133,35 +142,42 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchO
     --busy;
     take(lane);
   };
+  auto soonest = [&] { return *std::min_element(end_calls.begin(), end_calls.end()); };
   // Padding lanes hold a finite copy of the first run, inactive.
   for (std::size_t lane = 0; lane < kLanes; ++lane) {
     loadLane(a, lane, runs[lane_runs.front()]);
     clearLane(a, lane);
   }
   for (std::size_t lane = 0; lane < kLanes; ++lane) take(lane);
-  // The samples of one step, gathered for every lane before any is read: the accumulator's
-  // packed loads of a sample then find it in the cache instead of stalling on the scalar stores
-  // that built it a moment earlier (store-to-load forwarding fails across store sizes).
-  std::vector<MetricSample> samples(kLanes);
+  long next_end = soonest();
+  // Each step: the kernel evaluates every lane (SIMD); a lane the kernel flags suspect gets the
+  // Simulator's divergence check (the diverged sample is not fed, as in runToEnd, and the lane
+  // takes its next run at once, fresh, so that the metrics pass skips it); the metrics pass feeds
+  // the sample to every other lane (SIMD); lanes at their last sample finish.
   while (busy > 0) {
-    stepLanes(a);
-    for (std::size_t lane = 0; lane < kLanes; ++lane)
-      if (run_of[lane] >= 0) samples[lane] = metricSampleOf(a, lane);
-    for (std::size_t lane = 0; lane < kLanes; ++lane) {
-      if (run_of[lane] < 0) continue;
-      const MetricSample& m = samples[lane];
-      if (m.step > 0 && a.at(kSuspect, lane) != 0.0) {
+    const bool suspect = stepLanes(a);
+    ++calls;
+    if (suspect) {
+      for (std::size_t lane = 0; lane < kLanes; ++lane) {
+        if (run_of[lane] < 0 || a.at(kSuspect, lane) == 0.0 || a.at(kK, lane) == 0.0) continue;
+        const MetricSample m = metricSampleOf(a, lane);
         const BatchSample s = batchSampleOf(a, lane, m);
         std::string message = divergenceMessage(m.t, s.joints, s.e, s.u, m.f);
-        if (!message.empty()) {  // the diverged sample is not fed, as in runToEnd
-          finish(lane, RunStatus::kDiverged, std::move(message));
-          continue;
-        }
+        if (!message.empty()) finish(lane, RunStatus::kDiverged, std::move(message));
       }
-      if (opts.metrics) acc[lane]->add(m);
-      if (opts.on_sample)
-        opts.on_sample(static_cast<std::size_t>(run_of[lane]), batchSampleOf(a, lane, m));
-      if (m.step >= steps[lane]) finish(lane, RunStatus::kOk, {});
+      next_end = soonest();
+    }
+    if (opts.metrics) feedLaneMetrics(a);
+    if (opts.on_sample) {
+      for (std::size_t lane = 0; lane < kLanes; ++lane)
+        if (run_of[lane] >= 0 && a.at(kFresh, lane) == 0.0)
+          opts.on_sample(static_cast<std::size_t>(run_of[lane]),
+                         batchSampleOf(a, lane, metricSampleOf(a, lane)));
+    }
+    if (calls == next_end) {
+      for (std::size_t lane = 0; lane < kLanes; ++lane)
+        if (end_calls[lane] == calls) finish(lane, RunStatus::kOk, {});
+      next_end = soonest();
     }
   }
   return out;

@@ -34,6 +34,8 @@ enum Field : int {
   kKe,
   kBe,
   kH,
+  kHalfH,   // 0.5 * h
+  kSixthH,  // h / 6.0
   kTScale,  // 10^d for h's d decimals (t_k = round(k h 10^d) / 10^d), 0 when d < 0
   kRMax,
   kRMin,  // the reach annulus, l1 + l2 − ε and |l1 − l2| + ε
@@ -85,6 +87,29 @@ enum Field : int {
   kContact,
   kOutOfReach,
   kSuspect,  // the divergence check must look at this lane
+  kTime,     // t_k on h's decimal grid, as Simulator::evaluate gives it
+  // The run metrics (lane_metrics.cpp): constants of the run, then MetricsState's figures.
+  kMWall,
+  kMN1,
+  kMN2,
+  kMPw1,
+  kMPw2,
+  kMKSeries,
+  kMHasContact,
+  kMFirstContact,
+  kMPeak,
+  kMImpact,
+  kMFinal,
+  kMPredicted,
+  kMOvershoot,
+  kMLosses,
+  kMMaxPen,
+  kMReach,
+  kMMaxTrack,
+  kMInContact,
+  kMSettleStarted,
+  kMSettleStartT,
+  kMLastOutside,
   kFieldCount
 };
 
@@ -114,7 +139,8 @@ class LaneArrays {
 
 // Advances every active lane one step (fresh lanes are only evaluated), runtime-dispatched to the
 // best SIMD target of the CPU. Lanes are independent: a lane's result never depends on the others.
-void stepLanes(LaneArrays& a);
+// Returns whether any active lane is suspect (kSuspect: the divergence check must look at it).
+bool stepLanes(LaneArrays& a);
 // The SIMD target stepLanes dispatches to, e.g. "AVX3".
 const char* laneTargetName();
 // The compiled targets this CPU supports, best first; restrict the dispatch to one ("" undoes).

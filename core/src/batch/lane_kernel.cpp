@@ -266,20 +266,26 @@ HWY_INLINE V load(const LaneArrays& a, Field f, size_t i) {
 HWY_INLINE M flag(const LaneArrays& a, Field f, size_t i) {
   return op::Ne(load(a, f, i), op::Zero(D()));
 }
-HWY_INLINE void store(LaneArrays& a, Field f, size_t i, M keep_old, V v) {
+// keep_old: nullptr when every lane takes the new value (the usual case: no idle lane).
+HWY_INLINE void store(LaneArrays& a, Field f, size_t i, const M* keep_old, V v) {
   const D d;
   double* p = a[f] + i;
   double* q = p + hn::Lanes(d);
-  hn::Store(hn::IfThenElse(keep_old.a, hn::Load(d, p), v.a), d, p);
-  hn::Store(hn::IfThenElse(keep_old.b, hn::Load(d, q), v.b), d, q);
+  if (keep_old) {
+    v.a = hn::IfThenElse(keep_old->a, hn::Load(d, p), v.a);
+    v.b = hn::IfThenElse(keep_old->b, hn::Load(d, q), v.b);
+  }
+  hn::Store(v.a, d, p);
+  hn::Store(v.b, d, q);
 }
 
 // Lanes [i, i + 2 Lanes): Simulator::step (plant, filter update, k + 1) for active lanes that are
-// not fresh, then Simulator::evaluate for every active lane.
-HWY_INLINE void stepVector(LaneArrays& a, size_t i) {
+// not fresh, then Simulator::evaluate for every active lane. Returns whether any active lane is
+// suspect.
+HWY_INLINE bool stepVector(LaneArrays& a, size_t i) {
   const D d;
   const M active = flag(a, kActive, i);
-  if (op::AllFalse(d, active)) return;
+  if (op::AllFalse(d, active)) return false;
   const M fresh = flag(a, kFresh, i);
   const M advance = op::AndNot(fresh, active);
   const M idle = op::Not(active);
@@ -299,7 +305,7 @@ HWY_INLINE void stepVector(LaneArrays& a, size_t i) {
     // 6. The plant over [t_k, t_k + h] with u_k held: RK4 (AnalyticPlant::advance).
     const Vec2 u = {load(a, kU1, i), load(a, kU2, i)};
     const Trig t0 = fromParts(load(a, kS1, i), load(a, kC1, i), load(a, kS2, i), load(a, kC2, i));
-    const V hh = op::Set(d, 0.5) * h;
+    const V hh = load(a, kHalfH, i);  // 0.5 * h, from the loader
     const Vec2 a1 = forwardDynamics(d, p, t0, qd, u);
     const Vec2 v2 = {qd.x + hh * a1.x, qd.y + hh * a1.y};
     const Vec2 a2 = forwardDynamics(d, p, shifted(d, t0, hh * qd.x, hh * qd.y, advance), v2, u);
@@ -307,7 +313,7 @@ HWY_INLINE void stepVector(LaneArrays& a, size_t i) {
     const Vec2 a3 = forwardDynamics(d, p, shifted(d, t0, hh * v2.x, hh * v2.y, advance), v3, u);
     const Vec2 v4 = {qd.x + h * a3.x, qd.y + h * a3.y};
     const Vec2 a4 = forwardDynamics(d, p, shifted(d, t0, h * v3.x, h * v3.y, advance), v4, u);
-    const V h6 = h / op::Set(d, 6.0);
+    const V h6 = load(a, kSixthH, i);  // h / 6.0, from the loader
     const V two = op::Set(d, 2.0);
     const Vec2 q1 = {q.x + h6 * (qd.x + two * v2.x + two * v3.x + v4.x),
                      q.y + h6 * (qd.y + two * v2.y + two * v3.y + v4.y)};
@@ -429,30 +435,35 @@ HWY_INLINE void stepVector(LaneArrays& a, size_t i) {
                       op::And(op::And(op::Lt(op::Abs(u.x), inf), op::Lt(op::Abs(u.y), inf)),
                               op::And(op::Lt(op::Abs(c.f1), inf), op::Lt(op::Abs(c.f2), inf)))));
 
+  const M* keep = op::AllFalse(d, idle) ? nullptr : &idle;  // idle lanes keep their fields
   const V one = op::Set(d, 1.0);
-  store(a, kQ1, i, idle, q.x), store(a, kQ2, i, idle, q.y);
-  store(a, kQd1, i, idle, qd.x), store(a, kQd2, i, idle, qd.y);
-  store(a, kE1, i, idle, e.x), store(a, kE2, i, idle, e.y);
-  store(a, kEd1, i, idle, ed.x), store(a, kEd2, i, idle, ed.y);
-  store(a, kK, i, idle, k);
-  store(a, kS1, i, idle, t.s1), store(a, kC1, i, idle, t.c1);
-  store(a, kS2, i, idle, t.s2), store(a, kC2, i, idle, t.c2);
-  store(a, kEdd1, i, idle, edd.x), store(a, kEdd2, i, idle, edd.y);
-  store(a, kU1, i, idle, u.x), store(a, kU2, i, idle, u.y);
-  store(a, kX1, i, idle, x.x), store(a, kX2, i, idle, x.y);
-  store(a, kPd1, i, idle, pd.x), store(a, kPd2, i, idle, pd.y);
-  store(a, kPr1, i, idle, pr.x), store(a, kPr2, i, idle, pr.y);
-  store(a, kF1, i, idle, c.f1), store(a, kF2, i, idle, c.f2);
-  store(a, kPen, i, idle, c.pen);
-  store(a, kContact, i, idle, op::IfThenElseZero(c.contact, one));
-  store(a, kOutOfReach, i, idle, op::IfThenElseZero(out_of_reach, one));
-  store(a, kSuspect, i, idle, op::IfThenElseZero(op::Not(fine), one));
-  store(a, kFresh, i, idle, op::Zero(d));
+  store(a, kQ1, i, keep, q.x), store(a, kQ2, i, keep, q.y);
+  store(a, kQd1, i, keep, qd.x), store(a, kQd2, i, keep, qd.y);
+  store(a, kE1, i, keep, e.x), store(a, kE2, i, keep, e.y);
+  store(a, kEd1, i, keep, ed.x), store(a, kEd2, i, keep, ed.y);
+  store(a, kK, i, keep, k);
+  store(a, kS1, i, keep, t.s1), store(a, kC1, i, keep, t.c1);
+  store(a, kS2, i, keep, t.s2), store(a, kC2, i, keep, t.c2);
+  store(a, kEdd1, i, keep, edd.x), store(a, kEdd2, i, keep, edd.y);
+  store(a, kU1, i, keep, u.x), store(a, kU2, i, keep, u.y);
+  store(a, kX1, i, keep, x.x), store(a, kX2, i, keep, x.y);
+  store(a, kPd1, i, keep, pd.x), store(a, kPd2, i, keep, pd.y);
+  store(a, kPr1, i, keep, pr.x), store(a, kPr2, i, keep, pr.y);
+  store(a, kF1, i, keep, c.f1), store(a, kF2, i, keep, c.f2);
+  store(a, kPen, i, keep, c.pen);
+  store(a, kContact, i, keep, op::IfThenElseZero(c.contact, one));
+  store(a, kOutOfReach, i, keep, op::IfThenElseZero(out_of_reach, one));
+  store(a, kSuspect, i, keep, op::IfThenElseZero(op::Not(fine), one));
+  store(a, kTime, i, keep, time);
+  store(a, kFresh, i, keep, op::Zero(d));
+  return !op::AllFalse(d, op::AndNot(fine, active));
 }
 
-void StepLanes(LaneArrays& a) {
+bool StepLanes(LaneArrays& a) {
   const size_t n = 2 * hn::Lanes(D());  // a pair of vectors
-  for (size_t i = 0; i < a.lanes(); i += n) stepVector(a, i);
+  bool suspect = false;
+  for (size_t i = 0; i < a.lanes(); i += n) suspect |= stepVector(a, i);
+  return suspect;
 }
 
 const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
@@ -464,7 +475,7 @@ HWY_AFTER_NAMESPACE();
 namespace implab::batch {
 HWY_EXPORT(StepLanes);
 HWY_EXPORT(TargetName);
-void stepLanes(LaneArrays& a) { HWY_DYNAMIC_DISPATCH(StepLanes)(a); }
+bool stepLanes(LaneArrays& a) { return HWY_DYNAMIC_DISPATCH(StepLanes)(a); }
 const char* laneTargetName() { return HWY_DYNAMIC_DISPATCH(TargetName)(); }
 
 namespace {

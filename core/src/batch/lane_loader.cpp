@@ -20,7 +20,7 @@ void loadLane(LaneArrays& a, std::size_t lane, const Scenario& sc) {
   const Eigen::Vector2d n = wallNormal(sc.wall.normal_deg);
   set(kWallOn, sc.wall.enabled ? 1.0 : 0.0), set(kWx, sc.wall.x), set(kWy, sc.wall.y);
   set(kN1, n(0)), set(kN2, n(1)), set(kKe, sc.wall.ke), set(kBe, sc.wall.be);
-  set(kH, sc.sim.step);
+  set(kH, sc.sim.step), set(kHalfH, 0.5 * sc.sim.step), set(kSixthH, sc.sim.step / 6.0);
   const int decimals = stepDecimals(sc.sim.step);  // t_k on h's decimal grid, as the Simulator's
   double scale = 1.0;  // 10^d, exact (a product of exact powers of ten below 1e22)
   for (int j = 0; j < decimals; ++j) scale *= 10.0;

@@ -9,15 +9,6 @@
 
 namespace implab {
 
-namespace {
-// Times are k·h sums, so "t ≥ 0.5 s" and "t ≤ t_c + 0.5 s" compare with this slack [s].
-constexpr double kTimeSlack = 1e-9;
-constexpr double kImpactWindow = 0.5;   // [s] after first contact
-constexpr double kTrackingStart = 0.5;  // [s]
-constexpr double kBandRelative = 0.02;
-constexpr double kBandFloor = 0.05;  // [N]
-}  // namespace
-
 MetricSample metricSample(const Snapshot& s) {
   MetricSample m;
   m.step = s.step;
@@ -103,45 +94,44 @@ double MetricsAccumulator::predicted(const Eigen::Vector2d& pd) const {
 void MetricsAccumulator::add(const MetricSample& s) {
   const double f = s.f.norm();
   const double f_pred = predicted(s.pd);
-  any_ = true;
-  last_t_ = s.t;
+  RunMetrics& m = st_.m;
 
-  m_.peak_force_n = std::max(m_.peak_force_n, f);
-  m_.final_force_n = f;
-  m_.predicted_force_n = f_pred;
-  m_.max_penetration_m = std::max(m_.max_penetration_m, s.penetration);
-  if (s.out_of_reach) ++reach_samples_;
+  m.peak_force_n = std::max(m.peak_force_n, f);
+  m.final_force_n = f;
+  m.predicted_force_n = f_pred;
+  m.max_penetration_m = std::max(m.max_penetration_m, s.penetration);
+  if (s.out_of_reach) ++st_.reach_samples;
   if (s.t >= kTrackingStart - kTimeSlack)
-    m_.max_tracking_error_m = std::max(m_.max_tracking_error_m, (s.x - s.pr).norm());
+    m.max_tracking_error_m = std::max(m.max_tracking_error_m, (s.x - s.pr).norm());
 
-  if (!m_.first_contact_s && s.contact) m_.first_contact_s = s.t;
-  if (m_.first_contact_s) {
-    const double t_c = *m_.first_contact_s;
-    if (s.t - t_c <= kImpactWindow + kTimeSlack) m_.impact_peak_n = std::max(m_.impact_peak_n, f);
-    m_.overshoot_n = std::max(m_.overshoot_n, f - f_pred);
-    if (in_contact_ && !s.contact) ++m_.contact_losses;
+  if (!m.first_contact_s && s.contact) m.first_contact_s = s.t;
+  if (m.first_contact_s) {
+    const double t_c = *m.first_contact_s;
+    if (s.t - t_c <= kImpactWindow + kTimeSlack) m.impact_peak_n = std::max(m.impact_peak_n, f);
+    m.overshoot_n = std::max(m.overshoot_n, f - f_pred);
+    if (st_.in_contact && !s.contact) ++m.contact_losses;
     // Settling: remember where the last unbroken in-band stretch began.
     const bool inside = std::abs(f - f_pred) <= std::max(kBandRelative * f_pred, kBandFloor);
     if (!inside) {
-      last_outside_ = true;
-    } else if (last_outside_ || !settle_started_) {
-      settle_start_t_ = s.t;
-      settle_started_ = true;
-      last_outside_ = false;
+      st_.last_outside = true;
+    } else if (st_.last_outside || !st_.settle_started) {
+      st_.settle_start_t = s.t;
+      st_.settle_started = true;
+      st_.last_outside = false;
     }
   }
-  in_contact_ = s.contact;
+  st_.in_contact = s.contact;
 }
 
 RunMetrics MetricsAccumulator::finish(RunStatus status, std::string message) const {
-  RunMetrics r = m_;
+  RunMetrics r = st_.m;
   r.status = status;
   r.message = std::move(message);
   r.final_error_n = r.final_force_n - r.predicted_force_n;
-  r.out_of_reach_s = static_cast<double>(reach_samples_) * h_;
+  r.out_of_reach_s = static_cast<double>(st_.reach_samples) * h_;
   r.settling_time_s.reset();
-  if (r.first_contact_s && settle_started_ && !last_outside_)
-    r.settling_time_s = settle_start_t_ - *r.first_contact_s;
+  if (r.first_contact_s && st_.settle_started && !st_.last_outside)
+    r.settling_time_s = st_.settle_start_t - *r.first_contact_s;
   return r;
 }
 
