@@ -91,8 +91,12 @@ void BM_Sweep50x50Slice(benchmark::State& state) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetLabel(batchTarget());
 }
-// 64 runs (one chunk) from the middle of the map: Kt ≈ 100 N/m, Ke from 100 to 1e5 N/m.
-BENCHMARK(BM_Sweep50x50Slice)->Args({1225, 64})->Unit(benchmark::kMillisecond);
+// 64 runs (one chunk) from the middle of the map: Kt ≈ 100 N/m, Ke from 100 to 1e5 N/m. The runs
+// are on runSweep's worker thread: the CPU time is the process's.
+BENCHMARK(BM_Sweep50x50Slice)
+    ->Args({1225, 64})
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace implab
