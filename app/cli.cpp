@@ -362,10 +362,7 @@ int measureCommand(MeasureArgs a) {
     return kExitDiverged;
   }
   try {
-    const std::string name = std::filesystem::path(a.out).filename().string();
-    // The record first, as for runs: the CSV never stands without its settings.
-    writeFileAtomically(recordPathFor(a.out), measurementRecord(m, name).dump(2) + "\n");
-    writeFileAtomically(a.out, bodeCsv(m));
+    writeMeasurement(a.out, m);  // the record first, then the CSV (as the GUI's Export)
 #ifdef IMPLAB_WITH_UI
     if (!a.plot.empty()) {
       auto qapp = ui::headlessApplication();

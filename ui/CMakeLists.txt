@@ -4,12 +4,14 @@ qt_add_library(implab_ui STATIC
   arm_view.cpp arm_view.h
   bode_figure.cpp bode_figure.h
   chart_style.cpp chart_style.h
+  energy_plot.cpp energy_plot.h
   export.cpp export.h
   figure.cpp figure.h
   frame_renderer.cpp frame_renderer.h
   help_overlay.cpp help_overlay.h
   labeled_slider.cpp labeled_slider.h
   main_window.cpp main_window.h
+  measure_dialog.cpp measure_dialog.h
   parameter_panel.cpp parameter_panel.h
   plot_panel.cpp plot_panel.h
   run_recorder.cpp run_recorder.h
@@ -19,7 +21,8 @@ qt_add_library(implab_ui STATIC
   video_export_dialog.cpp video_export_dialog.h
   video_recorder.cpp video_recorder.h
   timeline_bar.cpp timeline_bar.h
-  view_transform.h)
+  view_transform.h
+  zoom_chart_view.cpp zoom_chart_view.h)
 target_include_directories(implab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(implab_ui PUBLIC implab_core Qt6::Widgets Qt6::Charts Qt6::Svg
   PRIVATE implab_warnings)

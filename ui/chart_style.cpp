@@ -5,6 +5,8 @@
 #include <QtCharts/QLegend>
 #include <QtCharts/QLineSeries>
 #include <QtCharts/QValueAxis>
+#include <algorithm>
+#include <cmath>
 
 namespace implab::ui {
 
@@ -53,6 +55,33 @@ void applyChartTheme(QChart* chart, bool dark) {
     a->setGridLineColor(grid);
     a->setMinorGridLineColor(grid.lighter(dark ? 80 : 103));
     a->setLinePenColor(fg);
+  }
+}
+
+void setNiceRange(QValueAxis* axis, double lo, double hi) {
+  if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo)) return;
+  const double raw = (hi - lo) / 5.0;
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = 10 * p;
+  for (double m : {1.0, 2.0, 5.0})
+    if (m * p >= raw) {
+      step = m * p;
+      break;
+    }
+  // Fixed decimals from the step: Qt accumulates dynamic ticks, so %g would print the zero tick
+  // as -1.4e-17.
+  const int decimals = std::max(0, int(-std::floor(std::log10(step) + 1e-9)));
+  axis->setLabelFormat(QStringLiteral("%.%1f").arg(decimals));
+  // The interval before the range: a wide range with the old, fine interval would make Qt Charts
+  // build one item per tick (billions, when a force runs away before divergence is declared).
+  axis->setTickType(QValueAxis::TicksDynamic);
+  axis->setTickAnchor(0.0);
+  if (step > axis->tickInterval()) {
+    axis->setTickInterval(step);
+    axis->setRange(lo, hi);
+  } else {
+    axis->setRange(lo, hi);
+    axis->setTickInterval(step);
   }
 }
 

@@ -32,10 +32,12 @@
 
 #include "app_settings.h"
 #include "arm_view.h"
+#include "energy_plot.h"
 #include "export.h"
 #include "help_overlay.h"
 #include "implab/atomic_file.h"
 #include "implab/scenario_io.h"
+#include "measure_dialog.h"
 #include "parameter_panel.h"
 #include "plot_panel.h"
 #include "stability_panel.h"
@@ -104,12 +106,22 @@ void MainWindow::buildLayout() {
   banner_->hide();
   connect(reset, &QPushButton::clicked, this, [this] { runner_->reset(); });
 
-  // Beside the scene: the plots, and the sweep map as a second tab (View > Sweep map, Ctrl+M),
-  // so the sliders and the scene stay in view while the map fills in.
+  // Beside the scene: the plots, the energy plot (on the plots' time window) and the sweep map
+  // as tabs (View > Sweep map, Ctrl+M), so the sliders and the scene stay in view.
   sweep_ = new SweepPanel(this);
+  energy_ = new EnergyPlot(this);
   right_tabs_ = new QTabWidget(this);
   right_tabs_->addTab(plots_, tr("Plots"));
+  right_tabs_->addTab(energy_, tr("Energy"));
   right_tabs_->addTab(sweep_, tr("Sweep map"));
+  connect(plots_, &PlotPanel::windowChanged, energy_, [this](double s, bool whole) {
+    energy_->setWindowSeconds(s);
+    energy_->setWholeRun(whole);
+  });
+  connect(energy_, &EnergyPlot::windowChanged, plots_, [this](double s, bool whole) {
+    if (plots_->windowSeconds() != s) plots_->setWindowSeconds(s);
+    plots_->setWholeRun(whole);
+  });
   auto* split = new QSplitter(Qt::Horizontal, this);
   split->addWidget(view_);
   split->addWidget(right_tabs_);
@@ -264,10 +276,18 @@ void MainWindow::buildActions() {
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->addAction(fit);
   auto* sweep = act(tr("Sweep map / plots"), QKeySequence(Qt::CTRL | Qt::Key_M), [this] {
-    right_tabs_->setCurrentIndex(right_tabs_->currentWidget() == sweep_ ? 0 : 1);
+    right_tabs_->setCurrentWidget(right_tabs_->currentWidget() == sweep_
+                                      ? static_cast<QWidget*>(plots_)
+                                      : static_cast<QWidget*>(sweep_));
   });
   view->addAction(sweep);
+  auto* energy =
+      act(tr("Energy plot"), QKeySequence(Qt::CTRL | Qt::Key_G), [this] { showEnergyPlot(); });
+  view->addAction(energy);
   view->addAction(dark_action_);
+  QMenu* tools = menuBar()->addMenu(tr("&Tools"));
+  tools->addAction(act(tr("Measure impedance…"), QKeySequence(Qt::CTRL | Qt::Key_I),
+                       [this] { openMeasureDialog(); }));
   QMenu* helpm = menuBar()->addMenu(tr("&Help"));
   helpm->addAction(help);
 
@@ -317,6 +337,7 @@ bool MainWindow::loadScenario(const Scenario& sc, QString* error, std::vector<Ev
   }
   record_.clear();
   plots_->clear();
+  energy_->clear();
   timeline_->setPreviousBranch(false);
   view_->clearTrails();
   showScenario(sc);
@@ -350,6 +371,7 @@ void MainWindow::tick() {
   if (f.branch_k >= 0) {                  // the future after branch_k is now the previous branch
     record_.truncateAfter(f.branch_k);
     plots_->branchAt(record_.empty() ? 0.0 : record_.rows().back().t);
+    energy_->branchAt(record_.empty() ? 0.0 : record_.rows().back().t);
     timeline_->setPreviousBranch(plots_->hasPreviousBranch());
   }
   const std::vector<RunnerSample>& samples = f.samples;
@@ -365,13 +387,19 @@ void MainWindow::tick() {
     }
   }
   plots_->append(samples);
+  energy_->append(samples);
 
   const Snapshot& s = f.latest;
   const RunnerStatus& st = f.status;
   view_->setFrame(s, f.ghost);
   updateTimeline(f);
   plots_->setPaused(st.paused);
+  energy_->setPaused(st.paused);
+  stability_->setPassivity(s.energy);
   QChartView* refreshed = plots_->refreshNext();
+  // The energy plot only while it shows (its buffers fill all the same), every other frame.
+  const bool energy_shown = energy_->isVisible() && (++energy_frames_ % 2 == 0);
+  if (energy_shown) energy_->refresh();
   if (st.diverged) {
     banner_text_->setText(tr("The simulation stopped: %1").arg(QString::fromStdString(st.message)));
     banner_->show();
@@ -388,6 +416,8 @@ void MainWindow::tick() {
   // Paint now, so the frame time includes the drawing.
   view_->repaint();
   if (refreshed) refreshed->viewport()->repaint();
+  if (energy_shown)
+    for (QChartView* v : energy_->views()) v->viewport()->repaint();
   frame_ms_.push_back(frame.nsecsElapsed() * 1e-6);
   if (frame_ms_.size() > 100000) frame_ms_.erase(frame_ms_.begin(), frame_ms_.begin() + 50000);
   ++fps_frames_;
@@ -401,6 +431,7 @@ void MainWindow::updateTimeline(const RunnerFrame& f) {
   const RunnerStatus& st = f.status;
   timeline_->setRange(st.start_k, st.latest_k, st.position_k, runner_->scenario().sim.step);
   plots_->setCursor(st.scrubbed() ? std::optional<Snapshot>(f.latest) : std::nullopt);
+  energy_->setCursor(st.scrubbed() ? std::optional<Snapshot>(f.latest) : std::nullopt);
   if (st.scenario_serial != seen_scenario_serial_) {  // a seek: the panels show that time's values
     seen_scenario_serial_ = st.scenario_serial;
     showScenario(runner_->scenario());
@@ -438,6 +469,17 @@ void MainWindow::updateStatus(const RunnerStatus& st, const Snapshot& s) {
 
 void MainWindow::showSweepMap() const { right_tabs_->setCurrentWidget(sweep_); }
 
+void MainWindow::showEnergyPlot() const { right_tabs_->setCurrentWidget(energy_); }
+
+MeasureDialog* MainWindow::openMeasureDialog() {
+  // Non-modal: the run and the window stay usable while it measures a copy of the scenario.
+  if (!measure_) measure_ = new MeasureDialog([this] { return runner_->scenario(); }, this);
+  measure_->show();
+  measure_->raise();
+  measure_->activateWindow();
+  return measure_;
+}
+
 bool MainWindow::bannerVisible() const { return !banner_->isHidden(); }
 
 void MainWindow::setDark(bool dark) {
@@ -445,6 +487,7 @@ void MainWindow::setDark(bool dark) {
   dark_action_->setChecked(dark);
   view_->setDark(dark);
   plots_->setDark(dark);
+  energy_->setDark(dark);
   // The window's own palette follows, so panels and charts match.
   QPalette pal;
   if (dark) {

@@ -21,7 +21,9 @@ class QTimer;
 namespace implab::ui {
 
 class ArmView;
+class EnergyPlot;
 class HelpOverlay;
+class MeasureDialog;
 class ParameterPanel;
 class PlotPanel;
 class StabilityPanel;
@@ -69,6 +71,10 @@ class MainWindow : public QMainWindow {
   ArmView* armView() const { return view_; }
   ParameterPanel* parameters() const { return params_; }
   PlotPanel* plots() const { return plots_; }
+  EnergyPlot* energyPlot() const { return energy_; }
+  void showEnergyPlot() const;  // brings the energy plot's tab to the front
+  // Tools > Measure impedance…: shows the dialog (made at first use, kept for its last result).
+  MeasureDialog* openMeasureDialog();
   StabilityPanel* stability() const { return stability_; }
   SweepPanel* sweep() const { return sweep_; }
   void showSweepMap() const;  // brings the sweep map's tab to the front
@@ -105,8 +111,10 @@ class MainWindow : public QMainWindow {
   ParameterPanel* params_ = nullptr;
   StabilityPanel* stability_ = nullptr;
   SweepPanel* sweep_ = nullptr;
-  QTabWidget* right_tabs_ = nullptr;  // the plots and the sweep map
+  QTabWidget* right_tabs_ = nullptr;  // the plots, the energy plot and the sweep map
   PlotPanel* plots_ = nullptr;
+  EnergyPlot* energy_ = nullptr;
+  MeasureDialog* measure_ = nullptr;
   HelpOverlay* help_ = nullptr;
   TimelineBar* timeline_ = nullptr;
   QWidget* banner_ = nullptr;
@@ -124,6 +132,7 @@ class MainWindow : public QMainWindow {
   long last_trail_step_ = -1000000;
   QElapsedTimer fps_clock_;
   int fps_frames_ = 0;
+  long energy_frames_ = 0;
   double fps_ = 0.0;
   std::vector<double> frame_ms_;
 };

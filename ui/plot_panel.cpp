@@ -18,6 +18,7 @@
 
 #include "chart_style.h"
 #include "implab/stability.h"
+#include "zoom_chart_view.h"
 
 namespace implab::ui {
 
@@ -25,84 +26,6 @@ namespace {
 // Buckets per series and frame, each giving its min and max: about two points per pixel column
 // of a chart, which is all a screen can show; Qt Charts' cost grows with the points it strokes.
 constexpr int kBuckets = 300;
-
-// Ticks at round values (1, 2, 5 × 10^k) anchored at 0, about five per axis.
-void setNiceRange(QValueAxis* axis, double lo, double hi) {
-  if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo)) return;
-  const double raw = (hi - lo) / 5.0;
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = 10 * p;
-  for (double m : {1.0, 2.0, 5.0})
-    if (m * p >= raw) {
-      step = m * p;
-      break;
-    }
-  // Fixed decimals from the step: Qt accumulates dynamic ticks, so %g would print the zero tick
-  // as -1.4e-17.
-  const int decimals = std::max(0, int(-std::floor(std::log10(step) + 1e-9)));
-  axis->setLabelFormat(QStringLiteral("%.%1f").arg(decimals));
-  // The interval before the range: a wide range with the old, fine interval would make Qt Charts
-  // build one item per tick (billions, when a force runs away before divergence is declared).
-  axis->setTickType(QValueAxis::TicksDynamic);
-  axis->setTickAnchor(0.0);
-  if (step > axis->tickInterval()) {
-    axis->setTickInterval(step);
-    axis->setRange(lo, hi);
-  } else {
-    axis->setRange(lo, hi);
-    axis->setTickInterval(step);
-  }
-}
-
-// Zoom and pan only while paused (while running the window follows the data).
-class ChartView : public QChartView {
- public:
-  explicit ChartView(QChart* c, QWidget* parent) : QChartView(c, parent) {
-    setRenderHint(QPainter::Antialiasing, qEnvironmentVariableIsEmpty("IMPLAB_NO_AA"));
-    setMinimumHeight(150);
-  }
-  void setInteractive(bool on) {
-    interactive_ = on;
-    setRubberBand(on ? QChartView::RectangleRubberBand : QChartView::NoRubberBand);
-    if (!on) chart()->zoomReset();
-  }
-  bool interactive_ = false;
-
- protected:
-  void wheelEvent(QWheelEvent* e) override {
-    if (!interactive_) return;
-    chart()->zoom(e->angleDelta().y() > 0 ? 1.25 : 0.8);
-  }
-  // Shift+drag or the middle button pans; a plain drag draws the zoom rectangle.
-  void mousePressEvent(QMouseEvent* e) override {
-    panning_ =
-        interactive_ && (e->button() == Qt::MiddleButton ||
-                         (e->button() == Qt::LeftButton && (e->modifiers() & Qt::ShiftModifier)));
-    last_ = e->position();
-    if (!panning_) QChartView::mousePressEvent(e);
-  }
-  void mouseMoveEvent(QMouseEvent* e) override {
-    if (!panning_) return QChartView::mouseMoveEvent(e);
-    const QPointF d = e->position() - last_;
-    chart()->scroll(-d.x(), d.y());
-    last_ = e->position();
-  }
-  void mouseReleaseEvent(QMouseEvent* e) override {
-    if (panning_) {
-      panning_ = false;
-      return;
-    }
-    if (interactive_ && e->button() == Qt::RightButton) {
-      chart()->zoomReset();
-      return;
-    }
-    QChartView::mouseReleaseEvent(e);
-  }
-
- private:
-  bool panning_ = false;
-  QPointF last_;
-};
 }  // namespace
 
 PlotPanel::PlotPanel(const Options& opts, QWidget* parent) : QWidget(parent), opts_(opts) {
@@ -191,7 +114,7 @@ QChartView* PlotPanel::addChart(const QString& title, const QString& y_title,
     s->attachAxis(ax);
     s->attachAxis(ay);
   }
-  auto* v = new ChartView(c, this);
+  auto* v = new ZoomChartView(c, this);
   charts_.append(c);
   views_.append(v);
   return v;
@@ -276,19 +199,21 @@ void PlotPanel::clearPreviousBranch() {
 
 void PlotPanel::setPaused(bool paused) {
   paused_ = paused;
-  for (QChartView* v : views_) static_cast<ChartView*>(v)->setInteractive(paused);
+  for (QChartView* v : views_) static_cast<ZoomChartView*>(v)->setInteractive(paused);
 }
 
 void PlotPanel::setWholeRun(bool whole) {
   whole_run_ = whole;
   if (whole_box_ && whole_box_->isChecked() != whole) whole_box_->setChecked(whole);
   refresh();
+  emit windowChanged(window_s_, whole_run_);
 }
 
 void PlotPanel::setWindowSeconds(double s) {
   window_s_ = std::clamp(s, 1.0, kRecentSeconds);
   if (window_box_ && window_box_->value() != window_s_) window_box_->setValue(window_s_);
   refresh();
+  emit windowChanged(window_s_, whole_run_);
 }
 
 void PlotPanel::setTimeRange(double t0, double t1) {

@@ -72,6 +72,9 @@ class PlotPanel : public QWidget {
   QList<QChartView*> views() const { return views_; }
   size_t bufferedPoints() const { return recent_.size() + whole_.size(); }
 
+ signals:
+  void windowChanged(double seconds, bool whole);  // the window or whole-run setting changed
+
  private:
   struct Point {
     double t;

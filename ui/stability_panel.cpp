@@ -39,7 +39,17 @@ StabilityPanel::StabilityPanel(QWidget* parent) : QWidget(parent) {
   verdict_ = new QLabel(box);
   verdict_->setWordWrap(true);
   verdict_->setMargin(6);
-  grid->addWidget(verdict_, r, 0, 1, 2);
+  grid->addWidget(verdict_, r++, 0, 1, 2);
+  passivity_ = new QLabel(box);
+  passivity_->setWordWrap(true);
+  passivity_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  passivity_->setToolTip(
+      tr("Over the last %1 s, did the loop give out more energy than it held at the window's "
+         "start (by more than %2 mJ)? A sudden stiffening (Kt raised while pressed) does.")
+          .arg(kPassivityWindow)
+          .arg(1e3 * kPassivityTolerance));
+  grid->addWidget(passivity_, r, 0, 1, 2);
+  setPassivity(EnergyFigures{});
   root->addWidget(box);
 }
 
@@ -69,5 +79,21 @@ void StabilityPanel::setScenario(const Scenario& sc) {
   verdict_->setStyleSheet(
       QStringLiteral("color: white; background: %1; border-radius: 4px;").arg(colours[v]));
 }
+
+void StabilityPanel::setPassivity(const EnergyFigures& e) {
+  if (e.nonpassive_t == passivity_t_) return;  // once per change, not per frame
+  passivity_t_ = e.nonpassive_t;
+  if (e.nonpassive_t < 0.0) {
+    passivity_->setText(tr("Passivity: ok"));
+    passivity_->setStyleSheet("color: #1e8449; padding: 2px 6px;");
+  } else {
+    passivity_->setText(tr("Passivity: non-passive at t = %1 s").arg(e.nonpassive_t, 0, 'f', 4));
+    passivity_->setStyleSheet(
+        "color: white; background: #c0392b; border-radius: 4px; padding: 4px 6px; "
+        "font-weight: bold;");
+  }
+}
+
+QString StabilityPanel::passivityText() const { return passivity_->text(); }
 
 }  // namespace implab::ui

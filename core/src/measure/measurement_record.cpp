@@ -1,7 +1,10 @@
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 
+#include "implab/atomic_file.h"
 #include "implab/impedance_measurement.h"
+#include "implab/run_log.h"
 #include "implab/scenario_io.h"
 
 namespace implab {
@@ -87,6 +90,12 @@ nlohmann::ordered_json measurementRecord(const ImpedanceMeasurement& m,
   j["fit"] = fit;
   j["bode"] = {{"csv", csv_name}, {"achieved", "DFT of the simulated record"}};
   return j;
+}
+
+void writeMeasurement(const std::string& csv_path, const ImpedanceMeasurement& m) {
+  const std::string name = std::filesystem::path(csv_path).filename().string();
+  writeFileAtomically(recordPathFor(csv_path), measurementRecord(m, name).dump(2) + "\n");
+  writeFileAtomically(csv_path, bodeCsv(m));
 }
 
 }  // namespace implab

@@ -1,0 +1,157 @@
+// The energy plot and the passivity flag, offscreen: every drawn point is a recorded row's energy
+// figure (the decimation keeps the peaks), and a sudden stiffening (Kt 90 → 900 N/m while pressed
+// on the wall, energy.h) raises the flag in the plot and the stability panel at the time a
+// headless Simulator reports for the same change, while the paper run alone never does.
+#include "energy_plot.h"
+
+#include <gtest/gtest.h>
+
+#include <QtCharts/QAreaSeries>
+#include <QtCharts/QChartView>
+#include <QtCharts/QLineSeries>
+#include <cmath>
+#include <map>
+
+#include "implab/simulator.h"
+#include "main_window.h"
+#include "stability_panel.h"
+#include "window_fixture.h"
+
+namespace implab::ui {
+namespace {
+
+using test::settle;
+using Curve = EnergyPlot::Curve;
+
+void steps(MainWindow& w, long n) {
+  w.runner().stepBy(n);
+  settle(w);
+}
+
+// The figure a curve must show for a row, read from the row's own fields.
+double expected(Curve c, const Snapshot& s, double e0) {
+  const EnergyFigures& e = s.energy;
+  switch (c) {
+    case Curve::kArm: return s.kinetic + s.potential - e0;
+    case Curve::kWorkU: return e.work_u;
+    case Curve::kWorkContact: return e.work_contact;
+    case Curve::kBalance: return e.balance;
+    case Curve::kTargetSpring: return e.target_spring;
+    case Curve::kWallSpring: return e.wall_spring;
+    case Curve::kDissipatedDt: return e.dissipated_dt;
+    case Curve::kDissipatedBe: return e.dissipated_be;
+    case Curve::kContactPower: return e.contact_power;
+  }
+  return NAN;
+}
+
+TEST(EnergyPlot, SeriesAreTheRowsEnergyFiguresAndThePaperRunStaysPassive) {
+  auto w = test::makeWindow(/*paused=*/true);
+  w->showEnergyPlot();
+  steps(*w, 85000);  // 8.5 s: the approach, the impact and the press on the wall
+  EnergyPlot* plot = w->energyPlot();
+  plot->refresh();
+  const auto& rows = w->recorded();
+  ASSERT_EQ(rows.front().t, 0.0);
+  const double e0 = rows.front().kinetic + rows.front().potential;  // T₀ + V₀
+  std::map<double, const Snapshot*> by_t;
+  for (const Snapshot& s : rows) by_t[s.t] = &s;
+  const double t_end = rows.back().t, t_begin = std::max(0.0, t_end - plot->windowSeconds());
+
+  for (int i = 0; i < EnergyPlot::kCurves; ++i) {
+    const Curve c = Curve(i);
+    const QList<QPointF> pts = plot->series(c)->points();
+    ASSERT_GT(pts.size(), 300) << "curve " << i;  // a window's worth, decimated
+    double shown_max = -1e300, row_max = -1e300;
+    for (const QPointF& p : pts) {
+      const auto it = by_t.find(p.x());
+      ASSERT_NE(it, by_t.end()) << "curve " << i << ": no row at t = " << p.x();
+      // ΔE: the plot takes T₀ + V₀ from the balance's definition; the rest are the rows' figures.
+      if (c == Curve::kArm) {
+        EXPECT_NEAR(p.y(), expected(c, *it->second, e0), 1e-12) << "t = " << p.x();
+      } else {
+        EXPECT_EQ(p.y(), expected(c, *it->second, e0)) << "curve " << i << ", t = " << p.x();
+      }
+      shown_max = std::max(shown_max, p.y());
+    }
+    for (const Snapshot& s : rows)
+      if (s.t >= t_begin - 1e-9) row_max = std::max(row_max, expected(c, s, e0));
+    // The min/max decimation keeps the peak of the window (the impact's).
+    if (c != Curve::kArm) {
+      EXPECT_EQ(shown_max, row_max) << "curve " << i;
+    }
+    EXPECT_NEAR(pts.front().x(), t_begin, 0.01);
+    EXPECT_EQ(pts.back().x(), t_end);
+  }
+  // The run pressed on the wall: there is something in the wall's spring and at the contact.
+  EXPECT_GT(rows.back().energy.wall_spring, 0.0);
+  // The paper run alone never raises the flag.
+  for (const Snapshot& s : rows) ASSERT_FALSE(s.energy.nonpassive) << "t = " << s.t;
+  EXPECT_FALSE(plot->flagTime());
+  EXPECT_TRUE(plot->flagLine()->points().isEmpty());
+  EXPECT_EQ(w->stability()->passivityText(), "Passivity: ok");
+}
+
+TEST(EnergyPlot, AStiffeningRaisesTheFlagWhereCoreSaysInThePlotAndTheStabilityPanel) {
+  // Core's own account of the same change, headless: the paper to 8 s, Kt = 900 N/m, 0.3 s more.
+  const Scenario paper = builtinScenario("paper");
+  Scenario stiff = paper;
+  stiff.impedance.kt = Eigen::Vector2d(900.0, 900.0);
+  Simulator sim(paper);
+  while (sim.snapshot().t < 8.0 - 1e-9) ASSERT_TRUE(sim.step());
+  sim.setScenario(stiff);
+  while (sim.snapshot().t < 8.3 - 1e-9) ASSERT_TRUE(sim.step());
+  const double t_core = sim.snapshot().energy.nonpassive_t;
+  ASSERT_GT(t_core, 8.0);
+  ASSERT_LT(t_core, 8.0 + kPassivityWindow);
+
+  auto w = test::makeWindow(/*paused=*/true);
+  w->showEnergyPlot();
+  steps(*w, 80000);
+  EXPECT_EQ(w->stability()->passivityText(), "Passivity: ok");
+  ASSERT_TRUE(w->apply(stiff));  // a live change, as the Kt slider makes it
+  steps(*w, 3000);
+  EnergyPlot* plot = w->energyPlot();
+  plot->refresh();
+
+  ASSERT_TRUE(plot->flagTime());
+  EXPECT_EQ(*plot->flagTime(), t_core);
+  EXPECT_EQ(w->recorded().back().energy.nonpassive_t, t_core);
+  const QString at = QString::number(t_core, 'f', 4);
+  EXPECT_EQ(w->stability()->passivityText(), "Passivity: non-passive at t = " + at + " s");
+  EXPECT_EQ(plot->flagText(), "Passivity: non-passive at t = " + at + " s");
+  // The marked line stands at that time in every chart, named with it.
+  for (QChartView* v : plot->views()) {
+    QLineSeries* line = nullptr;
+    for (QAbstractSeries* s : v->chart()->series())
+      if (s->name().startsWith("non-passive at")) line = static_cast<QLineSeries*>(s);
+    ASSERT_NE(line, nullptr);
+    ASSERT_EQ(line->points().size(), 2);
+    EXPECT_EQ(line->points()[0].x(), t_core);
+    EXPECT_EQ(line->points()[1].x(), t_core);
+    EXPECT_EQ(line->name(), "non-passive at t = " + at + " s");
+  }
+  // The band covers the recorded steps where the condition fails, the first at t_core or later.
+  double first_flagged = -1.0;
+  for (const Snapshot& s : w->recorded())
+    if (s.energy.nonpassive) {
+      first_flagged = s.t;
+      break;
+    }
+  ASSERT_GE(first_flagged, t_core);
+  QAreaSeries* band = nullptr;
+  for (QAbstractSeries* s : plot->views().front()->chart()->series())
+    if (auto* a = qobject_cast<QAreaSeries*>(s)) band = a;
+  ASSERT_NE(band, nullptr);
+  ASSERT_FALSE(band->upperSeries()->points().isEmpty());
+  EXPECT_EQ(band->upperSeries()->points().front().x(), first_flagged);
+
+  // A reset starts a passive run again: the flag goes.
+  w->runner().reset();
+  steps(*w, 100);
+  EXPECT_EQ(w->stability()->passivityText(), "Passivity: ok");
+  EXPECT_FALSE(plot->flagTime());
+}
+
+}  // namespace
+}  // namespace implab::ui

@@ -1,0 +1,368 @@
+#include "energy_plot.h"
+
+#include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QPainter>
+#include <QVBoxLayout>
+#include <QtCharts/QAreaSeries>
+#include <QtCharts/QChart>
+#include <QtCharts/QLegend>
+#include <QtCharts/QLegendMarker>
+#include <QtCharts/QLineSeries>
+#include <QtCharts/QValueAxis>
+#include <algorithm>
+#include <cmath>
+
+#include "chart_style.h"
+#include "implab/energy.h"
+#include "zoom_chart_view.h"
+
+namespace implab::ui {
+
+namespace {
+constexpr int kBuckets = 300;  // as the plot panel's: about two points per pixel column
+const QColor kFlagColour("#c0392b");
+
+struct CurveStyle {
+  const char* name;
+  QColor colour;
+  Qt::PenStyle style;
+  double width;
+};
+// Okabe–Ito based: distinguishable with the common colour-vision deficiencies.
+const CurveStyle kStyles[EnergyPlot::kCurves] = {
+    {"ΔE arm = T + V − (T₀ + V₀)", QColor("#2c3e50"), Qt::SolidLine, 2.2},
+    {"W_u = ∫uᵀθ̇ dt (joint torques)", QColor("#0072b2"), Qt::SolidLine, 1.6},
+    {"W_f = ∫fᵀẊ dt (through the contact)", QColor("#d55e00"), Qt::SolidLine, 1.6},
+    {"balance B = ΔE − W_u + W_f", QColor("#009e73"), Qt::SolidLine, 1.6},
+    {"½ Kt |e|² (target spring)", QColor("#0072b2"), Qt::SolidLine, 2.0},
+    {"½ Ke δ² (wall)", QColor("#e69f00"), Qt::SolidLine, 2.0},
+    {"dissipated in Dt", QColor("#cc79a7"), Qt::SolidLine, 1.6},
+    {"dissipated in Be", QColor("#56b4e9"), Qt::SolidLine, 1.6},
+    {"fᵀẊ", QColor("#c0392b"), Qt::SolidLine, 1.6},
+};
+
+QValueAxis* axisOf(QChart* c, Qt::Orientation o) {
+  return static_cast<QValueAxis*>(c->axes(o).front());
+}
+}  // namespace
+
+EnergyPlot::EnergyPlot(QWidget* parent) : QWidget(parent) {
+  auto* root = new QVBoxLayout(this);
+  root->setContentsMargins(0, 0, 0, 0);
+  root->setSpacing(2);
+  auto* bar = new QHBoxLayout;
+  bar->addWidget(new QLabel(tr("Window"), this));
+  window_box_ = new QDoubleSpinBox(this);
+  window_box_->setRange(1, kRecentSeconds);
+  window_box_->setValue(window_s_);
+  window_box_->setSuffix(" s");
+  window_box_->setDecimals(0);
+  bar->addWidget(window_box_);
+  whole_box_ = new QCheckBox(tr("whole run"), this);
+  bar->addWidget(whole_box_);
+  flag_label_ = new QLabel(this);
+  flag_label_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  bar->addWidget(flag_label_, 1);
+  root->addLayout(bar);
+  cursor_label_ = new QLabel(this);
+  cursor_label_->setStyleSheet("color: #b9770e;");
+  cursor_label_->hide();
+  root->addWidget(cursor_label_);
+  connect(window_box_, &QDoubleSpinBox::valueChanged, this, &EnergyPlot::setWindowSeconds);
+  connect(whole_box_, &QCheckBox::toggled, this, &EnergyPlot::setWholeRun);
+
+  for (int i = 0; i < kCurves; ++i)
+    series_[i] = makeSeries(QString::fromUtf8(kStyles[i].name), kStyles[i].colour, kStyles[i].style,
+                            kStyles[i].width);
+  using C = Curve;
+  addChart(tr("Energy balance of the arm"), tr("energy [J]"),
+           {int(C::kArm), int(C::kWorkU), int(C::kWorkContact), int(C::kBalance)});
+  addChart(
+      tr("Energy stored and dissipated"), tr("energy [J]"),
+      {int(C::kTargetSpring), int(C::kWallSpring), int(C::kDissipatedDt), int(C::kDissipatedBe)});
+  addChart(tr("Power at the contact (arm on its surroundings)"), tr("power [W]"),
+           {int(C::kContactPower)});
+  root->addWidget(views_[0], 4);
+  root->addWidget(views_[1], 4);
+  root->addWidget(views_[2], 3);
+  updateFlag();
+  setDark(false);
+}
+
+void EnergyPlot::addChart(const QString& title, const QString& y_title, const QList<int>& curves) {
+  QChart* c = makeChart(title);
+  QValueAxis* ax = makeAxis(tr("t [s]"));
+  QValueAxis* ay = makeAxis(y_title);
+  c->addAxis(ax, Qt::AlignBottom);
+  c->addAxis(ay, Qt::AlignLeft);
+  auto attach = [&](QAbstractSeries* s) {
+    c->addSeries(s);
+    s->attachAxis(ax);
+    s->attachAxis(ay);
+  };
+  // The band under the curves, the curves, then the lines on top.
+  auto* upper = new QLineSeries(c);
+  auto* lower = new QLineSeries(c);
+  auto* band = new QAreaSeries(upper, lower);
+  band->setName(tr("non-passive"));
+  QColor fill = kFlagColour;
+  fill.setAlpha(45);
+  band->setBrush(fill);
+  band->setPen(Qt::NoPen);
+  attach(band);
+  flag_bands_.append(band);
+  for (int i : curves) attach(series_[i]);
+  QLineSeries* flag = makeSeries(tr("non-passive"), kFlagColour, Qt::DashLine, 2.0);
+  attach(flag);
+  flag_lines_.append(flag);
+  QLineSeries* cursor = makeSeries(QStringLiteral("cursor"), QColor("#f5b041"), Qt::SolidLine, 1.5);
+  attach(cursor);
+  cursor_lines_.append(cursor);
+  for (QLegendMarker* m : c->legend()->markers())
+    if (m->series() == cursor || m->series() == band) m->setVisible(false);
+  c->legend()->setFont(QFont(c->legend()->font().family(), 8));
+  auto* v = new ZoomChartView(c, this);
+  v->setMinimumHeight(120);
+  charts_.append(c);
+  views_.append(v);
+  chart_curves_.append(curves);
+}
+
+double EnergyPlot::value(Curve c, const Snapshot& s) const {
+  const EnergyFigures& e = s.energy;
+  switch (c) {
+    case Curve::kArm: return s.kinetic + s.potential - initial_energy_;
+    case Curve::kWorkU: return e.work_u;
+    case Curve::kWorkContact: return e.work_contact;
+    case Curve::kBalance: return e.balance;
+    case Curve::kTargetSpring: return e.target_spring;
+    case Curve::kWallSpring: return e.wall_spring;
+    case Curve::kDissipatedDt: return e.dissipated_dt;
+    case Curve::kDissipatedBe: return e.dissipated_be;
+    case Curve::kContactPower: return e.contact_power;
+  }
+  return 0.0;
+}
+
+void EnergyPlot::append(const std::vector<RunnerSample>& samples) {
+  for (const RunnerSample& r : samples) {
+    const Snapshot& s = r.main;
+    if (!recent_.empty() && s.t < recent_.back().t) clear();  // a reset: start over
+    if (!have_initial_) {
+      // T₀ + V₀ from the balance's definition, B = T + V − (T₀ + V₀) − W_u + W_f: exact at t = 0
+      // and right whichever sample the plot starts from.
+      const EnergyFigures& e = s.energy;
+      initial_energy_ = s.kinetic + s.potential - e.work_u + e.work_contact - e.balance;
+      have_initial_ = true;
+    }
+    Point p{s.t, {}, s.energy.nonpassive};
+    for (int i = 0; i < kCurves; ++i) p.v[i] = value(Curve(i), s);
+    recent_.push_back(p);
+    if (whole_.empty() || p.t >= whole_.back().t + whole_period_ - 1e-9) whole_.push_back(p);
+    if (s.energy.nonpassive_t >= 0.0)
+      flag_t_ = s.energy.nonpassive_t;
+    else
+      flag_t_.reset();
+  }
+  while (!recent_.empty() && recent_.back().t - recent_.front().t > kRecentSeconds)
+    recent_.pop_front();
+  if (whole_.size() > kMaxWholeRunPoints) {  // keep every other point, and sample half as often
+    std::deque<Point> thin;
+    for (size_t i = 0; i < whole_.size(); i += 2) thin.push_back(whole_[i]);
+    whole_.swap(thin);
+    whole_period_ *= 2;
+  }
+  if (!samples.empty()) updateFlag();
+}
+
+void EnergyPlot::clear() {
+  recent_.clear();
+  whole_.clear();
+  whole_period_ = 0.01;
+  have_initial_ = false;
+  flag_t_.reset();
+  updateFlag();
+}
+
+void EnergyPlot::branchAt(double t) {
+  while (!recent_.empty() && recent_.back().t > t) recent_.pop_back();
+  while (!whole_.empty() && whole_.back().t > t) whole_.pop_back();
+  // The flag belongs to the future just abandoned if it came after t.
+  if (flag_t_ && *flag_t_ > t) flag_t_.reset();
+  updateFlag();
+}
+
+void EnergyPlot::setCursor(const std::optional<Snapshot>& at) {
+  cursor_ = at;
+  cursor_label_->setVisible(bool(at));
+  if (!at) return;
+  const EnergyFigures& e = at->energy;
+  cursor_label_->setText(
+      tr("at t = %1 s:  ΔE = %2 J,  W_u = %3 J,  B = %4 J,  ½Kt|e|² = %5 J,  ½Keδ² = %6 J,  "
+         "fᵀẊ = %7 W")
+          .arg(at->t, 0, 'f', 4)
+          .arg(value(Curve::kArm, *at), 0, 'g', 5)
+          .arg(e.work_u, 0, 'g', 5)
+          .arg(e.balance, 0, 'g', 3)
+          .arg(e.target_spring, 0, 'g', 4)
+          .arg(e.wall_spring, 0, 'g', 4)
+          .arg(e.contact_power, 0, 'g', 4));
+}
+
+QString EnergyPlot::flagText() const {
+  if (!flag_t_) return tr("Passivity: ok");
+  return tr("Passivity: non-passive at t = %1 s").arg(*flag_t_, 0, 'f', 4);
+}
+
+void EnergyPlot::updateFlag() {
+  if (flag_t_) {
+    flag_label_->setText(tr("<b>%1</b> — the loop gave out more energy than it held over %2 s")
+                             .arg(flagText().toHtmlEscaped())
+                             .arg(kPassivityWindow));
+    flag_label_->setStyleSheet(QStringLiteral("color: %1;").arg(kFlagColour.name()));
+    for (QLineSeries* l : flag_lines_)
+      l->setName(tr("non-passive at t = %1 s").arg(*flag_t_, 0, 'f', 4));
+  } else {
+    flag_label_->setText(flagText());
+    flag_label_->setStyleSheet(dark_ ? "color: #82e0aa;" : "color: #1e8449;");
+  }
+  for (int c = 0; c < charts_.size(); ++c) {
+    // The flag's legend entry only while there is one, and once (in the first chart).
+    for (QLegendMarker* m : charts_[c]->legend()->markers(flag_lines_[c]))
+      m->setVisible(flag_t_.has_value() && c == 0);
+  }
+}
+
+void EnergyPlot::setPaused(bool paused) {
+  paused_ = paused;
+  for (QChartView* v : views_) static_cast<ZoomChartView*>(v)->setInteractive(paused);
+}
+
+void EnergyPlot::setWholeRun(bool whole) {
+  if (whole == whole_run_) return;
+  whole_run_ = whole;
+  if (whole_box_->isChecked() != whole) whole_box_->setChecked(whole);
+  refresh();
+  emit windowChanged(window_s_, whole_run_);
+}
+
+void EnergyPlot::setWindowSeconds(double s) {
+  const double w = std::clamp(s, 1.0, kRecentSeconds);
+  if (w == window_s_) return;
+  window_s_ = w;
+  if (window_box_->value() != window_s_) window_box_->setValue(window_s_);
+  refresh();
+  emit windowChanged(window_s_, whole_run_);
+}
+
+void EnergyPlot::setDark(bool dark) {
+  dark_ = dark;
+  for (QChart* c : charts_) applyChartTheme(c, dark);
+  updateFlag();
+}
+
+void EnergyPlot::refresh() {
+  // While paused the user may have zoomed: leave the axes alone then.
+  if (paused_ && !charts_.isEmpty() && charts_.front()->isZoomed()) return;
+  const std::deque<Point>& pts = (whole_run_ && !whole_.empty()) ? whole_ : recent_;
+  if (pts.empty()) {
+    for (QLineSeries* s : series_) s->clear();
+    return;
+  }
+  double t1 = pts.back().t;
+  // Scrubbed back beyond the window: the window moves to show the cursor (as the plot panel's).
+  if (!whole_run_ && cursor_ && cursor_->t < t1 - 0.9 * window_s_)
+    t1 = std::max(pts.front().t + window_s_, cursor_->t + 0.5 * window_s_);
+  const double t0 = whole_run_ ? pts.front().t : std::max(pts.front().t, t1 - window_s_);
+  t1 = std::max(t1, t0 + 1e-3);
+  fill(pts, t0, t1);
+}
+
+void EnergyPlot::fill(const std::deque<Point>& pts, double t0, double t1) {
+  // Buckets of equal time from the first point at or after t0; each gives its minimum and
+  // maximum in time order (exact samples), so peaks (impacts, the flag's burst) survive.
+  QList<QPointF> out[kCurves];
+  double lo[kCurves], hi[kCurves];
+  std::fill(std::begin(lo), std::end(lo), 1e300);
+  std::fill(std::begin(hi), std::end(hi), -1e300);
+  struct Span {
+    double a, b;
+  };
+  std::vector<Span> flagged;
+  const double bucket = (t1 - t0) / kBuckets;
+  auto it = std::lower_bound(pts.begin(), pts.end(), t0,
+                             [](const Point& p, double t) { return p.t < t; });
+  while (it != pts.end() && it->t <= t1) {
+    const double end = t0 + (std::floor((it->t - t0) / bucket) + 1) * bucket;
+    auto stop = std::next(it);  // at least one point per bucket, whatever the round-off
+    while (stop != pts.end() && stop->t < end) ++stop;
+    for (int i = 0; i < kCurves; ++i) {
+      auto l = it, h = it;
+      for (auto p = it; p != stop; ++p) {
+        if (p->v[i] < l->v[i]) l = p;
+        if (p->v[i] > h->v[i]) h = p;
+      }
+      const Point& a = l->t <= h->t ? *l : *h;
+      const Point& b = l->t <= h->t ? *h : *l;
+      out[i].append({a.t, a.v[i]});
+      if (&a != &b) out[i].append({b.t, b.v[i]});
+      lo[i] = std::min(lo[i], l->v[i]);
+      hi[i] = std::max(hi[i], h->v[i]);
+    }
+    for (auto p = it; p != stop; ++p) {
+      if (!p->nonpassive) continue;
+      if (!flagged.empty() && p->t - flagged.back().b <= 2 * bucket)
+        flagged.back().b = p->t;
+      else
+        flagged.push_back({p->t, p->t});
+    }
+    it = stop;
+  }
+  for (int i = 0; i < kCurves; ++i) series_[i]->replace(out[i]);
+
+  for (int c = 0; c < charts_.size(); ++c) {
+    double ylo = 1e300, yhi = -1e300;
+    for (int i : chart_curves_[c]) {
+      ylo = std::min(ylo, lo[i]);
+      yhi = std::max(yhi, hi[i]);
+    }
+    if (ylo > yhi) ylo = yhi = 0.0;
+    const double min_span = c == 2 ? 1e-3 : 1e-4;  // [W], [J]: flat curves stay flat
+    const double span = std::max(yhi - ylo, min_span), mid = 0.5 * (ylo + yhi);
+    QValueAxis* ay = axisOf(charts_[c], Qt::Vertical);
+    setNiceRange(axisOf(charts_[c], Qt::Horizontal), t0, t1);
+    setNiceRange(ay, mid - 0.55 * span, mid + 0.55 * span);
+    const double y0 = ay->min(), y1 = ay->max();
+    // The flag: a vertical line at its time, and the band over the failing steps.
+    if (flag_t_ && *flag_t_ >= t0 && *flag_t_ <= t1)
+      flag_lines_[c]->replace(QList<QPointF>{{*flag_t_, y0}, {*flag_t_, y1}});
+    else
+      flag_lines_[c]->clear();
+    QList<QPointF> upper, lower;
+    for (const Span& s : flagged) {
+      const double b = std::max(s.b, s.a + 0.002 * (t1 - t0));  // visible however short
+      upper << QPointF(s.a, y0) << QPointF(s.a, y1) << QPointF(b, y1) << QPointF(b, y0);
+    }
+    if (!upper.isEmpty()) lower << QPointF(t0, y0) << QPointF(t1, y0);
+    flag_bands_[c]->upperSeries()->replace(upper);
+    flag_bands_[c]->lowerSeries()->replace(lower);
+    if (cursor_)
+      cursor_lines_[c]->replace(QList<QPointF>{{cursor_->t, y0}, {cursor_->t, y1}});
+    else
+      cursor_lines_[c]->clear();
+  }
+}
+
+void EnergyPlot::renderTo(QPainter* painter, const QRectF& target) {
+  const int n = views_.size();
+  const double h = target.height() / std::max(1, n);
+  for (int i = 0; i < n; ++i) {
+    const QRectF r(target.x(), target.y() + i * h, target.width(), h);
+    views_[i]->render(painter, r, views_[i]->viewport()->rect());
+  }
+}
+
+}  // namespace implab::ui

@@ -1,0 +1,113 @@
+// The energy strip plot (Qt Charts): the energy account of the run (core's energy.h) against
+// time, beside the other plots and on the same time window.
+//   Arm           ΔE = T + V − (T₀ + V₀) of the arm, the work of the joint torques W_u = ∫uᵀθ̇ dt,
+//                 the work through the contact W_f = ∫fᵀẊ dt and the running balance
+//                 B = ΔE − W_u + W_f (zero up to the integrator's error) [J]
+//   Stored, lost  ½ Σ Kt e² in the target spring, ½ Ke δ² in the wall, the energy dissipated in
+//                 Dt and in Be so far [J]
+//   Contact power fᵀẊ [W]
+// When the passivity observer fires (EnergyFigures::nonpassive_t ≥ 0), a red vertical line at that
+// time in every chart, a shaded band over the steps where the condition fails, and a label.
+//
+// Follows the plot panel's conventions (plot_panel.h): samples arrive in batches (append), the
+// charts are redrawn by refresh() with one replace() per series over a min/max-decimated window
+// (about two points per pixel column; each drawn point is a sample's exact value), a scrolling
+// window of the last N seconds or the whole run, zoom while paused, a cursor at the scrubbed
+// position. The main window keeps the window in step with the plot panel's (windowChanged).
+#pragma once
+
+#include <QWidget>
+#include <deque>
+#include <optional>
+#include <vector>
+
+#include "implab/sim_runner.h"
+
+class QAreaSeries;
+class QChart;
+class QChartView;
+class QCheckBox;
+class QDoubleSpinBox;
+class QLabel;
+class QLineSeries;
+
+namespace implab::ui {
+
+class EnergyPlot : public QWidget {
+  Q_OBJECT
+ public:
+  static constexpr double kRecentSeconds = 120.0;
+  static constexpr size_t kMaxWholeRunPoints = 200000;
+
+  // What a curve shows, for tests and the legend (the series' names are the labels).
+  enum class Curve {
+    kArm,           // ΔE = T + V − (T₀ + V₀) [J]
+    kWorkU,         // W_u [J]
+    kWorkContact,   // W_f [J]
+    kBalance,       // B [J]
+    kTargetSpring,  // ½ Σ Kt e² [J]
+    kWallSpring,    // ½ Ke δ² [J]
+    kDissipatedDt,  // [J]
+    kDissipatedBe,  // [J]
+    kContactPower,  // fᵀẊ [W]
+  };
+  static constexpr int kCurves = 9;
+
+  explicit EnergyPlot(QWidget* parent = nullptr);
+
+  void append(const std::vector<RunnerSample>& samples);
+  void clear();
+  void branchAt(double t);  // the points after t are dropped (a branch of the timeline)
+  void setCursor(const std::optional<Snapshot>& at);
+  void refresh();
+  void setPaused(bool paused);
+  void setWholeRun(bool whole);
+  void setWindowSeconds(double s);
+  double windowSeconds() const { return window_s_; }
+  bool wholeRun() const { return whole_run_; }
+  void setDark(bool dark);
+
+  QLineSeries* series(Curve c) const { return series_[int(c)]; }
+  // The value a curve shows for a snapshot (ΔE needs the run's T₀ + V₀, from its first sample).
+  double value(Curve c, const Snapshot& s) const;
+  // The passivity flag as shown: the time of the marked line, nullopt when none.
+  std::optional<double> flagTime() const { return flag_t_; }
+  QString flagText() const;
+  QLineSeries* flagLine() const { return flag_lines_.front(); }
+  QList<QChartView*> views() const { return views_; }
+  void renderTo(QPainter* painter, const QRectF& target);
+
+ signals:
+  void windowChanged(double seconds, bool whole);
+
+ private:
+  struct Point {
+    double t;
+    double v[kCurves];
+    bool nonpassive;
+  };
+  void addChart(const QString& title, const QString& y_title, const QList<int>& curves);
+  void fill(const std::deque<Point>& pts, double t0, double t1);
+  void updateFlag();
+
+  std::deque<Point> recent_, whole_;
+  double whole_period_ = 0.01;   // [s] between whole-run points
+  double initial_energy_ = 0.0;  // T₀ + V₀ of the run [J]
+  bool have_initial_ = false;
+  std::optional<double> flag_t_;  // [s]
+  std::optional<Snapshot> cursor_;
+  double window_s_ = 10.0;
+  bool whole_run_ = false, paused_ = false, dark_ = false;
+  QLineSeries* series_[kCurves] = {};
+  QList<QChart*> charts_;
+  QList<QChartView*> views_;
+  QList<QList<int>> chart_curves_;
+  QList<QLineSeries*> flag_lines_, cursor_lines_;  // one per chart
+  QList<QAreaSeries*> flag_bands_;                 // one per chart
+  QLabel* flag_label_ = nullptr;
+  QLabel* cursor_label_ = nullptr;
+  QCheckBox* whole_box_ = nullptr;
+  QDoubleSpinBox* window_box_ = nullptr;
+};
+
+}  // namespace implab::ui

@@ -1,0 +1,52 @@
+#include "zoom_chart_view.h"
+
+#include <QMouseEvent>
+#include <QWheelEvent>
+
+namespace implab::ui {
+
+ZoomChartView::ZoomChartView(QChart* c, QWidget* parent) : QChartView(c, parent) {
+  setRenderHint(QPainter::Antialiasing, qEnvironmentVariableIsEmpty("IMPLAB_NO_AA"));
+  setMinimumHeight(150);
+}
+
+void ZoomChartView::setInteractive(bool on) {
+  interactive_ = on;
+  setRubberBand(on ? QChartView::RectangleRubberBand : QChartView::NoRubberBand);
+  if (!on) chart()->zoomReset();
+}
+
+void ZoomChartView::wheelEvent(QWheelEvent* e) {
+  if (!interactive_) return;
+  chart()->zoom(e->angleDelta().y() > 0 ? 1.25 : 0.8);
+}
+
+// Shift+drag or the middle button pans; a plain drag draws the zoom rectangle.
+void ZoomChartView::mousePressEvent(QMouseEvent* e) {
+  panning_ =
+      interactive_ && (e->button() == Qt::MiddleButton ||
+                       (e->button() == Qt::LeftButton && (e->modifiers() & Qt::ShiftModifier)));
+  last_ = e->position();
+  if (!panning_) QChartView::mousePressEvent(e);
+}
+
+void ZoomChartView::mouseMoveEvent(QMouseEvent* e) {
+  if (!panning_) return QChartView::mouseMoveEvent(e);
+  const QPointF d = e->position() - last_;
+  chart()->scroll(-d.x(), d.y());
+  last_ = e->position();
+}
+
+void ZoomChartView::mouseReleaseEvent(QMouseEvent* e) {
+  if (panning_) {
+    panning_ = false;
+    return;
+  }
+  if (interactive_ && e->button() == Qt::RightButton) {
+    chart()->zoomReset();
+    return;
+  }
+  QChartView::mouseReleaseEvent(e);
+}
+
+}  // namespace implab::ui

@@ -1,0 +1,28 @@
+// A chart view that zooms and pans only while the run is paused (while running, the plots' time
+// window follows the data): drag a rectangle or turn the wheel to zoom, Shift+drag or the middle
+// button to pan, right-click to reset. Used by every live plot (plot_panel.h, energy_plot.h).
+#pragma once
+
+#include <QtCharts/QChartView>
+
+namespace implab::ui {
+
+class ZoomChartView : public QChartView {
+ public:
+  explicit ZoomChartView(QChart* c, QWidget* parent);
+  void setInteractive(bool on);
+  bool interactive() const { return interactive_; }
+
+ protected:
+  void wheelEvent(QWheelEvent* e) override;
+  void mousePressEvent(QMouseEvent* e) override;
+  void mouseMoveEvent(QMouseEvent* e) override;
+  void mouseReleaseEvent(QMouseEvent* e) override;
+
+ private:
+  bool interactive_ = false;
+  bool panning_ = false;
+  QPointF last_;
+};
+
+}  // namespace implab::ui
