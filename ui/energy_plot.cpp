@@ -33,11 +33,11 @@ struct CurveStyle {
 };
 // Okabe–Ito based: distinguishable with the common colour-vision deficiencies.
 const CurveStyle kStyles[EnergyPlot::kCurves] = {
-    {"ΔE arm = T + V − (T₀ + V₀)", QColor("#2c3e50"), Qt::SolidLine, 2.2},
-    {"W_u = ∫uᵀθ̇ dt (joint torques)", QColor("#0072b2"), Qt::SolidLine, 1.6},
-    {"W_f = ∫fᵀẊ dt (through the contact)", QColor("#d55e00"), Qt::SolidLine, 1.6},
-    {"balance B = ΔE − W_u + W_f", QColor("#009e73"), Qt::SolidLine, 1.6},
-    {"½ Kt |e|² (target spring)", QColor("#0072b2"), Qt::SolidLine, 2.0},
+    {"ΔE = T + V − E₀", QColor("#2c3e50"), Qt::SolidLine, 1.4},
+    {"W_u = ∫uᵀθ̇ dt", QColor("#56b4e9"), Qt::SolidLine, 4.0},  // wide: ΔE runs along it
+    {"W_f = ∫fᵀẊ dt", QColor("#d55e00"), Qt::SolidLine, 1.6},
+    {"balance B", QColor("#009e73"), Qt::SolidLine, 1.6},
+    {"½ Kt |e|²", QColor("#0072b2"), Qt::SolidLine, 2.0},
     {"½ Ke δ² (wall)", QColor("#e69f00"), Qt::SolidLine, 2.0},
     {"dissipated in Dt", QColor("#cc79a7"), Qt::SolidLine, 1.6},
     {"dissipated in Be", QColor("#56b4e9"), Qt::SolidLine, 1.6},
@@ -63,10 +63,17 @@ EnergyPlot::EnergyPlot(QWidget* parent) : QWidget(parent) {
   bar->addWidget(window_box_);
   whole_box_ = new QCheckBox(tr("whole run"), this);
   bar->addWidget(whole_box_);
+  auto* hint =
+      new QLabel(tr("paused: drag to zoom, Shift+drag to pan, wheel, right-click resets"), this);
+  hint->setEnabled(false);
+  hint->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  bar->addWidget(hint, 1);
+  root->addLayout(bar);
   flag_label_ = new QLabel(this);
   flag_label_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  bar->addWidget(flag_label_, 1);
-  root->addLayout(bar);
+  flag_label_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);  // never widens the tab
+  flag_label_->setContentsMargins(4, 0, 4, 0);
+  root->addWidget(flag_label_);
   cursor_label_ = new QLabel(this);
   cursor_label_->setStyleSheet("color: #b9770e;");
   cursor_label_->hide();
@@ -78,10 +85,11 @@ EnergyPlot::EnergyPlot(QWidget* parent) : QWidget(parent) {
     series_[i] = makeSeries(QString::fromUtf8(kStyles[i].name), kStyles[i].colour, kStyles[i].style,
                             kStyles[i].width);
   using C = Curve;
-  addChart(tr("Energy balance of the arm"), tr("energy [J]"),
-           {int(C::kArm), int(C::kWorkU), int(C::kWorkContact), int(C::kBalance)});
+  // W_u under ΔE: the two coincide but for W_f and the balance.
+  addChart(tr("Arm: ΔE = W_u − W_f + B  (E₀ = T₀ + V₀)"), tr("energy [J]"),
+           {int(C::kWorkU), int(C::kArm), int(C::kWorkContact), int(C::kBalance)});
   addChart(
-      tr("Energy stored and dissipated"), tr("energy [J]"),
+      tr("Stored in the target spring and the wall, dissipated in Dt and Be"), tr("energy [J]"),
       {int(C::kTargetSpring), int(C::kWallSpring), int(C::kDissipatedDt), int(C::kDissipatedBe)});
   addChart(tr("Power at the contact (arm on its surroundings)"), tr("power [W]"),
            {int(C::kContactPower)});
@@ -219,7 +227,7 @@ QString EnergyPlot::flagText() const {
 
 void EnergyPlot::updateFlag() {
   if (flag_t_) {
-    flag_label_->setText(tr("<b>%1</b> — the loop gave out more energy than it held over %2 s")
+    flag_label_->setText(tr("<b>%1</b> — the loop gave out more energy than it held, over %2 s")
                              .arg(flagText().toHtmlEscaped())
                              .arg(kPassivityWindow));
     flag_label_->setStyleSheet(QStringLiteral("color: %1;").arg(kFlagColour.name()));
@@ -264,7 +272,15 @@ void EnergyPlot::setDark(bool dark) {
   updateFlag();
 }
 
-void EnergyPlot::refresh() {
+QChartView* EnergyPlot::refreshNext() {
+  const int c = next_chart_++ % int(charts_.size());
+  refreshCharts(c);
+  return views_[c];
+}
+
+void EnergyPlot::refresh() { refreshCharts(-1); }
+
+void EnergyPlot::refreshCharts(int only) {
   // While paused the user may have zoomed: leave the axes alone then.
   if (paused_ && !charts_.isEmpty() && charts_.front()->isZoomed()) return;
   const std::deque<Point>& pts = (whole_run_ && !whole_.empty()) ? whole_ : recent_;
@@ -278,10 +294,10 @@ void EnergyPlot::refresh() {
     t1 = std::max(pts.front().t + window_s_, cursor_->t + 0.5 * window_s_);
   const double t0 = whole_run_ ? pts.front().t : std::max(pts.front().t, t1 - window_s_);
   t1 = std::max(t1, t0 + 1e-3);
-  fill(pts, t0, t1);
+  fill(pts, t0, t1, only);
 }
 
-void EnergyPlot::fill(const std::deque<Point>& pts, double t0, double t1) {
+void EnergyPlot::fill(const std::deque<Point>& pts, double t0, double t1, int only) {
   // Buckets of equal time from the first point at or after t0; each gives its minimum and
   // maximum in time order (exact samples), so peaks (impacts, the flag's burst) survive.
   QList<QPointF> out[kCurves];
@@ -292,6 +308,10 @@ void EnergyPlot::fill(const std::deque<Point>& pts, double t0, double t1) {
     double a, b;
   };
   std::vector<Span> flagged;
+  bool wanted[kCurves] = {};
+  for (int c = 0; c < charts_.size(); ++c)
+    if (only < 0 || only == c)
+      for (int i : chart_curves_[c]) wanted[i] = true;
   const double bucket = (t1 - t0) / kBuckets;
   auto it = std::lower_bound(pts.begin(), pts.end(), t0,
                              [](const Point& p, double t) { return p.t < t; });
@@ -300,6 +320,7 @@ void EnergyPlot::fill(const std::deque<Point>& pts, double t0, double t1) {
     auto stop = std::next(it);  // at least one point per bucket, whatever the round-off
     while (stop != pts.end() && stop->t < end) ++stop;
     for (int i = 0; i < kCurves; ++i) {
+      if (!wanted[i]) continue;
       auto l = it, h = it;
       for (auto p = it; p != stop; ++p) {
         if (p->v[i] < l->v[i]) l = p;
@@ -321,9 +342,11 @@ void EnergyPlot::fill(const std::deque<Point>& pts, double t0, double t1) {
     }
     it = stop;
   }
-  for (int i = 0; i < kCurves; ++i) series_[i]->replace(out[i]);
+  for (int i = 0; i < kCurves; ++i)
+    if (wanted[i]) series_[i]->replace(out[i]);
 
   for (int c = 0; c < charts_.size(); ++c) {
+    if (only >= 0 && only != c) continue;
     double ylo = 1e300, yhi = -1e300;
     for (int i : chart_curves_[c]) {
       ylo = std::min(ylo, lo[i]);

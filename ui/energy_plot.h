@@ -59,7 +59,10 @@ class EnergyPlot : public QWidget {
   void clear();
   void branchAt(double t);  // the points after t are dropped (a branch of the timeline)
   void setCursor(const std::optional<Snapshot>& at);
-  void refresh();
+  void refresh();  // every chart
+  // One chart per call, in turn (as the plot panel's): each updates at a third of the frame rate
+  // and a frame stays cheap. Returns the chart's view.
+  QChartView* refreshNext();
   void setPaused(bool paused);
   void setWholeRun(bool whole);
   void setWindowSeconds(double s);
@@ -87,7 +90,8 @@ class EnergyPlot : public QWidget {
     bool nonpassive;
   };
   void addChart(const QString& title, const QString& y_title, const QList<int>& curves);
-  void fill(const std::deque<Point>& pts, double t0, double t1);
+  void refreshCharts(int only);  // −1: all
+  void fill(const std::deque<Point>& pts, double t0, double t1, int only);
   void updateFlag();
 
   std::deque<Point> recent_, whole_;
@@ -97,6 +101,7 @@ class EnergyPlot : public QWidget {
   std::optional<double> flag_t_;  // [s]
   std::optional<Snapshot> cursor_;
   double window_s_ = 10.0;
+  int next_chart_ = 0;
   bool whole_run_ = false, paused_ = false, dark_ = false;
   QLineSeries* series_[kCurves] = {};
   QList<QChart*> charts_;

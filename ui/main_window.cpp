@@ -397,9 +397,8 @@ void MainWindow::tick() {
   energy_->setPaused(st.paused);
   stability_->setPassivity(s.energy);
   QChartView* refreshed = plots_->refreshNext();
-  // The energy plot only while it shows (its buffers fill all the same), every other frame.
-  const bool energy_shown = energy_->isVisible() && (++energy_frames_ % 2 == 0);
-  if (energy_shown) energy_->refresh();
+  // The energy plot only while it shows (its buffers fill all the same), one chart a frame.
+  QChartView* energy_refreshed = energy_->isVisible() ? energy_->refreshNext() : nullptr;
   if (st.diverged) {
     banner_text_->setText(tr("The simulation stopped: %1").arg(QString::fromStdString(st.message)));
     banner_->show();
@@ -416,8 +415,7 @@ void MainWindow::tick() {
   // Paint now, so the frame time includes the drawing.
   view_->repaint();
   if (refreshed) refreshed->viewport()->repaint();
-  if (energy_shown)
-    for (QChartView* v : energy_->views()) v->viewport()->repaint();
+  if (energy_refreshed) energy_refreshed->viewport()->repaint();
   frame_ms_.push_back(frame.nsecsElapsed() * 1e-6);
   if (frame_ms_.size() > 100000) frame_ms_.erase(frame_ms_.begin(), frame_ms_.begin() + 50000);
   ++fps_frames_;

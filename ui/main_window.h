@@ -132,7 +132,6 @@ class MainWindow : public QMainWindow {
   long last_trail_step_ = -1000000;
   QElapsedTimer fps_clock_;
   int fps_frames_ = 0;
-  long energy_frames_ = 0;
   double fps_ = 0.0;
   std::vector<double> frame_ms_;
 };

@@ -54,8 +54,11 @@ MeasureDialog::MeasureDialog(std::function<Scenario()> current, QWidget* parent)
     : QDialog(parent), current_(std::move(current)) {
   setWindowTitle(tr("Measure impedance"));
   auto* root = new QHBoxLayout(this);
-  auto* left = new QVBoxLayout;
-  root->addLayout(left, 0);
+  auto* left_widget = new QWidget(this);
+  left_widget->setFixedWidth(400);  // the same width before and after a result
+  auto* left = new QVBoxLayout(left_widget);
+  left->setContentsMargins(0, 0, 0, 0);
+  root->addWidget(left_widget, 0);
 
   // ---- the probe's settings: the CLI's options, with units --------------------------------
   auto* probe_box = new QGroupBox(tr("Force probe (free space: wall off, Pd held)"), this);
