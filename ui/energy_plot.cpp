@@ -71,7 +71,7 @@ EnergyPlot::EnergyPlot(QWidget* parent) : QWidget(parent) {
   root->addLayout(bar);
   flag_label_ = new QLabel(this);
   flag_label_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  flag_label_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);  // never widens the tab
+  flag_label_->setWordWrap(true);  // never widens the tab
   flag_label_->setContentsMargins(4, 0, 4, 0);
   root->addWidget(flag_label_);
   cursor_label_ = new QLabel(this);
@@ -227,7 +227,7 @@ QString EnergyPlot::flagText() const {
 
 void EnergyPlot::updateFlag() {
   if (flag_t_) {
-    flag_label_->setText(tr("<b>%1</b> — the loop gave out more energy than it held, over %2 s")
+    flag_label_->setText(tr("<b>%1</b> — more energy out than the loop held (%2 s window)")
                              .arg(flagText().toHtmlEscaped())
                              .arg(kPassivityWindow));
     flag_label_->setStyleSheet(QStringLiteral("color: %1;").arg(kFlagColour.name()));

@@ -136,6 +136,7 @@ MeasureDialog::MeasureDialog(std::function<Scenario()> current, QWidget* parent)
     fit_grid_->addWidget(new QLabel(QString::fromUtf8(kFitUnits[r]), fit_box), r + 1, 4);
   }
   r2_ = new QLabel(fit_box);
+  r2_->setWordWrap(true);
   r2_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   fit_grid_->addWidget(r2_, 4, 0, 1, 5);
   left->addWidget(fit_box);
