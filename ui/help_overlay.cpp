@@ -15,6 +15,8 @@ const char* const kLines[][2] = {
     {"Ctrl+O / Ctrl+S", "open / save a scenario (JSON)"},
     {"Ctrl+E", "export plots (PNG, SVG) and data (CSV + JSON)"},
     {"Ctrl+P", "screenshot of the window (PNG)"},
+    {"Ctrl+G", "the energy plot (balance, stored, dissipated; passivity flag)"},
+    {"Ctrl+I", "measure the achieved impedance (Bode plot and fit)"},
     {"F1", "this help"},
     {"", ""},
     {"drag the wall", "move it along its normal"},
