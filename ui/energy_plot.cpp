@@ -167,7 +167,7 @@ void EnergyPlot::append(const std::vector<RunnerSample>& samples) {
       have_initial_ = true;
     }
     Point p{s.t, {}, s.energy.nonpassive};
-    for (int i = 0; i < kCurves; ++i) p.v[i] = value(Curve(i), s);
+    for (int i = 0; i < kCurves; ++i) p.v[i] = float(value(Curve(i), s));
     recent_.push_back(p);
     if (whole_.empty() || p.t >= whole_.back().t + whole_period_ - 1e-9) whole_.push_back(p);
     if (s.energy.nonpassive_t >= 0.0)
@@ -301,9 +301,9 @@ void EnergyPlot::fill(const std::deque<Point>& pts, double t0, double t1, int on
   // Buckets of equal time from the first point at or after t0; each gives its minimum and
   // maximum in time order (exact samples), so peaks (impacts, the flag's burst) survive.
   QList<QPointF> out[kCurves];
-  double lo[kCurves], hi[kCurves];
-  std::fill(std::begin(lo), std::end(lo), 1e300);
-  std::fill(std::begin(hi), std::end(hi), -1e300);
+  float lo[kCurves], hi[kCurves];
+  std::fill(std::begin(lo), std::end(lo), 3e38f);
+  std::fill(std::begin(hi), std::end(hi), -3e38f);
   struct Span {
     double a, b;
   };
@@ -349,8 +349,8 @@ void EnergyPlot::fill(const std::deque<Point>& pts, double t0, double t1, int on
     if (only >= 0 && only != c) continue;
     double ylo = 1e300, yhi = -1e300;
     for (int i : chart_curves_[c]) {
-      ylo = std::min(ylo, lo[i]);
-      yhi = std::max(yhi, hi[i]);
+      ylo = std::min(ylo, double(lo[i]));
+      yhi = std::max(yhi, double(hi[i]));
     }
     if (ylo > yhi) ylo = yhi = 0.0;
     const double min_span = c == 2 ? 1e-3 : 1e-4;  // [W], [J]: flat curves stay flat

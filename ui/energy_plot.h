@@ -11,7 +11,7 @@
 //
 // Follows the plot panel's conventions (plot_panel.h): samples arrive in batches (append), the
 // charts are redrawn by refresh() with one replace() per series over a min/max-decimated window
-// (about two points per pixel column; each drawn point is a sample's exact value), a scrolling
+// (about two points per pixel column; each drawn point is a sample's value, in float), a scrolling
 // window of the last N seconds or the whole run, zoom while paused, a cursor at the scrubbed
 // position. The main window keeps the window in step with the plot panel's (windowChanged).
 #pragma once
@@ -37,7 +37,7 @@ class EnergyPlot : public QWidget {
   Q_OBJECT
  public:
   static constexpr double kRecentSeconds = 120.0;
-  static constexpr size_t kMaxWholeRunPoints = 200000;
+  static constexpr size_t kMaxWholeRunPoints = 100000;  // a whole run's view needs ~600 columns
 
   // What a curve shows, for tests and the legend (the series' names are the labels).
   enum class Curve {
@@ -84,9 +84,9 @@ class EnergyPlot : public QWidget {
   void windowChanged(double seconds, bool whole);
 
  private:
-  struct Point {
+  struct Point {  // 48 bytes: the plot keeps 120 s at 1 kHz and the whole run at a coarser rate
     double t;
-    double v[kCurves];
+    float v[kCurves];  // the curves' values in float, as the plot panel's (7 digits on screen)
     bool nonpassive;
   };
   void addChart(const QString& title, const QString& y_title, const QList<int>& curves);
