@@ -4,6 +4,7 @@ qt_add_library(implab_ui STATIC
   arm_view.cpp arm_view.h
   bode_figure.cpp bode_figure.h
   chart_style.cpp chart_style.h
+  energy_plot.cpp energy_plot.h
   export.cpp export.h
   figure.cpp figure.h
   frame_renderer.cpp frame_renderer.h
@@ -11,6 +12,7 @@ qt_add_library(implab_ui STATIC
   kept_runs.cpp kept_runs.h
   labeled_slider.cpp labeled_slider.h
   main_window.cpp main_window.h
+  measure_dialog.cpp measure_dialog.h
   parameter_panel.cpp parameter_panel.h
   overlay_trace.h
   plot_panel.cpp plot_panel.h
@@ -28,7 +30,8 @@ qt_add_library(implab_ui STATIC
   timeline_bar.cpp timeline_bar.h
   undo_history_dock.cpp undo_history_dock.h
   view_transform.h
-  xy_path_plot.cpp xy_path_plot.h)
+  xy_path_plot.cpp xy_path_plot.h
+  zoom_chart_view.cpp zoom_chart_view.h)
 target_include_directories(implab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(implab_ui PUBLIC implab_core Qt6::Widgets Qt6::Charts Qt6::Svg
   PRIVATE implab_warnings)

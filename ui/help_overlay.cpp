@@ -17,6 +17,8 @@ const char* const kLines[][2] = {
     {"Ctrl+P", "screenshot of the window (PNG)"},
     {"Ctrl+Z / Ctrl+Shift+Z", "undo / redo a change (Ctrl+Y redoes too; Ctrl+H: history)"},
     {"Ctrl+J", "the XY path / the plots"},
+    {"Ctrl+G", "the energy plot (balance, stored, dissipated; passivity flag)"},
+    {"Ctrl+I", "measure the achieved impedance (Bode plot and fit)"},
     {"F1", "this help"},
     {"", ""},
     {"drag the wall", "move it along its normal"},

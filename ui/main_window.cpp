@@ -32,12 +32,14 @@
 
 #include "app_settings.h"
 #include "arm_view.h"
+#include "energy_plot.h"
 #include "export.h"
 #include "help_overlay.h"
 #include "implab/atomic_file.h"
 #include "implab/kept_runs.h"
 #include "implab/scenario_io.h"
 #include "kept_runs.h"
+#include "measure_dialog.h"
 #include "parameter_panel.h"
 #include "plot_panel.h"
 #include "reference_panel.h"
@@ -111,10 +113,11 @@ void MainWindow::buildLayout() {
   banner_->hide();
   connect(reset, &QPushButton::clicked, this, [this] { runner_->reset(); });
 
-  // Beside the scene: the plots, and the sweep map as a second tab (View > Sweep map, Ctrl+M),
-  // so the sliders and the scene stay in view while the map fills in.
+  // Beside the scene: the plots, the energy plot (on the plots' time window) and the sweep map
+  // as tabs (View > Sweep map, Ctrl+M), so the sliders and the scene stay in view.
   sweep_ = new SweepPanel(this);
   reference_ = new ReferencePanel(this);
+  energy_ = new EnergyPlot(this);
   xy_ = new XyPathPlot(this);
   auto* plots_page = new QWidget(this);
   auto* pl = new QVBoxLayout(plots_page);
@@ -139,10 +142,19 @@ void MainWindow::buildLayout() {
   runs_table_->setMinimumHeight(150);
   right_tabs_->addTab(plots_split, tr("Plots"));
   right_tabs_->addTab(xy_, tr("XY path"));
+  right_tabs_->addTab(energy_, tr("Energy"));
   right_tabs_->addTab(sweep_, tr("Sweep map"));
   connect(reference_, &ReferencePanel::referenceChanged, this, [this] {
     plots_->setReference(reference_->reference());
     reference_->compareWith(record_.rows(), /*force=*/true);
+  });
+  connect(plots_, &PlotPanel::windowChanged, energy_, [this](double s, bool whole) {
+    energy_->setWindowSeconds(s);
+    energy_->setWholeRun(whole);
+  });
+  connect(energy_, &EnergyPlot::windowChanged, plots_, [this](double s, bool whole) {
+    if (plots_->windowSeconds() != s) plots_->setWindowSeconds(s);
+    plots_->setWholeRun(whole);
   });
   auto* split = new QSplitter(Qt::Horizontal, this);
   split->addWidget(view_);
@@ -335,10 +347,16 @@ void MainWindow::buildActions() {
                                                                      : right_tabs_->indexOf(xy_));
   });
   view->addAction(xy);
+  auto* energy =
+      act(tr("Energy plot"), QKeySequence(Qt::CTRL | Qt::Key_G), [this] { showEnergyPlot(); });
+  view->addAction(energy);
   view->addAction(dark_action_);
   QAction* history = history_dock_->toggleViewAction();
   history->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_H));
   view->addAction(history);
+  QMenu* tools = menuBar()->addMenu(tr("&Tools"));
+  tools->addAction(act(tr("Measure impedance…"), QKeySequence(Qt::CTRL | Qt::Key_I),
+                       [this] { openMeasureDialog(); }));
   QMenu* helpm = menuBar()->addMenu(tr("&Help"));
   helpm->addAction(help);
 
@@ -402,6 +420,7 @@ bool MainWindow::loadScenario(const Scenario& sc, QString* error, std::vector<Ev
   history_->clear();  // a new experiment: undo does not reach into the previous one
   plots_->clear();
   xy_->clear();
+  energy_->clear();
   timeline_->setPreviousBranch(false);
   view_->clearTrails();
   showScenario(sc);
@@ -436,6 +455,7 @@ void MainWindow::tick() {
     record_.truncateAfter(f.branch_k);
     plots_->branchAt(record_.empty() ? 0.0 : record_.rows().back().t);
     xy_->truncateAfter(record_.empty() ? 0.0 : record_.rows().back().t);
+    energy_->branchAt(record_.empty() ? 0.0 : record_.rows().back().t);
     timeline_->setPreviousBranch(plots_->hasPreviousBranch());
   }
   const std::vector<RunnerSample>& samples = f.samples;
@@ -453,14 +473,19 @@ void MainWindow::tick() {
   plots_->append(samples);
   xy_->append(samples);
   reference_->compareWith(record_.rows());  // at most every ReferencePanel::kMinUpdateMs
+  energy_->append(samples);
 
   const Snapshot& s = f.latest;
   const RunnerStatus& st = f.status;
   view_->setFrame(s, f.ghost);
   updateTimeline(f);
   plots_->setPaused(st.paused);
+  energy_->setPaused(st.paused);
+  stability_->setPassivity(s.energy);
   QChartView* refreshed = plots_->refreshNext();
   xy_->refresh();
+  // The energy plot only while it shows (its buffers fill all the same), one chart a frame.
+  QChartView* energy_refreshed = energy_->isVisible() ? energy_->refreshNext() : nullptr;
   if (st.diverged) {
     banner_text_->setText(tr("The simulation stopped: %1").arg(QString::fromStdString(st.message)));
     banner_->show();
@@ -477,6 +502,7 @@ void MainWindow::tick() {
   // Paint now, so the frame time includes the drawing.
   view_->repaint();
   if (refreshed) refreshed->viewport()->repaint();
+  if (energy_refreshed) energy_refreshed->viewport()->repaint();
   frame_ms_.push_back(frame.nsecsElapsed() * 1e-6);
   if (frame_ms_.size() > 100000) frame_ms_.erase(frame_ms_.begin(), frame_ms_.begin() + 50000);
   ++fps_frames_;
@@ -490,6 +516,7 @@ void MainWindow::updateTimeline(const RunnerFrame& f) {
   const RunnerStatus& st = f.status;
   timeline_->setRange(st.start_k, st.latest_k, st.position_k, runner_->scenario().sim.step);
   plots_->setCursor(st.scrubbed() ? std::optional<Snapshot>(f.latest) : std::nullopt);
+  energy_->setCursor(st.scrubbed() ? std::optional<Snapshot>(f.latest) : std::nullopt);
   if (st.scenario_serial != seen_scenario_serial_) {  // a seek: the panels show that time's values
     seen_scenario_serial_ = st.scenario_serial;
     showScenario(runner_->scenario());
@@ -536,6 +563,16 @@ void MainWindow::updateStatus(const RunnerStatus& st, const Snapshot& s) {
 void MainWindow::showSweepMap() const { right_tabs_->setCurrentWidget(sweep_); }
 
 void MainWindow::showXyPath() const { right_tabs_->setCurrentWidget(xy_); }
+void MainWindow::showEnergyPlot() const { right_tabs_->setCurrentWidget(energy_); }
+
+MeasureDialog* MainWindow::openMeasureDialog() {
+  // Non-modal: the run and the window stay usable while it measures a copy of the scenario.
+  if (!measure_) measure_ = new MeasureDialog([this] { return runner_->scenario(); }, this);
+  measure_->show();
+  measure_->raise();
+  measure_->activateWindow();
+  return measure_;
+}
 
 bool MainWindow::bannerVisible() const { return !banner_->isHidden(); }
 
@@ -545,6 +582,7 @@ void MainWindow::setDark(bool dark) {
   view_->setDark(dark);
   plots_->setDark(dark);
   xy_->setDark(dark);
+  energy_->setDark(dark);
   // The window's own palette follows, so panels and charts match.
   QPalette pal;
   if (dark) {

@@ -21,9 +21,11 @@ class QTimer;
 namespace implab::ui {
 
 class ArmView;
+class EnergyPlot;
 class HelpOverlay;
 class KeptRuns;
 class RunsTable;
+class MeasureDialog;
 class ParameterPanel;
 class PlotPanel;
 class ScenarioHistory;
@@ -82,6 +84,10 @@ class MainWindow : public QMainWindow {
   ReferencePanel* referencePanel() const { return reference_; }
   XyPathPlot* xyPath() const { return xy_; }
   void showXyPath() const;  // brings the XY path's tab to the front
+  EnergyPlot* energyPlot() const { return energy_; }
+  void showEnergyPlot() const;  // brings the energy plot's tab to the front
+  // Tools > Measure impedance…: shows the dialog (made at first use, kept for its last result).
+  MeasureDialog* openMeasureDialog();
   StabilityPanel* stability() const { return stability_; }
   SweepPanel* sweep() const { return sweep_; }
   void showSweepMap() const;  // brings the sweep map's tab to the front
@@ -136,10 +142,12 @@ class MainWindow : public QMainWindow {
   ParameterPanel* params_ = nullptr;
   StabilityPanel* stability_ = nullptr;
   SweepPanel* sweep_ = nullptr;
-  QTabWidget* right_tabs_ = nullptr;  // the plots and the sweep map
+  QTabWidget* right_tabs_ = nullptr;  // the plots, the energy plot and the sweep map
   PlotPanel* plots_ = nullptr;
   ReferencePanel* reference_ = nullptr;  // under the plots, while a reference is loaded
   XyPathPlot* xy_ = nullptr;
+  EnergyPlot* energy_ = nullptr;
+  MeasureDialog* measure_ = nullptr;
   HelpOverlay* help_ = nullptr;
   TimelineBar* timeline_ = nullptr;
   ScenarioHistory* history_ = nullptr;

@@ -89,6 +89,7 @@ class PlotPanel : public QWidget {
   QList<QLineSeries*> referenceSeries() const;
 
  signals:
+  void windowChanged(double seconds, bool whole);    // the window or whole-run setting changed
   void keptVisibilityToggled(int id, bool visible);  // a kept run's check box, by the user
 
  private:
