@@ -16,6 +16,8 @@ configure_file(src/builtin_scenarios.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_
 add_library(implab_core STATIC
   src/timeline/event.cpp
   src/timeline/history.cpp
+  src/live/live_policy.cpp
+  src/live/live_ramp.cpp
   src/analytic_plant.cpp
   src/arm_model.cpp
   src/atomic_file.cpp

@@ -12,8 +12,8 @@ namespace implab {
 namespace {
 
 using Points = std::vector<Eigen::Vector2d>;
-using FieldRef =
-    std::variant<double*, Eigen::Vector2d*, bool*, TrajectoryKind*, PlantKind*, Points*>;
+using FieldRef = std::variant<double*, Eigen::Vector2d*, bool*, TrajectoryKind*, PlantKind*,
+                              LivePolicy*, Points*>;
 
 struct Entry {
   ParamKey info;
@@ -98,6 +98,15 @@ const std::vector<Entry>& entries() {
        IL_FIELD(sim.duration)},
       {{"sim.plant", KeyType::kChoice, "", 0, 0, "analytic|box2d", "plant that integrates the arm"},
        IL_FIELD(sim.plant)},
+      {{"live.policy", KeyType::kChoice, "", 0, 0, "instant|slew|filter",
+        "how a parameter changed during a run reaches its new value (gains and wall only)"},
+       IL_FIELD(live.policy)},
+      {{"live.rate", KeyType::kNumber, "units/s", 1e-9, 1e12, "",
+        "slew rate, in each key's own unit per second (live.policy = slew)"},
+       IL_FIELD(live.rate)},
+      {{"live.tau", KeyType::kNumber, "s", 1e-6, 1e6, "",
+        "low-pass time constant (live.policy = filter)"},
+       IL_FIELD(live.tau)},
   };
   return kEntries;
 }
@@ -170,8 +179,10 @@ bool choiceFromName(const std::string& name, TrajectoryKind* out) {
   return parseTrajectoryKind(name, out);
 }
 bool choiceFromName(const std::string& name, PlantKind* out) { return parsePlantKind(name, out); }
+bool choiceFromName(const std::string& name, LivePolicy* out) { return parseLivePolicy(name, out); }
 const char* choiceName(TrajectoryKind k) { return trajectoryKindName(k); }
 const char* choiceName(PlantKind k) { return plantKindName(k); }
+const char* choiceName(LivePolicy p) { return livePolicyName(p); }
 
 template <class... F>
 struct Overloaded : F... {
@@ -230,6 +241,7 @@ nlohmann::json valueOf(const Entry& e, const Scenario& sc) {
                                [](bool* b) { return nlohmann::json(*b); },
                                [](TrajectoryKind* k) { return nlohmann::json(choiceName(*k)); },
                                [](PlantKind* k) { return nlohmann::json(choiceName(*k)); },
+                               [](LivePolicy* p) { return nlohmann::json(choiceName(*p)); },
                                [](Points* p) {
                                  nlohmann::json a = nlohmann::json::array();
                                  for (const auto& q : *p) a.push_back(pointJson(q));

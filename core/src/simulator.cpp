@@ -39,7 +39,7 @@ std::string when(double t) {
   return os.str();
 }
 
-Simulator::Simulator(const Scenario& sc) : sc_(sc) {
+Simulator::Simulator(const Scenario& sc) : sc_(sc), applied_(sc) {
   validate(sc_);
   env_.setWall(sc_.wall);
   trajectory_ = std::make_unique<Trajectory>(sc_.trajectory);
@@ -65,9 +65,16 @@ void Simulator::setScenario(const Scenario& sc) {
     t_decimals_ = (d < 0 || t_decimals_ < 0) ? -1 : std::max(t_decimals_, d);
   }
   if (!sc.impedance.enabled) filter_ = ImpedanceState{};  // off: Pr = Pd, restart from rest
+  // The live policy: the gains and the wall start toward the new values from those in force.
+  LiveRamps ramps = ramps_;
+  ramps.retarget(applied_, sc, k_);
+  Scenario applied = sc;
+  ramps.apply(k_, &applied);
   sc_ = sc;
+  applied_ = std::move(applied);
+  ramps_ = ramps;
   shared_sc_.reset();
-  env_.setWall(sc_.wall);
+  env_.setWall(applied_.wall);
   trajectory_ = std::move(trajectory);
   if (plant) plant_ = std::move(plant);
   plant_->setArm(sc_.arm);
@@ -87,6 +94,9 @@ void Simulator::setProbe(const ForceProbe& p) {
 }
 
 void Simulator::reset() {
+  ramps_.clear();  // the start pose with the values set: every ramp has arrived
+  applied_ = sc_;
+  env_.setWall(sc_.wall);
   plant_->setArm(sc_.arm);
   JointState start;  // MODEL.md: θ = IK(Pd(0)), θ̇ = 0
   start.q = inverseKinematicsPosition(sc_.arm, trajectory_->sample(0.0).p);
@@ -99,8 +109,8 @@ void Simulator::reset() {
   status_ = SimStatus::kRunning;
   message_.clear();
   evaluate();
-  energy_.start(snap_, sc_);
-  energy_.fill(&snap_, filter_.ed, sc_);
+  energy_.start(snap_, applied_);
+  energy_.fill(&snap_, filter_.ed, applied_);
 }
 
 size_t SimState::bytes() const {
@@ -121,6 +131,7 @@ SimState Simulator::save() const {
   st.filter = filter_;
   st.energy = energy_;
   st.probe = probe_;
+  st.ramps = ramps_;
   st.t_decimals = t_decimals_;
   st.k = k_;
   st.k_anchor = k_anchor_;
@@ -140,7 +151,12 @@ void Simulator::restore(const SimState& st) {
     plant_ = createPlant(sc);
   sc_ = sc;
   shared_sc_ = st.scenario;
-  env_.setWall(sc_.wall);
+  // The values in force follow from the targets and the ramps at step k (closed form: exactly
+  // what the saved run had).
+  applied_ = sc_;
+  ramps_ = st.ramps;
+  ramps_.apply(st.k, &applied_);
+  env_.setWall(applied_.wall);
   env_.perturbation = st.perturbation;
   trajectory_ = std::move(trajectory);
   plant_->setArm(sc_.arm);
@@ -168,16 +184,16 @@ void Simulator::evaluate() {
   env_.probe_force = probeForce(probe_, s.t);
   s.joints = plant_->state();
   const ArmTrig trig = ArmTrig::of(s.joints.q);
-  s.x = forwardKinematics(sc_.arm, trig);
-  s.elbow = elbowPosition(sc_.arm, trig);
-  s.xd = jacobian(sc_.arm, trig) * s.joints.qd;
+  s.x = forwardKinematics(applied_.arm, trig);
+  s.elbow = elbowPosition(applied_.arm, trig);
+  s.xd = jacobian(applied_.arm, trig) * s.joints.qd;
   const EndEffectorForces forces = plant_->sense(env_, s.x, s.xd);
   s.f_wall = forces.wall.force;
   s.f = forces.total();
   s.contact = forces.wall.in_contact;
   s.penetration = forces.wall.penetration;
   // 2. Impedance filter: ë_k from f_k and (e_k, ė_k).
-  edd_ = impedanceAccel(sc_.impedance, filter_, s.f);
+  edd_ = impedanceAccel(applied_.impedance, filter_, s.f);
   // 3. Modified reference Pr = Pd − e.
   const CartesianSample pd = trajectory_->sample(s.t);
   CartesianSample pr;
@@ -189,28 +205,33 @@ void Simulator::evaluate() {
   s.pr = pr.p;
   s.e = filter_.e;
   // 4. Inverse kinematics, with the reach clamp.
-  const JointReference ref = inverseKinematics(sc_.arm, pr);
+  const JointReference ref = inverseKinematics(applied_.arm, pr);
   s.q_ref = ref.q;
   s.out_of_reach = ref.out_of_reach;
   // 5. Computed torque.
-  s.u = computedTorque(sc_.arm, sc_.control, s.joints, trig, ref);
-  s.kinetic = kineticEnergy(sc_.arm, trig, s.joints.qd);
-  s.potential = potentialEnergy(sc_.arm, trig);
-  energy_.fill(&s, filter_.ed, sc_);
+  s.u = computedTorque(applied_.arm, applied_.control, s.joints, trig, ref);
+  s.kinetic = kineticEnergy(applied_.arm, trig, s.joints.qd);
+  s.potential = potentialEnergy(applied_.arm, trig);
+  energy_.fill(&s, filter_.ed, applied_);
 }
 
 bool Simulator::step() {
   if (status_ == SimStatus::kDiverged) return false;
-  energy_.before(snap_, filter_.ed, sc_);
+  energy_.before(snap_, filter_.ed, applied_);
   // 6. Plant over [t_k, t_k + h] with u_k held.
   plant_->advance(snap_.u, env_, sc_.sim.step);
   // 7. Filter update, semi-implicit Euler.
-  if (sc_.impedance.enabled) filter_ = impedanceAdvance(filter_, edd_, sc_.sim.step);
+  if (applied_.impedance.enabled) filter_ = impedanceAdvance(filter_, edd_, sc_.sim.step);
   ++k_;
+  // The live policy's ramps: the values in force at k + 1 (live_ramp.h).
+  if (ramps_.active() && ramps_.apply(k_, &applied_)) {
+    env_.setWall(applied_.wall);
+    plant_->setEnvironment(env_);
+  }
   evaluate();
   // 8. Energy integrals over the step (energy.h).
-  energy_.after(snap_, filter_.ed, plant_->lastStepWork(), sc_, sc_.sim.step);
-  energy_.fill(&snap_, filter_.ed, sc_);
+  energy_.after(snap_, filter_.ed, plant_->lastStepWork(), applied_, sc_.sim.step);
+  energy_.fill(&snap_, filter_.ed, applied_);
   checkDivergence();
   return status_ == SimStatus::kRunning;
 }

@@ -172,5 +172,38 @@ TEST(Scenario, EveryKeyIsListedWithUnitAndRange) {
     EXPECT_NE(findParameterKey(key), nullptr) << key;
 }
 
+// live.policy, live.rate, live.tau: instant by default and in every built-in scenario; saved and
+// read back; bad values refused with the key, the value and what is allowed, changing nothing.
+TEST(Scenario, LivePolicyKeysDefaultRoundTripAndRefusals) {
+  for (const auto& b : builtinScenarios())
+    EXPECT_EQ(builtinScenario(b.name).live.policy, LivePolicy::kInstant) << b.name;
+  Scenario sc;
+  applyOverride(sc, "live.policy=filter");
+  applyOverride(sc, "live.tau=0.2");
+  applyOverride(sc, "live.rate=50");
+  EXPECT_EQ(sc.live.policy, LivePolicy::kFilter);
+  const Scenario back = parseScenario(scenarioToText(sc), "text");
+  EXPECT_EQ(back.live.policy, LivePolicy::kFilter);
+  EXPECT_EQ(back.live.tau, 0.2);
+  EXPECT_EQ(back.live.rate, 50.0);
+  EXPECT_TRUE(contains(scenarioToText(sc), "\"policy\": \"filter\""));
+
+  const Scenario before = sc;
+  std::string msg = errorOf([&] { applyOverride(sc, "live.rate=0"); });
+  EXPECT_TRUE(contains(msg, "live.rate = 0 is out of range")) << msg;
+  EXPECT_TRUE(contains(msg, "units/s")) << msg;
+  msg = errorOf([&] { applyOverride(sc, "live.rate=-3"); });
+  EXPECT_TRUE(contains(msg, "live.rate = -3")) << msg;
+  msg = errorOf([&] { applyOverride(sc, "live.tau=0"); });
+  EXPECT_TRUE(contains(msg, "live.tau = 0 is out of range")) << msg;
+  EXPECT_TRUE(contains(msg, " s")) << msg;
+  msg = errorOf([&] { applyOverride(sc, "live.policy=gentle"); });
+  EXPECT_TRUE(contains(msg, "live.policy = \"gentle\"")) << msg;
+  EXPECT_TRUE(contains(msg, "one of instant,slew,filter")) << msg;
+  msg = errorOf([&] { parseScenario(R"({"live": {"tau": -1}})", "f.json"); });
+  EXPECT_TRUE(contains(msg, "f.json: live.tau = -1")) << msg;
+  EXPECT_EQ(sc.live, before.live);  // nothing changed
+}
+
 }  // namespace
 }  // namespace implab

@@ -115,6 +115,7 @@ class EnergyAccount {
   // Before-step values.
   Eigen::Vector2d q0_ = Eigen::Vector2d::Zero(), u0_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d ed0_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d dt0_ = Eigen::Vector2d::Zero();  // Dt in force over the step (it may ramp)
   double contact_power0_ = 0.0, be_power0_ = 0.0, port_power0_ = 0.0;
   std::deque<PortSample> window_;
 };

@@ -14,6 +14,7 @@
 #include "implab/arm_model.h"
 #include "implab/computed_torque.h"
 #include "implab/impedance_filter.h"
+#include "implab/live_policy.h"
 #include "implab/plant.h"
 #include "implab/trajectory.h"
 #include "implab/wall.h"
@@ -35,6 +36,7 @@ struct Scenario {
   WallParams wall;
   TrajectoryParams trajectory;
   SimParams sim;
+  LiveParams live;  // how live changes reach their new values (live_policy.h)
 };
 
 // Bad input: names the key (field), the value and what is allowed.

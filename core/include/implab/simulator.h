@@ -13,9 +13,11 @@
 // describes the current state together with the control computed from it, so the last one is
 // complete too.
 //
-// Every parameter can change between two steps (setScenario); nothing else is reset. A state that
-// turns non-finite or runaway stops the run with status kDiverged and a message saying when and
-// why.
+// Every parameter can change between two steps (setScenario); nothing else is reset. The gains and
+// the wall travel to a new value under the scenario's live policy (live_policy.h, live_ramp.h):
+// scenario() is what was set (the targets), applied() the values in force at this step. A state
+// that turns non-finite or runaway stops the run with status kDiverged and a message saying when
+// and why.
 #pragma once
 
 #include <memory>
@@ -24,6 +26,7 @@
 #include "implab/analytic_plant.h"
 #include "implab/energy.h"
 #include "implab/force_probe.h"
+#include "implab/live_ramp.h"
 #include "implab/scenario.h"
 
 namespace implab {
@@ -80,6 +83,7 @@ struct SimState {
   ImpedanceState filter;  // e [m], ė [m/s]
   EnergyAccount energy;   // the running energy integrals and the passivity window
   ForceProbe probe;       // a measurement's probe force
+  LiveRamps ramps;        // the live policy's ramps in progress (applied values follow from them)
   int t_decimals = 0;     // h's decimals: the time grid of t_k
   long k = 0, k_anchor = 0;
   double t_anchor = 0.0;  // [s]
@@ -102,6 +106,10 @@ class Simulator {
   // The state, time and filter state are kept (a plant change carries θ, θ̇ over).
   void setScenario(const Scenario& sc);
   const Scenario& scenario() const { return sc_; }
+  // The parameters in force at this step: scenario() with the ramped gains and wall values where
+  // a live change under slew or filter has not arrived yet (equal to scenario() under instant).
+  const Scenario& applied() const { return applied_; }
+  bool ramping() const { return ramps_.active(); }
 
   // The user's perturbation of the end effector (environment.h); takes effect at once.
   void setPerturbation(const Perturbation& p);
@@ -128,7 +136,9 @@ class Simulator {
   void evaluate();  // sensing, filter, IK and torque for the current state, into snap_
   void checkDivergence();
 
-  Scenario sc_;
+  Scenario sc_;       // the targets: what was set
+  Scenario applied_;  // the values in force (sc_ with the ramps' values); the loop runs on these
+  LiveRamps ramps_;
   mutable std::shared_ptr<const Scenario> shared_sc_;  // sc_ for save(), made when first needed
   Environment env_;
   std::unique_ptr<Trajectory> trajectory_;

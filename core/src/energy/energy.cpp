@@ -46,6 +46,7 @@ void EnergyAccount::before(const Snapshot& s, const Eigen::Vector2d& ed, const S
   be_power0_ = wallPowerOf(s, sc);
   u0_ = s.u;
   ed0_ = ed;
+  dt0_ = sc.impedance.dt;
   contact_power0_ = s.energy.contact_power;
   port_power0_ = portPower(s);
 }
@@ -64,7 +65,7 @@ void EnergyAccount::after(const Snapshot& s, const Eigen::Vector2d& ed, const St
   // The filter's damper.
   if (sc.impedance.enabled) {
     const Eigen::Vector2d mid = 0.5 * (ed0_ + ed);
-    dissipated_dt_ += h * (sc.impedance.dt.array() * mid.array().square()).sum();
+    dissipated_dt_ += h * (dt0_.array() * mid.array().square()).sum();
   }
   // The passivity observer over the window.
   absorbed_ += 0.5 * h * (port_power0_ + portPower(s));
