@@ -442,6 +442,35 @@ TEST_F(Cli, ScenarioEventsRunAndTheRecordReplaysThem) {
   EXPECT_NE(read(path("plain.csv")), read(path("a.csv")));
 }
 
+// live.policy = filter in a scenario file with an event: the run works, is deterministic (two runs
+// and the replay of its record give the same bytes), differs from the instant run, and the record
+// keeps the policy. A bad live.tau is bad input.
+TEST_F(Cli, FilterPolicyWithAnEventRunsDeterministicallyAndReplays) {
+  {
+    std::ofstream f(path("gentle.json"));
+    f << R"({"name": "gentle", "sim": {"duration": 6.5}, "live": {"policy": "filter", "tau": 0.2},
+             "events": [{"t": 5.5, "set": {"impedance.dt": 200}}]})";
+  }
+  ASSERT_EQ(run("run -q --scenario " + path("gentle.json") + " --csv " + path("a.csv")).code, 0);
+  ASSERT_EQ(run("run -q --scenario " + path("gentle.json") + " --csv " + path("b.csv")).code, 0);
+  EXPECT_TRUE(read(path("a.csv")) == read(path("b.csv")));
+  const auto rec = nlohmann::json::parse(read(path("a.json")));
+  EXPECT_EQ(rec["scenario"]["live"]["policy"], "filter");
+  EXPECT_EQ(rec["scenario"]["live"]["tau"], 0.2);
+  ASSERT_EQ(run("run -q --scenario " + path("a.json") + " --csv " + path("c.csv")).code, 0);
+  EXPECT_TRUE(read(path("a.csv")) == read(path("c.csv")));
+  ASSERT_EQ(run("run -q --scenario " + path("gentle.json") + " --set live.policy=instant --csv " +
+                path("i.csv"))
+                .code,
+            0);
+  EXPECT_NE(read(path("i.csv")), read(path("a.csv")));
+  const Result bad =
+      run("run --scenario " + path("gentle.json") + " --set live.tau=0 --csv " + path("x.csv"));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("live.tau = 0"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(path("x.csv")));
+}
+
 TEST_F(Cli, BadEventExitsTwoAndWritesNothing) {
   const char* bad[] = {
       R"({"events": [{"t": 99, "set": {"impedance.kt": 45}}]})",
@@ -474,7 +503,8 @@ TEST_F(Cli, ListShowsScenariosAndKeys) {
   const Result r = run("list");
   ASSERT_EQ(r.code, 0);
   for (const char* s :
-       {"paper-no-impedance", "paper-no-wall", "impedance.kt", "N/m", "wall.normal_deg"})
+       {"paper-no-impedance", "paper-no-wall", "impedance.kt", "N/m", "wall.normal_deg",
+        "live.policy", "instant,slew,filter", "live.rate", "units/s", "live.tau"})
     EXPECT_NE(r.out.find(s), std::string::npos) << s;
 }
 

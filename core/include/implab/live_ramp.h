@@ -17,6 +17,7 @@
 #pragma once
 
 #include <array>
+#include <string>
 
 #include "implab/scenario.h"
 
@@ -42,6 +43,9 @@ class LiveRamps {
   // |Δ| / rate over the ramped keys that changed; filter: kFilterShownTaus·τ when any did; 0 for
   // instant or when none did).
   static double duration(const Scenario& before, const Scenario& after);
+  // A change for people: "Dt 2 → 200 (filter τ = 0.2 s)": the keys that differ (short names for
+  // the gains), and the policy when a ramped key changed under slew or filter.
+  static std::string describe(const Scenario& before, const Scenario& after);
 
  private:
   struct Segment {

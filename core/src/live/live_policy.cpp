@@ -29,7 +29,7 @@ std::string describeLiveParams(const LiveParams& p) {
   switch (p.policy) {
     case LivePolicy::kInstant: os << "instant"; break;
     case LivePolicy::kSlew: os << "slew " << p.rate << " /s"; break;
-    case LivePolicy::kFilter: os << "filter \xcf\x84 = " << p.tau << " s"; break;
+    case LivePolicy::kFilter: os << "filter τ = " << p.tau << " s"; break;
   }
   return os.str();
 }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
 
 namespace implab {
 
@@ -80,7 +82,8 @@ bool LiveRamps::apply(long k, Scenario* applied) {
       }
     } else if (live_.policy == LivePolicy::kFilter) {
       if (t < kFilterEndTaus * live_.tau) {
-        v = s.to + (s.from - s.to) * std::exp(-t / live_.tau);
+        // At the event's own step exactly a (b + (a − b) may differ from a by a rounding).
+        v = k == s.k0 ? s.from : s.to + (s.from - s.to) * std::exp(-t / live_.tau);
         arrived = false;
       }
     }
@@ -102,6 +105,44 @@ double LiveRamps::duration(const Scenario& before, const Scenario& after) {
                        p.policy == LivePolicy::kSlew ? delta / p.rate : kFilterShownTaus * p.tau);
   }
   return longest;
+}
+
+namespace {
+const char* shortName(const std::string& key) {
+  static const std::pair<const char*, const char*> kNames[] = {
+      {"impedance.mt", "Mt"}, {"impedance.dt", "Dt"},
+      {"impedance.kt", "Kt"}, {"control.kp", "Kp"},
+      {"control.kv", "Kv"},   {"wall.ke", "Ke"},
+      {"wall.be", "Be"},      {"wall.x", "wall x"},
+      {"wall.y", "wall y"},   {"wall.normal_deg", "wall normal"}};
+  for (const auto& [k, name] : kNames)
+    if (key == k) return name;
+  return nullptr;
+}
+
+std::string shown(const nlohmann::json& v) {
+  if (!v.is_number()) return v.dump();
+  std::ostringstream os;
+  os.precision(6);
+  os << v.get<double>();
+  return os.str();
+}
+}  // namespace
+
+std::string LiveRamps::describe(const Scenario& before, const Scenario& after) {
+  std::string out;
+  bool ramped = false;
+  for (const ParamKey& k : parameterKeys()) {
+    const nlohmann::json a = getParameter(before, k), b = getParameter(after, k);
+    if (a == b) continue;
+    const char* name = shortName(k.key);
+    if (!out.empty()) out += ", ";
+    out += (name ? name : k.key) + std::string(" ") + shown(a) + " → " + shown(b);
+    ramped = ramped || takesPolicy(k.key);
+  }
+  if (ramped && after.live.policy != LivePolicy::kInstant)
+    out += " (" + describeLiveParams(after.live) + ")";
+  return out;
 }
 
 }  // namespace implab
