@@ -65,7 +65,7 @@ if(IMPLAB_BUILD_UI)
   find_package(Qt6 REQUIRED COMPONENTS Test)
   add_executable(ui_test ui/ui_test_main.cpp ui/main_window_test.cpp ui/long_run_test.cpp
     ui/export_test.cpp ui/sweep_panel_test.cpp ui/video_export_test.cpp
-    ui/frame_renderer_test.cpp ui/timeline_test.cpp)
+    ui/frame_renderer_test.cpp ui/timeline_test.cpp ui/live_policy_panel_test.cpp)
   target_link_libraries(ui_test PRIVATE implab_ui Qt6::Test GTest::gtest implab_warnings)
   target_include_directories(ui_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(ui_test PRIVATE IMPLAB_CLI="$<TARGET_FILE:impedance-lab-cli>")

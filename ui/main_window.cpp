@@ -408,9 +408,7 @@ void MainWindow::updateTimeline(const RunnerFrame& f) {
   if (st.events != shown_events_ || st.generation != shown_generation_) {
     shown_events_ = st.events;
     shown_generation_ = st.generation;
-    std::vector<long> ks;
-    for (const Event& e : runner_->timeline().events) ks.push_back(e.step);
-    timeline_->setEvents(std::move(ks));
+    timeline_->setMarks(TimelineBar::marksOf(runner_->timeline()));
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QLabel>
@@ -69,6 +70,7 @@ void ParameterPanel::build() {
   plant_->addItem(tr("Box2D (rigid wall)"));
   plant_row->addWidget(plant_, 1);
   rl->addLayout(plant_row);
+  rl->addWidget(buildLivePolicy(run));
   speed_ = new LabeledSlider(tr("speed"), "× real", 0.1, 10, true, 2, run);
   rl->addWidget(speed_);
   ghost_ = new QCheckBox(tr("Ghost: the same run without the filter"), run);
@@ -192,6 +194,7 @@ void ParameterPanel::setScenario(const Scenario& sc) {
   impedance_on_->setChecked(sc.impedance.enabled);
   wall_on_->setChecked(sc.wall.enabled);
   plant_->setCurrentIndex(sc.sim.plant == PlantKind::kAnalytic ? 0 : (sc.wall.rigid ? 2 : 1));
+  refreshLivePolicy();
 }
 
 void ParameterPanel::setSpeed(double speed) { speed_->setValue(speed); }
@@ -204,6 +207,74 @@ void ParameterPanel::setGhost(bool on) {
 void ParameterPanel::showError(const QString& message) {
   error_->setText(message);
   error_->setVisible(!message.isEmpty());
+}
+
+// Live changes: the policy (instant, slew, filter) and its one number, the slew rate in each
+// key's own unit per second or the filter's τ in seconds. Both are scenario keys, so a change is
+// an event like any other (recorded, replayed).
+QWidget* ParameterPanel::buildLivePolicy(QWidget* parent) {
+  auto* row = new QWidget(parent);
+  auto* l = new QHBoxLayout(row);
+  l->setContentsMargins(0, 0, 0, 0);
+  auto* label = new QLabel(tr("Live changes"), row);
+  label->setToolTip(
+      tr("How a gain or wall value changed during a run reaches its new value: at once "
+         "(instant, the paper's way), at a rate (slew, units per second) or through a "
+         "first-order low-pass (filter, time constant τ)"));
+  l->addWidget(label);
+  live_policy_ = new QComboBox(row);
+  live_policy_->addItem(tr("instant"));
+  live_policy_->addItem(tr("slew"));
+  live_policy_->addItem(tr("filter"));
+  l->addWidget(live_policy_);
+  live_value_ = new QDoubleSpinBox(row);
+  live_value_->setKeyboardTracking(false);  // one change when the number is complete
+  live_value_->setMinimumWidth(110);
+  l->addWidget(live_value_, 1);
+  connect(live_policy_, &QComboBox::currentIndexChanged, this, [this](int i) {
+    Scenario sc = sc_;
+    sc.live.policy = i == 1   ? LivePolicy::kSlew
+                     : i == 2 ? LivePolicy::kFilter
+                              : LivePolicy::kInstant;
+    emit edited(sc);
+  });
+  connect(live_value_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
+    Scenario sc = sc_;
+    if (sc.live.policy == LivePolicy::kSlew) sc.live.rate = v;
+    if (sc.live.policy == LivePolicy::kFilter) sc.live.tau = v;
+    if (sc.live == sc_.live) return;
+    emit edited(sc);
+  });
+  return row;
+}
+
+void ParameterPanel::refreshLivePolicy() {
+  const QSignalBlocker b1(live_policy_), b2(live_value_);
+  const LiveParams& p = sc_.live;
+  live_policy_->setCurrentIndex(p.policy == LivePolicy::kSlew     ? 1
+                                : p.policy == LivePolicy::kFilter ? 2
+                                                                  : 0);
+  live_value_->setEnabled(p.policy != LivePolicy::kInstant);
+  if (p.policy == LivePolicy::kFilter) {
+    live_value_->setPrefix(tr("τ = "));
+    live_value_->setSuffix(tr(" s"));
+    live_value_->setDecimals(4);
+    live_value_->setRange(1e-4, 1e4);
+    live_value_->setSingleStep(0.05);
+    live_value_->setValue(p.tau);
+  } else {
+    live_value_->setPrefix(tr("rate "));
+    live_value_->setSuffix(tr(" /s"));
+    live_value_->setDecimals(3);
+    live_value_->setRange(1e-3, 1e9);
+    live_value_->setSingleStep(10);
+    live_value_->setValue(p.rate);
+  }
+  live_value_->setToolTip(
+      p.policy == LivePolicy::kFilter
+          ? tr("Filter time constant τ [s]: 63% of a change after τ, 99% after 5 τ")
+          : tr("Slew rate in each value's own unit per second (N·s/m per s for "
+               "Dt, m/s for the wall's X): a change of Δ takes |Δ| / rate"));
 }
 
 }  // namespace implab::ui

@@ -3,6 +3,8 @@
 // field of a copy of the scenario, which is emitted whole (edited); the main window hands it to
 // the simulation, which validates, and calls showError() when a value is refused. Fields a
 // control cannot show (ranges beyond its slider, per-axis gains) are never touched by others.
+// "Live changes" sets live.policy with its rate (slew) or τ (filter): how a value changed during a
+// run travels to its new value (live_policy.h).
 #pragma once
 
 #include <QWidget>
@@ -11,6 +13,7 @@
 
 class QCheckBox;
 class QComboBox;
+class QDoubleSpinBox;
 class QLabel;
 class QPushButton;
 
@@ -32,6 +35,8 @@ class ParameterPanel : public QWidget {
   LabeledSlider* kt() const { return kt_; }
   LabeledSlider* speed() const { return speed_; }
   QCheckBox* wallToggle() const { return wall_on_; }
+  QComboBox* livePolicy() const { return live_policy_; }
+  QDoubleSpinBox* liveValue() const { return live_value_; }
 
  signals:
   void edited(const implab::Scenario& sc);
@@ -43,12 +48,16 @@ class ParameterPanel : public QWidget {
   void build();
   void showDampingAsRatio(bool ratio);
   void refreshDamping();
+  QWidget* buildLivePolicy(QWidget* parent);
+  void refreshLivePolicy();
 
   Scenario sc_;
   bool damping_as_ratio_ = false;
   LabeledSlider *mt_, *dt_, *kt_, *ke_, *be_, *kp_, *kv_, *wall_x_, *wall_angle_, *speed_;
   QCheckBox *impedance_on_, *wall_on_, *ratio_mode_, *ghost_;
   QComboBox* plant_;
+  QComboBox* live_policy_;
+  QDoubleSpinBox* live_value_;
   QLabel* error_;
 };
 

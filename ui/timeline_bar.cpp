@@ -1,12 +1,17 @@
 #include "timeline_bar.h"
 
 #include <QHBoxLayout>
+#include <QHelpEvent>
 #include <QLabel>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QToolButton>
+#include <QToolTip>
 #include <algorithm>
 #include <cmath>
+
+#include "implab/event.h"
+#include "implab/live_ramp.h"
 
 namespace implab::ui {
 
@@ -52,8 +57,43 @@ void TimelineBar::setRange(long start_k, long latest_k, long position_k, double 
 }
 
 void TimelineBar::setEvents(std::vector<long> steps) {
-  events_ = std::move(steps);
+  std::vector<Mark> marks;
+  for (long k : steps) marks.push_back({k, k, {}});
+  setMarks(std::move(marks));
+}
+
+void TimelineBar::setMarks(std::vector<Mark> marks) {
+  marks_ = std::move(marks);
   update();
+}
+
+std::vector<TimelineBar::Mark> TimelineBar::marksOf(const Timeline& tl) {
+  std::vector<Mark> out;
+  Scenario sc = tl.initial;
+  for (const Event& e : tl.events) {
+    Mark m{e.step, e.step, {}};
+    switch (e.kind) {
+      case Event::Kind::kSet: {
+        Scenario next = sc;
+        try {
+          next = applySet(sc, e);
+        } catch (const ScenarioError&) {
+        }
+        const double ramp = LiveRamps::duration(sc, next);
+        m.end_k = e.step + std::lround(ramp / tl.step);
+        m.text = QString::fromStdString(LiveRamps::describe(sc, next));
+        sc = next;
+        break;
+      }
+      case Event::Kind::kPerturbation:
+        m.text = e.on ? tr("perturbation at (%1, %2) m").arg(e.anchor(0)).arg(e.anchor(1))
+                      : tr("perturbation released");
+        break;
+      case Event::Kind::kReset: m.text = tr("reset"); break;
+    }
+    out.push_back(std::move(m));
+  }
+  return out;
 }
 
 void TimelineBar::setPreviousBranch(bool shown) { clear_branch_->setVisible(shown); }
@@ -86,15 +126,45 @@ void TimelineBar::paintEvent(QPaintEvent*) {
   const double x = xOf(position_k_);
   p.setBrush(QColor("#2e86c1"));
   p.drawRoundedRect(QRectF(g.left(), g.top(), x - g.left(), g.height()), 4, 4);
-  // Events as ticks: where the experiment was changed live.
-  p.setPen(QPen(QColor("#d35400"), 1.5));
-  for (long k : events_)
-    if (k >= start_k_ && k <= latest_k_)
-      p.drawLine(QPointF(xOf(k), g.top() - 5), QPointF(xOf(k), g.top()));
+  // Events as ticks: where the experiment was changed live; a ramp (slew, filter) as a band from
+  // the tick to where the value has arrived.
+  for (const Mark& m : marks_) {
+    if (m.k < start_k_ || m.k > latest_k_) continue;
+    if (m.end_k > m.k) {
+      const double x1 = xOf(std::min(m.end_k, latest_k_));
+      p.setPen(Qt::NoPen);
+      p.setBrush(QColor(211, 84, 0, 90));
+      p.drawRect(
+          QRectF(QPointF(xOf(m.k), g.top() - 5), QPointF(std::max(x1, xOf(m.k) + 2), g.top())));
+    }
+    p.setPen(QPen(QColor("#d35400"), 1.5));
+    p.drawLine(QPointF(xOf(m.k), g.top() - 5), QPointF(xOf(m.k), g.top()));
+  }
   // The handle; amber while in the past.
   p.setPen(QPen(pal.color(QPalette::WindowText), 1.2));
   p.setBrush(position_k_ < latest_k_ ? QColor("#f5b041") : pal.color(QPalette::Button));
   p.drawEllipse(QPointF(x, g.center().y()), 7, 7);
+}
+
+bool TimelineBar::event(QEvent* e) {
+  if (e->type() != QEvent::ToolTip) return QWidget::event(e);
+  const auto* help = static_cast<QHelpEvent*>(e);
+  const double x = help->pos().x();
+  // The nearest mark within a few pixels, or inside its ramp's band.
+  const Mark* best = nullptr;
+  double best_d = 6.0;
+  for (const Mark& m : marks_) {
+    if (m.k < start_k_ || m.k > latest_k_ || m.text.isEmpty()) continue;
+    const double x0 = xOf(m.k), x1 = xOf(std::min(m.end_k, latest_k_));
+    const double d = x < x0 ? x0 - x : (x > x1 ? x - x1 : 0.0);
+    if (d < best_d) best_d = d, best = &m;
+  }
+  if (!best) return QWidget::event(e);  // the bar's own tooltip
+  QString text = tr("t = %1 s: %2").arg((best->k - start_k_) * h_, 0, 'f', 4).arg(best->text);
+  if (best->end_k > best->k)
+    text += tr("; arrives by t = %1 s").arg((best->end_k - start_k_) * h_, 0, 'f', 4);
+  QToolTip::showText(help->globalPos(), text, this);
+  return true;
 }
 
 void TimelineBar::mousePressEvent(QMouseEvent* e) {
