@@ -17,6 +17,8 @@ add_library(implab_core STATIC
   src/timeline/event.cpp
   src/timeline/history.cpp
   src/kept/kept_runs.cpp
+  src/live/live_policy.cpp
+  src/live/live_ramp.cpp
   src/analytic_plant.cpp
   src/arm_model.cpp
   src/atomic_file.cpp

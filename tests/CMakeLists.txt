@@ -23,6 +23,7 @@ implab_add_test(sim_runner_test core/sim_runner_test.cpp)
 implab_add_test(event_test core/event_test.cpp)
 implab_add_test(kept_runs_test core/kept_runs_test.cpp)
 implab_add_test(history_test core/history_test.cpp)
+implab_add_test(live_policy_test core/live_policy_test.cpp)
 implab_add_test(stability_test core/stability_test.cpp)
 implab_add_test(energy_test core/energy_test.cpp)
 implab_add_test(reference_comparison_test core/reference_comparison_test.cpp)
@@ -66,7 +67,8 @@ if(IMPLAB_BUILD_UI)
   add_executable(ui_test ui/ui_test_main.cpp ui/main_window_test.cpp ui/long_run_test.cpp
     ui/export_test.cpp ui/sweep_panel_test.cpp ui/video_export_test.cpp
     ui/frame_renderer_test.cpp ui/timeline_test.cpp ui/kept_runs_test.cpp ui/undo_test.cpp
-    ui/reference_test.cpp ui/energy_plot_test.cpp ui/measure_dialog_test.cpp)
+    ui/reference_test.cpp ui/energy_plot_test.cpp ui/measure_dialog_test.cpp
+    ui/live_policy_panel_test.cpp)
   target_link_libraries(ui_test PRIVATE implab_ui Qt6::Test GTest::gtest implab_warnings)
   target_include_directories(ui_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(ui_test PRIVATE IMPLAB_CLI="$<TARGET_FILE:impedance-lab-cli>")
