@@ -27,6 +27,7 @@ qt_add_library(implab_ui STATIC
   video_recorder.cpp video_recorder.h
   scenario_command.cpp scenario_command.h
   scenario_history.cpp scenario_history.h
+  time_window_bar.cpp time_window_bar.h
   timeline_bar.cpp timeline_bar.h
   undo_history_dock.cpp undo_history_dock.h
   view_transform.h

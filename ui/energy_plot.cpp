@@ -17,6 +17,7 @@
 
 #include "chart_style.h"
 #include "implab/energy.h"
+#include "time_window_bar.h"
 #include "zoom_chart_view.h"
 
 namespace implab::ui {
@@ -53,22 +54,8 @@ EnergyPlot::EnergyPlot(QWidget* parent) : QWidget(parent) {
   auto* root = new QVBoxLayout(this);
   root->setContentsMargins(0, 0, 0, 0);
   root->setSpacing(2);
-  auto* bar = new QHBoxLayout;
-  bar->addWidget(new QLabel(tr("Window"), this));
-  window_box_ = new QDoubleSpinBox(this);
-  window_box_->setRange(1, kRecentSeconds);
-  window_box_->setValue(window_s_);
-  window_box_->setSuffix(" s");
-  window_box_->setDecimals(0);
-  bar->addWidget(window_box_);
-  whole_box_ = new QCheckBox(tr("whole run"), this);
-  bar->addWidget(whole_box_);
-  auto* hint =
-      new QLabel(tr("paused: drag to zoom, Shift+drag to pan, wheel, right-click resets"), this);
-  hint->setEnabled(false);
-  hint->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
-  bar->addWidget(hint, 1);
-  root->addLayout(bar);
+  window_bar_ = new TimeWindowBar(window_s_, kRecentSeconds, this);
+  root->addWidget(window_bar_);
   flag_label_ = new QLabel(this);
   flag_label_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   flag_label_->setWordWrap(true);  // never widens the tab
@@ -78,8 +65,8 @@ EnergyPlot::EnergyPlot(QWidget* parent) : QWidget(parent) {
   cursor_label_->setStyleSheet("color: #b9770e;");
   cursor_label_->hide();
   root->addWidget(cursor_label_);
-  connect(window_box_, &QDoubleSpinBox::valueChanged, this, &EnergyPlot::setWindowSeconds);
-  connect(whole_box_, &QCheckBox::toggled, this, &EnergyPlot::setWholeRun);
+  connect(window_bar_, &TimeWindowBar::windowEdited, this, &EnergyPlot::setWindowSeconds);
+  connect(window_bar_, &TimeWindowBar::wholeRunToggled, this, &EnergyPlot::setWholeRun);
 
   for (int i = 0; i < kCurves; ++i)
     series_[i] = makeSeries(QString::fromUtf8(kStyles[i].name), kStyles[i].colour, kStyles[i].style,
@@ -252,7 +239,7 @@ void EnergyPlot::setPaused(bool paused) {
 void EnergyPlot::setWholeRun(bool whole) {
   if (whole == whole_run_) return;
   whole_run_ = whole;
-  if (whole_box_->isChecked() != whole) whole_box_->setChecked(whole);
+  window_bar_->showWholeRun(whole);
   refresh();
   emit windowChanged(window_s_, whole_run_);
 }
@@ -261,7 +248,7 @@ void EnergyPlot::setWindowSeconds(double s) {
   const double w = std::clamp(s, 1.0, kRecentSeconds);
   if (w == window_s_) return;
   window_s_ = w;
-  if (window_box_->value() != window_s_) window_box_->setValue(window_s_);
+  window_bar_->showWindow(window_s_);
   refresh();
   emit windowChanged(window_s_, whole_run_);
 }

@@ -33,6 +33,8 @@ class QLineSeries;
 
 namespace implab::ui {
 
+class TimeWindowBar;
+
 class EnergyPlot : public QWidget {
   Q_OBJECT
  public:
@@ -111,8 +113,7 @@ class EnergyPlot : public QWidget {
   QList<QAreaSeries*> flag_bands_;                 // one per chart
   QLabel* flag_label_ = nullptr;
   QLabel* cursor_label_ = nullptr;
-  QCheckBox* whole_box_ = nullptr;
-  QDoubleSpinBox* window_box_ = nullptr;
+  TimeWindowBar* window_bar_ = nullptr;
 };
 
 }  // namespace implab::ui

@@ -21,6 +21,7 @@
 
 #include "chart_style.h"
 #include "implab/stability.h"
+#include "time_window_bar.h"
 #include "zoom_chart_view.h"
 
 namespace implab::ui {
@@ -36,28 +37,14 @@ PlotPanel::PlotPanel(const Options& opts, QWidget* parent) : QWidget(parent), op
   root->setContentsMargins(0, 0, 0, 0);
   root->setSpacing(2);
   if (opts_.controls) {
-    auto* bar = new QHBoxLayout;
-    bar->addWidget(new QLabel(tr("Window"), this));
-    window_box_ = new QDoubleSpinBox(this);
-    window_box_->setRange(1, kRecentSeconds);
-    window_box_->setValue(window_s_);
-    window_box_->setSuffix(" s");
-    window_box_->setDecimals(0);
-    bar->addWidget(window_box_);
-    whole_box_ = new QCheckBox(tr("whole run"), this);
-    bar->addWidget(whole_box_);
-    auto* hint =
-        new QLabel(tr("paused: drag to zoom, Shift+drag to pan, wheel, right-click resets"), this);
-    hint->setEnabled(false);
-    bar->addWidget(hint);
-    bar->addStretch(1);
-    root->addLayout(bar);
+    window_bar_ = new TimeWindowBar(window_s_, kRecentSeconds, this);
+    root->addWidget(window_bar_);
     cursor_label_ = new QLabel(this);
     cursor_label_->setStyleSheet("color: #b9770e;");
     cursor_label_->hide();
     root->addWidget(cursor_label_);
-    connect(window_box_, &QDoubleSpinBox::valueChanged, this, &PlotPanel::setWindowSeconds);
-    connect(whole_box_, &QCheckBox::toggled, this, &PlotPanel::setWholeRun);
+    connect(window_bar_, &TimeWindowBar::windowEdited, this, &PlotPanel::setWindowSeconds);
+    connect(window_bar_, &TimeWindowBar::wholeRunToggled, this, &PlotPanel::setWholeRun);
   }
   using namespace colours;
   x_ = makeSeries("X", kActual, Qt::SolidLine, 2.0);
@@ -207,14 +194,14 @@ void PlotPanel::setPaused(bool paused) {
 
 void PlotPanel::setWholeRun(bool whole) {
   whole_run_ = whole;
-  if (whole_box_ && whole_box_->isChecked() != whole) whole_box_->setChecked(whole);
+  if (window_bar_) window_bar_->showWholeRun(whole);
   refresh();
   emit windowChanged(window_s_, whole_run_);
 }
 
 void PlotPanel::setWindowSeconds(double s) {
   window_s_ = std::clamp(s, 1.0, kRecentSeconds);
-  if (window_box_ && window_box_->value() != window_s_) window_box_->setValue(window_s_);
+  if (window_bar_) window_bar_->showWindow(window_s_);
   refresh();
   emit windowChanged(window_s_, whole_run_);
 }

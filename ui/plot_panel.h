@@ -33,6 +33,8 @@ class QValueAxis;
 
 namespace implab::ui {
 
+class TimeWindowBar;
+
 class PlotPanel : public QWidget {
   Q_OBJECT
  public:
@@ -129,8 +131,7 @@ class PlotPanel : public QWidget {
   QList<int> chart_kind_;  // 0 = X, 1 = Y, 2 = force, per chart
   int next_chart_ = 0;
   QLineSeries *x_, *xd_, *xr_, *y_, *yd_, *yr_, *fx_, *fy_, *fpred_, *gfx_;
-  QCheckBox* whole_box_ = nullptr;
-  QDoubleSpinBox* window_box_ = nullptr;
+  TimeWindowBar* window_bar_ = nullptr;  // null without controls
   std::vector<Kept> kept_;
   QWidget* kept_bar_ = nullptr;  // the kept runs' check boxes
   struct ReferenceTrack {
