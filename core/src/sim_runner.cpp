@@ -218,9 +218,19 @@ bool SimRunner::stepAll(std::vector<RunnerSample>* out) {
   if (ok && s.step % sample_every_ == 0)
     out->push_back({s, bool(ghost_), ghost_ ? ghost_->snapshot() : Snapshot{}, k_});
   // A scenario file's events, when the run reaches them (after the row, as runToEnd does).
+  // What they set becomes part of the scenario the window shows and edits (scenario()), on top
+  // of any change the window has posted since, and the window is told to show it again.
   while (ok && next_scheduled_ < scheduled_.size() && scheduled_[next_scheduled_].step <= k_) {
     const Event e = scheduled_[next_scheduled_++];
     applyLive(e);
+    if (e.kind != Event::Kind::kSet) continue;
+    ++scenario_serial_;
+    std::lock_guard<std::mutex> lk(mtx_);
+    try {
+      requested_ = applySet(requested_, e);
+    } catch (const ScenarioError&) {
+      requested_ = sim_->scenario();  // not applicable on top: the running one, as after a seek
+    }
   }
   if (!ok) paused_ = true;  // MuJoCo's way: stop and say so, never crash
   return ok;

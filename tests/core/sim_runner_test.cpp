@@ -50,6 +50,30 @@ TEST(SimRunner, CommandsApplyInOrderAndNoneIsLost) {
   EXPECT_EQ(runner.appliedScenario().impedance.kt(0), 500.0);
 }
 
+// A scenario file's event, once reached, is what the window's controls show and edit: scenario()
+// holds it, the serial tells the window to show it, and a later change of another key keeps it.
+TEST(SimRunner, AScheduledEventBecomesTheScenarioTheWindowEdits) {
+  SimRunner runner(paper(), /*start_paused=*/true);
+  Event e = Event::assign({{"impedance.kt", 900.0}});
+  e.step = 10;
+  runner.restart(paper(), {e});
+  runner.sync();
+  const long serial = runner.status().scenario_serial;
+  runner.stepBy(20);
+  runner.sync();
+  runner.sync();
+  EXPECT_EQ(runner.scenario().impedance.kt(0), 900.0);
+  EXPECT_GT(runner.status().scenario_serial, serial);
+  Scenario edited = runner.scenario();
+  edited.impedance.dt = Eigen::Vector2d(7.0, 7.0);
+  runner.setScenario(edited);
+  runner.stepBy(1);
+  runner.sync();
+  runner.sync();
+  EXPECT_EQ(runner.appliedScenario().impedance.kt(0), 900.0);
+  EXPECT_EQ(runner.appliedScenario().impedance.dt(0), 7.0);
+}
+
 TEST(SimRunner, InvalidScenarioThrowsAndQueuesNothing) {
   SimRunner runner(paper(), true);
   Scenario bad = paper();
