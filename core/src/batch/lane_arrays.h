@@ -88,6 +88,8 @@ enum Field : int {
   kOutOfReach,
   kSuspect,  // the divergence check must look at this lane
   kTime,     // t_k on h's decimal grid, as Simulator::evaluate gives it
+  kA1,       // θ̈ at the state with u_k held: the first RK4 stage of the next step, whose
+  kA2,       // arguments evaluate has already computed (the same formula, so the same bits)
   // The run metrics (lane_metrics.cpp): constants of the run, then MetricsState's figures.
   kMWall,
   kMN1,

@@ -305,8 +305,8 @@ HWY_INLINE bool stepVector(LaneArrays& a, size_t i) {
     // 6. The plant over [t_k, t_k + h] with u_k held: RK4 (AnalyticPlant::advance).
     const Vec2 u = {load(a, kU1, i), load(a, kU2, i)};
     const Trig t0 = fromParts(load(a, kS1, i), load(a, kC1, i), load(a, kS2, i), load(a, kC2, i));
-    const V hh = load(a, kHalfH, i);  // 0.5 * h, from the loader
-    const Vec2 a1 = forwardDynamics(d, p, t0, qd, u);
+    const V hh = load(a, kHalfH, i);                     // 0.5 * h, from the loader
+    const Vec2 a1 = {load(a, kA1, i), load(a, kA2, i)};  // forwardDynamics(d, p, t0, qd, u)
     const Vec2 v2 = {qd.x + hh * a1.x, qd.y + hh * a1.y};
     const Vec2 a2 = forwardDynamics(d, p, shifted(d, t0, hh * qd.x, hh * qd.y, advance), v2, u);
     const Vec2 v3 = {qd.x + hh * a2.x, qd.y + hh * a2.y};
@@ -339,7 +339,8 @@ HWY_INLINE bool stepVector(LaneArrays& a, size_t i) {
   sinCos(d, q.y, &t.s2, &t.c2);
   t = fromParts(t.s1, t.c1, t.s2, t.c2);
   const Vec2 x = forwardKinematics(p, t);
-  const Contact c = wallContact(d, p, x, mul(jacobian(p, t), qd));
+  const Mat2 J = jacobian(p, t);
+  const Contact c = wallContact(d, p, x, mul(J, qd));
   // 2. ë_k from the filter equation (zero when the filter is off).
   const Vec2 edd = {
       op::IfThenElseZero(
@@ -421,9 +422,15 @@ HWY_INLINE bool stepVector(LaneArrays& a, size_t i) {
   const Vec2 err = {wrap(d, q_ref.x - q.x, active), wrap(d, q_ref.y - q.y, active)};
   const Vec2 acc = {qdd_ref.x + p.kv * (qd_ref.x - qd.x) + p.kp * err.x,
                     qdd_ref.y + p.kv * (qd_ref.y - qd.y) + p.kp * err.y};
-  const Vec2 Ma = mul(massMatrix(p, t), acc);
+  const Mat2 Mq = massMatrix(p, t);
+  const Vec2 Ma = mul(Mq, acc);
   const Vec2 C = coriolis(p, t, qd), G = gravityTorque(p, t);
   const Vec2 u = {Ma.x + C.x + G.x, Ma.y + C.y + G.y};
+  // The next step's first RK4 stage, forwardDynamics at this state with u held, from the same
+  // J, f, C, G and M (the trigonometry the advance would rebuild from kS1..kC2 is this t).
+  const Vec2 a1 = solve2(d, Mq,
+                         {u.x - (J.a00 * c.f1 + J.a10 * c.f2) - C.x - G.x,
+                          u.y - (J.a01 * c.f1 + J.a11 * c.f2) - C.y - G.y});
 
   // Whether Simulator::checkDivergence could object: the lane's scalar check decides.
   const V inf = op::Set(d, HUGE_VAL);
@@ -446,6 +453,7 @@ HWY_INLINE bool stepVector(LaneArrays& a, size_t i) {
   store(a, kS2, i, keep, t.s2), store(a, kC2, i, keep, t.c2);
   store(a, kEdd1, i, keep, edd.x), store(a, kEdd2, i, keep, edd.y);
   store(a, kU1, i, keep, u.x), store(a, kU2, i, keep, u.y);
+  store(a, kA1, i, keep, a1.x), store(a, kA2, i, keep, a1.y);
   store(a, kX1, i, keep, x.x), store(a, kX2, i, keep, x.y);
   store(a, kPd1, i, keep, pd.x), store(a, kPd2, i, keep, pd.y);
   store(a, kPr1, i, keep, pr.x), store(a, kPr2, i, keep, pr.y);

@@ -54,8 +54,8 @@ void loadLane(LaneArrays& a, std::size_t lane, const Scenario& sc) {
 }
 
 void clearLane(LaneArrays& a, std::size_t lane) {
-  for (Field f : {kQ1, kQ2, kQd1, kQd2, kE1, kE2, kEd1, kEd2, kU1, kU2, kEdd1, kEdd2, kActive,
-                  kFresh, kSuspect})
+  for (Field f : {kQ1, kQ2, kQd1, kQd2, kE1, kE2, kEd1, kEd2, kU1, kU2, kA1, kA2, kEdd1, kEdd2,
+                  kActive, kFresh, kSuspect})
     a.at(f, lane) = 0.0;
 }
 
