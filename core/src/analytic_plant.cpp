@@ -1,29 +1,85 @@
 #include "implab/analytic_plant.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace implab {
 
 namespace {
-// θ̈ of one integrator stage, with the stage's contact power fᵀẊ and wall dissipation P_Be [W].
-struct Stage {
-  Eigen::Vector2d a;
-  double contact_power, wall_power;
-};
-
-Stage stage(const ArmParams& arm, const ArmTrig& t, const Eigen::Vector2d& qd,
-            const Eigen::Vector2d& u, const Environment& env) {
-  const Eigen::Matrix2d J = jacobian(arm, t);
-  const Eigen::Vector2d xd = J * qd;
-  const EndEffectorForces forces = endEffectorForces(env, forwardKinematics(arm, t), xd);
+// θ̈ of one integrator stage, with the stage's contact power fᵀẊ and wall dissipation P_Be [W],
+// from the stage's Jacobian J, Ẋ = J θ̇ and forces.
+StepStart stageWith(const ArmParams& arm, const ArmTrig& t, const Eigen::Matrix2d& J,
+                    const Eigen::Vector2d& qd, const Eigen::Vector2d& xd, const Eigen::Vector2d& u,
+                    const EndEffectorForces& forces, const WallParams& wall) {
   const Eigen::Vector2d f = forces.total();
-  return {solve2(massMatrix(arm, t),
+  return {t,
+          solve2(massMatrix(arm, t),
                  u - J.transpose() * f - coriolis(arm, t, qd) - gravityTorque(arm, t)),
-          f.dot(xd), wallDissipationPower(env.wall, forces.wall)};
+          f.dot(xd), wallDissipationPower(wall, forces.wall)};
+}
+
+// One integrator stage at trigonometry t, speeds qd and torques u: stageWith() of the forces at
+// the stage, written out in plain doubles so that it stays in registers (between the functions'
+// Eigen values every stage paid stores and reloads). Every formula is the one of arm_model.cpp
+// (jacobian, forwardKinematics, massMatrix, coriolis, gravityTorque), environment.cpp, wall.cpp,
+// energy.cpp (wallDissipationPower) and solve2, in the same order of operations, so the result
+// has their bits (simulator_test compares the two).
+StepStart stage(const ArmParams& p, const ArmTrig& t, const Eigen::Vector2d& qdv,
+                const Eigen::Vector2d& u, const Environment& env) {
+  const double qd0 = qdv(0), qd1 = qdv(1);
+  const double j00 = -p.l1 * t.s1 - p.l2 * t.s12, j01 = -p.l2 * t.s12;
+  const double j10 = p.l1 * t.c1 + p.l2 * t.c12, j11 = p.l2 * t.c12;
+  const double x0 = p.l1 * t.c1 + p.l2 * t.c12, x1 = p.l1 * t.s1 + p.l2 * t.s12;
+  const double xd0 = j00 * qd0 + j01 * qd1, xd1 = j10 * qd0 + j11 * qd1;
+  // wallContact: f = −n max(0, Ke δ + Be δ̇) while δ > 0.
+  const WallParams& w = env.wall;
+  double wf0 = 0.0, wf1 = 0.0, wall_power = 0.0;
+  if (w.enabled) {
+    const double n0 = env.wall_normal(0), n1 = env.wall_normal(1);
+    const double pen = -(n0 * (x0 - w.x) + n1 * (x1 - w.y));
+    const double rate = -(n0 * xd0 + n1 * xd1);
+    if (!(pen <= 0.0)) {
+      const double push = std::max(0.0, w.ke * pen + w.be * rate);
+      wf0 = -n0 * push, wf1 = -n1 * push;
+      wall_power = (std::sqrt(wf0 * wf0 + wf1 * wf1) - w.ke * pen) * rate;
+    }
+  }
+  // EndEffectorForces::total(): the wall's, the perturbation's and the probe's.
+  double pf0 = 0.0, pf1 = 0.0;
+  const Perturbation& pt = env.perturbation;
+  if (pt.active) {
+    pf0 = -(pt.stiffness * (pt.anchor(0) - x0) - pt.damping * xd0);
+    pf1 = -(pt.stiffness * (pt.anchor(1) - x1) - pt.damping * xd1);
+  }
+  const double f0 = wf0 + pf0 + -env.probe_force(0), f1 = wf1 + pf1 + -env.probe_force(1);
+  // M θ̈ = u − Jᵀ f − C − G.
+  const double m2l2l2 = p.m2 * p.l2 * p.l2;
+  const double m2l1l2c2 = p.m2 * p.l1 * p.l2 * t.c2;
+  const double m00 = (p.m1 + p.m2) * p.l1 * p.l1 + m2l2l2 + 2.0 * m2l1l2c2;
+  const double m01 = m2l2l2 + m2l1l2c2, m11 = m2l2l2;
+  const double h = p.m2 * p.l1 * p.l2 * t.s2;
+  const double c0 = -h * (2.0 * qd0 * qd1 + qd1 * qd1), c1 = h * qd0 * qd0;
+  const double g2 = p.m2 * p.g * p.l2 * t.c12;
+  const double g0 = (p.m1 + p.m2) * p.g * p.l1 * t.c1 + g2;
+  const double b0 = u(0) - (j00 * f0 + j10 * f1) - c0 - g0;
+  const double b1 = u(1) - (j01 * f0 + j11 * f1) - c1 - g2;
+  const double inv_det = 1.0 / (m00 * m11 - m01 * m01);
+  return {t,
+          {(m11 * b0 - m01 * b1) * inv_det, (m00 * b1 - m01 * b0) * inv_det},
+          f0 * xd0 + f1 * xd1,
+          wall_power};
 }
 }  // namespace
 
+StepStart analyticStepStart(const ArmParams& arm, const ArmTrig& t, const Eigen::Vector2d& qd,
+                            const Eigen::Vector2d& xd, const Eigen::Vector2d& u,
+                            const EndEffectorForces& forces, const WallParams& wall) {
+  return stageWith(arm, t, jacobian(arm, t), qd, xd, u, forces, wall);
+}
+
 Eigen::Vector2d forwardDynamics(const ArmParams& arm, const ArmTrig& t, const Eigen::Vector2d& qd,
                                 const Eigen::Vector2d& u, const Environment& env) {
-  return stage(arm, t, qd, u, env).a;
+  return stage(arm, t, qd, u, env).qdd;
 }
 
 Eigen::Vector2d forwardDynamics(const ArmParams& arm, const JointState& s, const Eigen::Vector2d& u,
@@ -32,20 +88,25 @@ Eigen::Vector2d forwardDynamics(const ArmParams& arm, const JointState& s, const
 }
 
 void AnalyticPlant::advance(const Eigen::Vector2d& u, const Environment& env, double h) {
-  // Classical RK4 on (θ, θ̇). One sincos pair at the step's start; the stages' angles differ from
-  // it by h·θ̇-sized increments whose trigonometry follows by angle addition (ArmTrig::shifted).
+  advanceFrom(u, env, h, stage(arm_, ArmTrig::of(s_.q), s_.qd, u, env));
+}
+
+void AnalyticPlant::advanceFrom(const Eigen::Vector2d& u, const Environment& env, double h,
+                                const StepStart& k1) {
+  // Classical RK4 on (θ, θ̇). One sincos pair at the step's start (k1.trig); the stages' angles
+  // differ from it by h·θ̇-sized increments whose trigonometry follows by angle addition
+  // (ArmTrig::shifted). The first stage k1 is the dynamics at the start.
   const JointState s0 = s_;
-  const ArmTrig t0 = ArmTrig::of(s0.q);
+  const ArmTrig& t0 = k1.trig;
   // The work integrals ride along as extra states of the same RK4 (energy.h).
-  const Stage k1 = stage(arm_, t0, s0.qd, u, env);
-  const Eigen::Vector2d v2 = s0.qd + 0.5 * h * k1.a;
-  const Stage k2 = stage(arm_, t0.shifted(0.5 * h * s0.qd), v2, u, env);
-  const Eigen::Vector2d v3 = s0.qd + 0.5 * h * k2.a;
-  const Stage k3 = stage(arm_, t0.shifted(0.5 * h * v2), v3, u, env);
-  const Eigen::Vector2d v4 = s0.qd + h * k3.a;
-  const Stage k4 = stage(arm_, t0.shifted(h * v3), v4, u, env);
+  const Eigen::Vector2d v2 = s0.qd + 0.5 * h * k1.qdd;
+  const StepStart k2 = stage(arm_, t0.shifted(0.5 * h * s0.qd), v2, u, env);
+  const Eigen::Vector2d v3 = s0.qd + 0.5 * h * k2.qdd;
+  const StepStart k3 = stage(arm_, t0.shifted(0.5 * h * v2), v3, u, env);
+  const Eigen::Vector2d v4 = s0.qd + h * k3.qdd;
+  const StepStart k4 = stage(arm_, t0.shifted(h * v3), v4, u, env);
   s_.q = s0.q + (h / 6.0) * (s0.qd + 2.0 * v2 + 2.0 * v3 + v4);
-  s_.qd = s0.qd + (h / 6.0) * (k1.a + 2.0 * k2.a + 2.0 * k3.a + k4.a);
+  s_.qd = s0.qd + (h / 6.0) * (k1.qdd + 2.0 * k2.qdd + 2.0 * k3.qdd + k4.qdd);
   work_.valid = true;
   work_.contact = (h / 6.0) * (k1.contact_power + 2.0 * k2.contact_power + 2.0 * k3.contact_power +
                                k4.contact_power);

@@ -8,42 +8,16 @@ namespace implab {
 
 ArmTrig ArmTrig::of(const Eigen::Vector2d& q) {
   ArmTrig t{};
-  reproducibleSinCos(q(0), &t.s1, &t.c1);
-  reproducibleSinCos(q(1), &t.s2, &t.c2);
+  reproducibleSinCos2(q(0), q(1), &t.s1, &t.c1, &t.s2, &t.c2);
   // Angle addition instead of a third sincos: the step's cost is dominated by trigonometry.
   t.s12 = t.s1 * t.c2 + t.c1 * t.s2;
   t.c12 = t.c1 * t.c2 - t.s1 * t.s2;
   return t;
 }
 
-ArmTrig ArmTrig::fromParts(double s1, double c1, double s2, double c2) {
-  return {s1, c1, s2, c2, s1 * c2 + c1 * s2, c1 * c2 - s1 * s2};
-}
-
-namespace {
-// sin and cos of a small angle: for |d| < 0.01 the first omitted Taylor terms are below 1e-24.
-// Products with the reciprocals, not divisions (a division costs several multiplications); the
-// batch engine's lanes (core/src/batch/lane_kernel.cpp) evaluate the same expressions.
-inline void smallSinCos(double d, double* s, double* c) {
-  if (std::abs(d) < 1e-2) {
-    const double d2 = d * d;
-    *s = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
-    *c =
-        1.0 - d2 * 0.5 *
-                  (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
-  } else {
-    reproducibleSinCos(d, s, c);
-  }
-}
-}  // namespace
-
-ArmTrig ArmTrig::shifted(const Eigen::Vector2d& dq) const {
-  double sd1, cd1, sd2, cd2;
-  smallSinCos(dq(0), &sd1, &cd1);
-  smallSinCos(dq(1), &sd2, &cd2);
-  return fromParts(s1 * cd1 + c1 * sd1, c1 * cd1 - s1 * sd1, s2 * cd2 + c2 * sd2,
-                   c2 * cd2 - s2 * sd2);
-}
+namespace detail {
+void sinCosOf(double d, double* s, double* c) { reproducibleSinCos(d, s, c); }
+}  // namespace detail
 
 Eigen::Vector2d forwardKinematics(const ArmParams& p, const ArmTrig& t) {
   return {p.l1 * t.c1 + p.l2 * t.c12, p.l1 * t.s1 + p.l2 * t.s12};

@@ -4,8 +4,10 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
+#include "implab/analytic_plant.h"
 #include "implab/plant_factory.h"
 
 namespace implab {
@@ -174,7 +176,7 @@ void Simulator::restore(const SimState& st) {
   evaluate();
 }
 
-void Simulator::evaluate() {
+void Simulator::evaluate(bool fill_energy) {
   Snapshot& s = snap_;
   s.step = k_;
   // t_k = k h, as the decimal the user wrote: 50100 steps of 1e-4 s are 5.01 s, not the product's
@@ -212,14 +214,18 @@ void Simulator::evaluate() {
   s.u = computedTorque(applied_.arm, applied_.control, s.joints, trig, ref);
   s.kinetic = kineticEnergy(applied_.arm, trig, s.joints.qd);
   s.potential = potentialEnergy(applied_.arm, trig);
-  energy_.fill(&s, filter_.ed, applied_);
+  // The plant's first stage of the next step is the dynamics at this state with u_k held: from
+  // the trigonometry and forces just computed, not again (the same formulas: the same bits).
+  if (plant_->kind() == PlantKind::kAnalytic)
+    start_ = analyticStepStart(applied_.arm, trig, s.joints.qd, s.xd, s.u, forces, env_.wall);
+  if (fill_energy) energy_.fill(&s, filter_.ed, applied_);
 }
 
 bool Simulator::step() {
   if (status_ == SimStatus::kDiverged) return false;
   energy_.before(snap_, filter_.ed, applied_);
   // 6. Plant over [t_k, t_k + h] with u_k held.
-  plant_->advance(snap_.u, env_, sc_.sim.step);
+  plant_->advanceFrom(snap_.u, env_, sc_.sim.step, start_);
   // 7. Filter update, semi-implicit Euler.
   if (applied_.impedance.enabled) filter_ = impedanceAdvance(filter_, edd_, sc_.sim.step);
   ++k_;
@@ -228,7 +234,7 @@ bool Simulator::step() {
     env_.setWall(applied_.wall);
     plant_->setEnvironment(env_);
   }
-  evaluate();
+  evaluate(/*fill_energy=*/false);
   // 8. Energy integrals over the step (energy.h).
   energy_.after(snap_, filter_.ed, plant_->lastStepWork(), applied_, sc_.sim.step);
   energy_.fill(&snap_, filter_.ed, applied_);
@@ -258,6 +264,15 @@ std::string divergenceMessage(double t, const JointState& joints, const Eigen::V
 
 void Simulator::checkDivergence() {
   const Snapshot& s = snap_;
+  // The usual case first, without building a message: divergenceMessage's tests all pass when
+  // every value is finite and within its limit (a NaN fails each comparison).
+  const auto below = [](const Eigen::Vector2d& v, double limit) {
+    return std::abs(v(0)) <= limit && std::abs(v(1)) <= limit;
+  };
+  constexpr double kFinite = std::numeric_limits<double>::max();
+  if (below(s.joints.q, kFinite) && below(s.joints.qd, kMaxJointSpeed) &&
+      below(filter_.e, kMaxFilterOffset) && below(s.u, kFinite) && below(s.f, kFinite))
+    return;
   std::string message = divergenceMessage(s.t, s.joints, filter_.e, s.u, s.f);
   if (message.empty()) return;
   status_ = SimStatus::kDiverged;

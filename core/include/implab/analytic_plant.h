@@ -14,6 +14,8 @@ class AnalyticPlant final : public Plant {
   void reset(const JointState& s) override { s_ = s; }
   JointState state() const override { return s_; }
   void advance(const Eigen::Vector2d& u, const Environment& env, double h) override;
+  void advanceFrom(const Eigen::Vector2d& u, const Environment& env, double h,
+                   const StepStart& start) override;
   StepWork lastStepWork() const override { return work_; }
 
  private:
@@ -28,5 +30,12 @@ Eigen::Vector2d forwardDynamics(const ArmParams& arm, const JointState& s, const
 // The same with the trigonometry of s.q already at hand.
 Eigen::Vector2d forwardDynamics(const ArmParams& arm, const ArmTrig& t, const Eigen::Vector2d& qd,
                                 const Eigen::Vector2d& u, const Environment& env);
+
+// The first stage of AnalyticPlant's step from a state the caller has evaluated: trigonometry t of
+// θ, joint speeds qd, end-effector velocity xd = J(θ) qd, torques u and the forces sensed there
+// (`wall` their wall). Equal, bit for bit, to what advance() computes for itself.
+StepStart analyticStepStart(const ArmParams& arm, const ArmTrig& t, const Eigen::Vector2d& qd,
+                            const Eigen::Vector2d& xd, const Eigen::Vector2d& u,
+                            const EndEffectorForces& forces, const WallParams& wall);
 
 }  // namespace implab

@@ -34,12 +34,41 @@ struct ArmTrig {
   double s1, c1, s2, c2, s12, c12;
   static ArmTrig of(const Eigen::Vector2d& q);
   // From the sines and cosines of θ1 and θ2 (e.g. found algebraically by the IK).
-  static ArmTrig fromParts(double s1, double c1, double s2, double c2);
+  static ArmTrig fromParts(double s1, double c1, double s2, double c2) {
+    return {s1, c1, s2, c2, s1 * c2 + c1 * s2, c1 * c2 - s1 * s2};
+  }
   // The trigonometry of q + dq, by angle addition from this one: for the small increments of an
   // integrator stage (|dq| < 0.01 rad) sin and cos of dq come from their Taylor series, exact to
-  // round-off, so a stage costs no sincos at all; larger increments fall back to sincos.
+  // round-off, so a stage costs no sincos at all; larger increments fall back to sincos. Inline:
+  // it is part of every integrator stage.
   ArmTrig shifted(const Eigen::Vector2d& dq) const;
 };
+
+namespace detail {
+void sinCosOf(double d, double* s, double* c);  // reproducibleSinCos
+// sin and cos of a small angle: for |d| < 0.01 the first omitted Taylor terms are below 1e-24.
+// Products with the reciprocals, not divisions (a division costs several multiplications); the
+// batch engine's lanes (core/src/batch/lane_kernel.cpp) evaluate the same expressions.
+inline void smallSinCos(double d, double* s, double* c) {
+  if (d < 1e-2 && d > -1e-2) {  // |d| < 0.01
+    const double d2 = d * d;
+    *s = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
+    *c =
+        1.0 - d2 * 0.5 *
+                  (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
+  } else {
+    sinCosOf(d, s, c);
+  }
+}
+}  // namespace detail
+
+inline ArmTrig ArmTrig::shifted(const Eigen::Vector2d& dq) const {
+  double sd1, cd1, sd2, cd2;
+  detail::smallSinCos(dq(0), &sd1, &cd1);
+  detail::smallSinCos(dq(1), &sd2, &cd2);
+  return fromParts(s1 * cd1 + c1 * sd1, c1 * cd1 - s1 * sd1, s2 * cd2 + c2 * sd2,
+                   c2 * cd2 - s2 * sd2);
+}
 
 Eigen::Vector2d forwardKinematics(const ArmParams& p, const ArmTrig& t);  // X [m]
 Eigen::Vector2d elbowPosition(const ArmParams& p, const ArmTrig& t);      // link-1 tip [m]

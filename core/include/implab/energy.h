@@ -116,7 +116,14 @@ class EnergyAccount {
   Eigen::Vector2d q0_ = Eigen::Vector2d::Zero(), u0_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d ed0_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d dt0_ = Eigen::Vector2d::Zero();  // Dt in force over the step (it may ramp)
-  double contact_power0_ = 0.0, be_power0_ = 0.0, port_power0_ = 0.0;
+  double contact_power0_ = 0.0, port_power0_ = 0.0;
+  // The step's start as P_Be needs it, for plants without stage values (evaluated only then).
+  struct WallSample {
+    bool contact = false;
+    double penetration = 0.0, ke = 0.0, normal_deg = 0.0;
+    Eigen::Vector2d xd = Eigen::Vector2d::Zero(), f_wall = Eigen::Vector2d::Zero();
+  };
+  WallSample wall0_;
   std::deque<PortSample> window_;
 };
 

@@ -17,6 +17,15 @@ enum class PlantKind { kAnalytic, kBox2D };
 const char* plantKindName(PlantKind k);
 bool parsePlantKind(const std::string& name, PlantKind* out);
 
+// What the simulator has already evaluated at a step's start, for the torques u it will hold: the
+// trigonometry of θ and the dynamics there, which are the integrator's first stage (θ̈, and the
+// stage's contact power fᵀẊ and wall dissipation P_Be [W]).
+struct StepStart {
+  ArmTrig trig;
+  Eigen::Vector2d qdd = Eigen::Vector2d::Zero();
+  double contact_power = 0.0, wall_power = 0.0;
+};
+
 class Plant {
  public:
   virtual ~Plant() = default;
@@ -30,6 +39,13 @@ class Plant {
   virtual void setEnvironment(const Environment& /*env*/) {}
   // Advances over [t, t + h] with u held constant.
   virtual void advance(const Eigen::Vector2d& u, const Environment& env, double h) = 0;
+  // The same, given the step's start as the caller evaluated it with the same formulas on the same
+  // values (analyticStepStart), so a plant that would compute it again may take it instead, with
+  // the same result. By default it is not used.
+  virtual void advanceFrom(const Eigen::Vector2d& u, const Environment& env, double h,
+                           const StepStart& /*start*/) {
+    advance(u, env, h);
+  }
   // The contact work and the wall's dissipation over the last advance(), from the integrator's
   // own stages (energy.h); invalid by default (the simulator then uses the step's ends).
   virtual StepWork lastStepWork() const { return {}; }

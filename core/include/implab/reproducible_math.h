@@ -8,5 +8,8 @@ namespace implab {
 
 void reproducibleSinCos(double x, double* s, double* c);  // sin x, cos x
 double reproducibleAtan2(double y, double x);             // atan2(y, x) in [−π, π]
+// The same for two arguments at once (one two-lane call: half the cost of two), the same bits.
+void reproducibleSinCos2(double x0, double x1, double* s0, double* c0, double* s1, double* c1);
+void reproducibleAtan2x2(double y0, double x0, double y1, double x1, double* r0, double* r1);
 
 }  // namespace implab

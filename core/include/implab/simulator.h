@@ -133,7 +133,9 @@ class Simulator {
   PlantKind plantKind() const { return plant_->kind(); }
 
  private:
-  void evaluate();  // sensing, filter, IK and torque for the current state, into snap_
+  // Sensing, filter, IK and torque for the current state, into snap_; with fill_energy, the
+  // snapshot's energy figures too (step() fills them once its integrals are updated).
+  void evaluate(bool fill_energy = true);
   void checkDivergence();
 
   Scenario sc_;       // the targets: what was set
@@ -147,7 +149,8 @@ class Simulator {
   EnergyAccount energy_;  // the running energy integrals (energy.h), part of the state
   ForceProbe probe_;
   Eigen::Vector2d edd_ = Eigen::Vector2d::Zero();  // ë_k of the current snapshot
-  long k_ = 0;                                     // step count since reset
+  StepStart start_;    // the next step's start as evaluate() computed it (analytic plant)
+  long k_ = 0;         // step count since reset
   long k_anchor_ = 0;  // step index at which t_anchor_ holds (moved when h changes)
   double t_anchor_ = 0.0;
   int t_decimals_ = 0;  // decimals of h (and of t_anchor_): t is rounded to them; −1 none

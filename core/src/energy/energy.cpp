@@ -11,15 +11,19 @@ double halfWeighted(const Eigen::Vector2d& w, const Eigen::Vector2d& v) {
   return 0.5 * (w.array() * v.array().square()).sum();
 }
 
-// P_Be from a snapshot (the step's ends, for plants without stage values).
-double wallPowerOf(const Snapshot& s, const Scenario& sc) {
-  if (!s.contact) return 0.0;
+// P_Be at a step's end (for plants without stage values).
+double wallPowerOf(bool contact, double penetration, const Eigen::Vector2d& xd,
+                   const Eigen::Vector2d& f_wall, const WallParams& wall) {
+  if (!contact) return 0.0;
   WallContact c;
   c.in_contact = true;
-  c.penetration = s.penetration;
-  c.penetration_rate = -wallNormal(sc.wall.normal_deg).dot(s.xd);
-  c.force = s.f_wall;
-  return wallDissipationPower(sc.wall, c);
+  c.penetration = penetration;
+  c.penetration_rate = -wallNormal(wall.normal_deg).dot(xd);
+  c.force = f_wall;
+  return wallDissipationPower(wall, c);
+}
+double wallPowerOf(const Snapshot& s, const Scenario& sc) {
+  return wallPowerOf(s.contact, s.penetration, s.xd, s.f_wall, sc.wall);
 }
 
 // Port power fᵀ(ṗd − Ẋ) into the closed loop and its target storage S (energy.h) [W, J].
@@ -43,7 +47,7 @@ void EnergyAccount::start(const Snapshot& s, const Scenario& sc) {
 
 void EnergyAccount::before(const Snapshot& s, const Eigen::Vector2d& ed, const Scenario& sc) {
   q0_ = s.joints.q;
-  be_power0_ = wallPowerOf(s, sc);
+  wall0_ = {s.contact, s.penetration, sc.wall.ke, sc.wall.normal_deg, s.xd, s.f_wall};
   u0_ = s.u;
   ed0_ = ed;
   dt0_ = sc.impedance.dt;
@@ -60,7 +64,11 @@ void EnergyAccount::after(const Snapshot& s, const Eigen::Vector2d& ed, const St
     dissipated_be_ += work.wall_dissipated;
   } else {
     work_contact_ += 0.5 * h * (contact_power0_ + s.f.dot(s.xd));
-    dissipated_be_ += 0.5 * h * (be_power0_ + wallPowerOf(s, sc));
+    WallParams wall0 = sc.wall;  // the wall in force at the step's start (it may ramp)
+    wall0.ke = wall0_.ke, wall0.normal_deg = wall0_.normal_deg;
+    const double be_power0 =
+        wallPowerOf(wall0_.contact, wall0_.penetration, wall0_.xd, wall0_.f_wall, wall0);
+    dissipated_be_ += 0.5 * h * (be_power0 + wallPowerOf(s, sc));
   }
   // The filter's damper.
   if (sc.impedance.enabled) {

@@ -2,6 +2,10 @@
 
 #include <sleef.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace implab {
 
 void reproducibleSinCos(double x, double* s, double* c) {
@@ -11,5 +15,33 @@ void reproducibleSinCos(double x, double* s, double* c) {
 }
 
 double reproducibleAtan2(double y, double x) { return Sleef_cinz_atan2d1_u35purec(y, x); }
+
+// Two arguments in one call of SLEEF's two-lane SSE2 function, which costs about what one scalar
+// call does; SLEEF's deterministic functions give the same bits at every width.
+#if defined(__SSE2__)
+void reproducibleSinCos2(double x0, double x1, double* s0, double* c0, double* s1, double* c1) {
+  const Sleef___m128d_2 r = Sleef_cinz_sincosd2_u35sse2(_mm_set_pd(x1, x0));
+  *s0 = _mm_cvtsd_f64(r.x);
+  *s1 = _mm_cvtsd_f64(_mm_unpackhi_pd(r.x, r.x));
+  *c0 = _mm_cvtsd_f64(r.y);
+  *c1 = _mm_cvtsd_f64(_mm_unpackhi_pd(r.y, r.y));
+}
+
+void reproducibleAtan2x2(double y0, double x0, double y1, double x1, double* r0, double* r1) {
+  const __m128d r = Sleef_cinz_atan2d2_u35sse2(_mm_set_pd(y1, y0), _mm_set_pd(x1, x0));
+  *r0 = _mm_cvtsd_f64(r);
+  *r1 = _mm_cvtsd_f64(_mm_unpackhi_pd(r, r));
+}
+#else
+void reproducibleSinCos2(double x0, double x1, double* s0, double* c0, double* s1, double* c1) {
+  reproducibleSinCos(x0, s0, c0);
+  reproducibleSinCos(x1, s1, c1);
+}
+
+void reproducibleAtan2x2(double y0, double x0, double y1, double x1, double* r0, double* r1) {
+  *r0 = reproducibleAtan2(y0, x0);
+  *r1 = reproducibleAtan2(y1, x1);
+}
+#endif
 
 }  // namespace implab
