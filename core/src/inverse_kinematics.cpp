@@ -8,11 +8,13 @@
 namespace implab {
 
 namespace {
-// Moves p radially into the annulus of reach; returns the unit radial direction used.
+// Moves p radially into the annulus of reach; returns whether it did, and then the unit radial
+// direction it moved p along in *radial (left unset otherwise).
 bool clampToReach(const ArmParams& arm, Eigen::Vector2d* p, Eigen::Vector2d* radial) {
   const double r_max = arm.l1 + arm.l2 - kReachMargin;
   const double r_min = std::abs(arm.l1 - arm.l2) + kReachMargin;
   const double r = p->norm();
+  if (!(r > r_max) && !(r < r_min)) return false;  // the usual case: no radial direction needed
   *radial = r < 1e-12 ? Eigen::Vector2d(1.0, 0.0) : Eigen::Vector2d(*p / r);
   if (r > r_max) {
     *p = r_max * *radial;

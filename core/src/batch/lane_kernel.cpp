@@ -383,12 +383,17 @@ HWY_INLINE bool stepVector(LaneArrays& a, size_t i) {
   {
     const V rmax = load(a, kRMax, i), rmin = load(a, kRMin, i);
     const V r = op::Sqrt(pc.x * pc.x + pc.y * pc.y);
-    const M tiny = op::Lt(r, op::Set(d, 1e-12));
-    const Vec2 radial = {op::IfThenElse(tiny, op::Set(d, 1.0), pc.x / r),
-                         op::IfThenElseZero(op::Not(tiny), pc.y / r)};
     const M beyond = op::Gt(r, rmax);
     const M inside = op::AndNot(beyond, op::Lt(r, rmin));
     out_of_reach = op::Or(beyond, inside);
+  }
+  if (!op::AllFalse(d, out_of_reach)) {  // the clamp and its radial direction, where needed
+    const V rmax = load(a, kRMax, i), rmin = load(a, kRMin, i);
+    const V r = op::Sqrt(pc.x * pc.x + pc.y * pc.y);
+    const M beyond = op::Gt(r, rmax);
+    const M tiny = op::Lt(r, op::Set(d, 1e-12));
+    const Vec2 radial = {op::IfThenElse(tiny, op::Set(d, 1.0), pc.x / r),
+                         op::IfThenElseZero(op::Not(tiny), pc.y / r)};
     const V limit = op::IfThenElse(beyond, rmax, rmin);
     pc = {op::IfThenElse(out_of_reach, limit * radial.x, pc.x),
           op::IfThenElse(out_of_reach, limit * radial.y, pc.y)};
