@@ -23,6 +23,14 @@ endif()
 
 include(GNUInstallDirs)
 
+# ccache, when installed, in front of the compiler: rebuilds, and CI's core-only build after the
+# release build (the same commands for core/ and its tests), take the cached objects.
+option(IMPLAB_CCACHE "Compile through ccache when it is installed" ON)
+find_program(IMPLAB_CCACHE_PROGRAM ccache)
+if(IMPLAB_CCACHE AND IMPLAB_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${IMPLAB_CCACHE_PROGRAM})
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(box2d 2.4 REQUIRED)
@@ -30,6 +38,11 @@ find_package(CLI11 2.0 REQUIRED)
 if(IMPLAB_BUILD_UI)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets Charts Svg)
   qt_standard_project_setup()
+  # Qt's code generators only on the targets that use Qt (ui/, the GUI, the UI tests), not on the
+  # whole project as qt_standard_project_setup sets them: a core or core-test target then compiles
+  # with the same command with or without Qt, so the compiler cache below serves both builds.
+  set(CMAKE_AUTOMOC OFF)
+  set(CMAKE_AUTOUIC OFF)
   # It adds $ORIGIN/../lib to the installed programs' RPATH; we install no library of our own, and
   # a program in /usr/bin finds its libraries where the system keeps them.
   set(CMAKE_INSTALL_RPATH "")

@@ -20,6 +20,7 @@ if(IMPLAB_BUILD_UI)
   target_link_libraries(impedance-lab-cli PRIVATE implab_ui)
 
   qt_add_executable(impedance-lab main.cpp)
+  set_target_properties(impedance-lab PROPERTIES AUTOMOC ON)
   target_link_libraries(impedance-lab PRIVATE implab_ui implab_warnings)
   target_include_directories(impedance-lab PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
   add_dependencies(impedance-lab implab_version)

@@ -70,6 +70,7 @@ if(IMPLAB_BUILD_UI)
     ui/reference_test.cpp ui/energy_plot_test.cpp ui/measure_dialog_test.cpp
     ui/live_policy_panel_test.cpp)
   target_link_libraries(ui_test PRIVATE implab_ui Qt6::Test GTest::gtest implab_warnings)
+  set_target_properties(ui_test PROPERTIES AUTOMOC ON)
   target_include_directories(ui_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(ui_test PRIVATE IMPLAB_CLI="$<TARGET_FILE:impedance-lab-cli>")
   add_dependencies(ui_test impedance-lab-cli)

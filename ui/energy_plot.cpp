@@ -61,10 +61,6 @@ EnergyPlot::EnergyPlot(QWidget* parent) : QWidget(parent) {
   flag_label_->setWordWrap(true);  // never widens the tab
   flag_label_->setContentsMargins(4, 0, 4, 0);
   root->addWidget(flag_label_);
-  cursor_label_ = new QLabel(this);
-  cursor_label_->setStyleSheet("color: #b9770e;");
-  cursor_label_->hide();
-  root->addWidget(cursor_label_);
   connect(window_bar_, &TimeWindowBar::windowEdited, this, &EnergyPlot::setWindowSeconds);
   connect(window_bar_, &TimeWindowBar::wholeRunToggled, this, &EnergyPlot::setWholeRun);
 
@@ -190,12 +186,13 @@ void EnergyPlot::branchAt(double t) {
   updateFlag();
 }
 
+QString EnergyPlot::cursorText() const { return window_bar_->cursorText(); }
+
 void EnergyPlot::setCursor(const std::optional<Snapshot>& at) {
   cursor_ = at;
-  cursor_label_->setVisible(bool(at));
-  if (!at) return;
+  if (!at) return window_bar_->showCursor({});
   const EnergyFigures& e = at->energy;
-  cursor_label_->setText(
+  window_bar_->showCursor(
       tr("at t = %1 s:  ΔE = %2 J,  W_u = %3 J,  B = %4 J,  ½Kt|e|² = %5 J,  ½Keδ² = %6 J,  "
          "fᵀẊ = %7 W")
           .arg(at->t, 0, 'f', 4)

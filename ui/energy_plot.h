@@ -61,7 +61,8 @@ class EnergyPlot : public QWidget {
   void clear();
   void branchAt(double t);  // the points after t are dropped (a branch of the timeline)
   void setCursor(const std::optional<Snapshot>& at);
-  void refresh();  // every chart
+  QString cursorText() const;  // the read-out at the cursor; empty without one
+  void refresh();              // every chart
   // One chart per call, in turn (as the plot panel's): each updates at a third of the frame rate
   // and a frame stays cheap. Returns the chart's view.
   QChartView* refreshNext();
@@ -112,7 +113,6 @@ class EnergyPlot : public QWidget {
   QList<QLineSeries*> flag_lines_, cursor_lines_;  // one per chart
   QList<QAreaSeries*> flag_bands_;                 // one per chart
   QLabel* flag_label_ = nullptr;
-  QLabel* cursor_label_ = nullptr;
   TimeWindowBar* window_bar_ = nullptr;
 };
 

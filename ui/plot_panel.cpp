@@ -39,10 +39,6 @@ PlotPanel::PlotPanel(const Options& opts, QWidget* parent) : QWidget(parent), op
   if (opts_.controls) {
     window_bar_ = new TimeWindowBar(window_s_, kRecentSeconds, this);
     root->addWidget(window_bar_);
-    cursor_label_ = new QLabel(this);
-    cursor_label_->setStyleSheet("color: #b9770e;");
-    cursor_label_->hide();
-    root->addWidget(cursor_label_);
     connect(window_bar_, &TimeWindowBar::windowEdited, this, &PlotPanel::setWindowSeconds);
     connect(window_bar_, &TimeWindowBar::wholeRunToggled, this, &PlotPanel::setWholeRun);
   }
@@ -153,18 +149,21 @@ void PlotPanel::clear() {
 
 void PlotPanel::setCursor(const std::optional<Snapshot>& at) {
   cursor_ = at;
-  if (!cursor_label_) return;
-  cursor_label_->setVisible(bool(at));
-  if (!at) return;
-  cursor_label_->setText(tr("at t = %1 s:  X = %2 m,  Y = %3 m,  fx = %4 N,  fy = %5 N,  "
-                            "e = (%6, %7) mm")
-                             .arg(at->t, 0, 'f', 4)
-                             .arg(at->x(0), 0, 'f', 5)
-                             .arg(at->x(1), 0, 'f', 5)
-                             .arg(at->f(0), 0, 'f', 3)
-                             .arg(at->f(1), 0, 'f', 3)
-                             .arg(1e3 * at->e(0), 0, 'f', 3)
-                             .arg(1e3 * at->e(1), 0, 'f', 3));
+  if (!window_bar_) return;
+  if (!at) return window_bar_->showCursor({});
+  window_bar_->showCursor(tr("at t = %1 s:  X = %2 m,  Y = %3 m,  fx = %4 N,  fy = %5 N,  "
+                             "e = (%6, %7) mm")
+                              .arg(at->t, 0, 'f', 4)
+                              .arg(at->x(0), 0, 'f', 5)
+                              .arg(at->x(1), 0, 'f', 5)
+                              .arg(at->f(0), 0, 'f', 3)
+                              .arg(at->f(1), 0, 'f', 3)
+                              .arg(1e3 * at->e(0), 0, 'f', 3)
+                              .arg(1e3 * at->e(1), 0, 'f', 3));
+}
+
+QString PlotPanel::cursorText() const {
+  return window_bar_ ? window_bar_->cursorText() : QString();
 }
 
 void PlotPanel::branchAt(double t) {

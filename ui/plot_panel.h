@@ -54,6 +54,7 @@ class PlotPanel : public QWidget {
   void clear();
   // The scrubbed position (nullopt: none, the plots follow the latest data).
   void setCursor(const std::optional<Snapshot>& at);
+  QString cursorText() const;  // the read-out at the cursor; empty without one
   // A branch at time t: the points after it become the previous branch (replacing any).
   void branchAt(double t);
   void clearPreviousBranch();
@@ -121,7 +122,6 @@ class PlotPanel : public QWidget {
   std::optional<Snapshot> cursor_;
   QList<QLineSeries*> cursor_lines_;                                             // one per chart
   QLineSeries *px_ = nullptr, *py_ = nullptr, *pfx_ = nullptr, *pfy_ = nullptr;  // previous
-  QLabel* cursor_label_ = nullptr;
   double whole_period_ = 0.01;  // [s] between whole-run points
   double window_s_ = 10.0;
   double fixed_t0_ = 0.0, fixed_t1_ = 0.0;  // [s], the held time axis when t1 > t0

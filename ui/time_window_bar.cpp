@@ -5,12 +5,16 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QSignalBlocker>
+#include <QVBoxLayout>
 
 namespace implab::ui {
 
 TimeWindowBar::TimeWindowBar(double window_s, double max_s, QWidget* parent) : QWidget(parent) {
-  auto* bar = new QHBoxLayout(this);
-  bar->setContentsMargins(0, 0, 0, 0);
+  auto* root = new QVBoxLayout(this);
+  root->setContentsMargins(0, 0, 0, 0);
+  root->setSpacing(2);
+  auto* bar = new QHBoxLayout;
+  root->addLayout(bar);
   bar->addWidget(new QLabel(tr("Window"), this));
   window_box_ = new QDoubleSpinBox(this);
   window_box_->setRange(1, max_s);
@@ -25,6 +29,10 @@ TimeWindowBar::TimeWindowBar(double window_s, double max_s, QWidget* parent) : Q
   hint->setEnabled(false);
   hint->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);  // never widens the tab
   bar->addWidget(hint, 1);
+  cursor_label_ = new QLabel(this);
+  cursor_label_->setStyleSheet("color: #b9770e;");
+  cursor_label_->hide();
+  root->addWidget(cursor_label_);
   connect(window_box_, &QDoubleSpinBox::valueChanged, this, &TimeWindowBar::windowEdited);
   connect(whole_box_, &QCheckBox::toggled, this, &TimeWindowBar::wholeRunToggled);
 }
@@ -37,6 +45,15 @@ void TimeWindowBar::showWindow(double seconds) {
 void TimeWindowBar::showWholeRun(bool whole) {
   const QSignalBlocker block(whole_box_);
   whole_box_->setChecked(whole);
+}
+
+void TimeWindowBar::showCursor(const QString& text) {
+  cursor_label_->setText(text);
+  cursor_label_->setVisible(!text.isEmpty());
+}
+
+QString TimeWindowBar::cursorText() const {
+  return cursor_label_->isHidden() ? QString() : cursor_label_->text();
 }
 
 }  // namespace implab::ui

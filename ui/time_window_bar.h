@@ -1,11 +1,13 @@
 // The bar above the time plots (the plots and the energy plot): the window's length in seconds,
-// "whole run", and the hint for zooming while paused. Both plots show the same window.
+// "whole run", the hint for zooming while paused, and under it the timeline cursor's read-out.
+// Both plots show the same window.
 #pragma once
 
 #include <QWidget>
 
 class QCheckBox;
 class QDoubleSpinBox;
+class QLabel;
 
 namespace implab::ui {
 
@@ -16,6 +18,9 @@ class TimeWindowBar : public QWidget {
   // Show a value set elsewhere, without emitting.
   void showWindow(double seconds);
   void showWholeRun(bool whole);
+  // The values at the timeline's cursor, in a line under the bar; empty hides it.
+  void showCursor(const QString& text);
+  QString cursorText() const;  // empty when hidden
 
  signals:
   void windowEdited(double seconds);
@@ -24,6 +29,7 @@ class TimeWindowBar : public QWidget {
  private:
   QDoubleSpinBox* window_box_;
   QCheckBox* whole_box_;
+  QLabel* cursor_label_;
 };
 
 }  // namespace implab::ui

@@ -19,6 +19,7 @@
 #include "plot_panel.h"
 #include "reference_mapping_dialog.h"
 #include "reference_panel.h"
+#include "test_support.h"
 #include "window_fixture.h"
 #include "xy_path_plot.h"
 
@@ -40,12 +41,7 @@ void steps(MainWindow& w, long n) {
 std::vector<Snapshot> headlessRows(double t_end) {
   Scenario sc = builtinScenario("paper");
   sc.sim.duration = t_end;
-  Simulator sim(sc);
-  std::vector<Snapshot> rows;
-  RunOptions opts;
-  opts.on_row = [&](const Snapshot& s) { rows.push_back(s); };
-  runToEnd(sim, opts);
-  return rows;
+  return implab::test::runRows(sc);
 }
 
 // A reference every other millisecond from the headless rows: x + kOffset, y + kSlope·t.

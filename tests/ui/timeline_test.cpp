@@ -21,6 +21,7 @@
 #include "implab/run_log.h"
 #include "implab/scenario_io.h"
 #include "labeled_slider.h"
+#include "energy_plot.h"
 #include "main_window.h"
 #include "parameter_panel.h"
 #include "plot_panel.h"
@@ -123,6 +124,11 @@ TEST(Timeline, ScrubbingShowsThePastAndStepsBackAndForth) {
   EXPECT_TRUE(w->runner().status().paused);
   EXPECT_EQ(w->runner().latest().t, at3.t);
   EXPECT_EQ(w->runner().latest().x, at3.x);
+  // Both time plots read out the values at the cursor under their window bar.
+  EXPECT_TRUE(w->plots()->cursorText().startsWith("at t = 3.0000 s:  X = "))
+      << w->plots()->cursorText().toStdString();
+  EXPECT_TRUE(w->energyPlot()->cursorText().startsWith("at t = 3.0000 s:  ΔE = "))
+      << w->energyPlot()->cursorText().toStdString();
   QTest::keyClick(w.get(), Qt::Key_Left);
   settle(*w);
   EXPECT_EQ(w->runner().status().position_k, 29999);
@@ -136,6 +142,9 @@ TEST(Timeline, ScrubbingShowsThePastAndStepsBackAndForth) {
   settle(*w);
   EXPECT_EQ(w->runner().status().position_k, 0);
   EXPECT_EQ(w->recorded().size(), 6001u);  // scrubbing adds no rows
+  QTest::keyClick(w.get(), Qt::Key_End);   // back at the live end: no cursor
+  settle(*w);
+  EXPECT_TRUE(w->plots()->cursorText().isEmpty());
 }
 
 TEST(Timeline, BranchAtSixSecondsWithKt45EqualsTheHeadlessRunWithThatEvent) {
