@@ -17,11 +17,11 @@
 #include <nlohmann/json.hpp>
 
 #include "arm_view.h"
+#include "energy_plot.h"
 #include "implab/run.h"
 #include "implab/run_log.h"
 #include "implab/scenario_io.h"
 #include "labeled_slider.h"
-#include "energy_plot.h"
 #include "main_window.h"
 #include "parameter_panel.h"
 #include "plot_panel.h"
