@@ -37,3 +37,11 @@ target_include_directories(implab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(implab_ui PUBLIC implab_core Qt6::Widgets Qt6::Charts Qt6::Svg
   PRIVATE implab_warnings)
 set_target_properties(implab_ui PROPERTIES AUTOMOC ON)
+# The Qt and Eigen headers nearly every widget includes, compiled once per build instead of once per
+# file: they are most of a widget's compile time (and CI builds the widgets three times).
+set(IMPLAB_UI_COMMON_HEADERS
+  <QWidget> <QLabel> <QVBoxLayout> <QHBoxLayout> <QPainter> <QString> <QDoubleSpinBox> <QCheckBox>
+  <QPushButton> <QComboBox> <QLineEdit> <QFormLayout> <QFileDialog> <QtCharts/QChartView>
+  <QtCharts/QChart> <QtCharts/QLineSeries> <QtCharts/QValueAxis> <Eigen/Core> <string> <vector>)
+set(IMPLAB_UI_COMMON_HEADERS ${IMPLAB_UI_COMMON_HEADERS} PARENT_SCOPE)
+target_precompile_headers(implab_ui PRIVATE ${IMPLAB_UI_COMMON_HEADERS})
