@@ -6,31 +6,42 @@
 namespace implab {
 
 namespace {
-// θ̈ of one integrator stage, with the stage's contact power fᵀẊ and wall dissipation P_Be [W],
-// from the stage's Jacobian J, Ẋ = J θ̇ and forces.
-StepStart stageWith(const ArmParams& arm, const ArmTrig& t, const Eigen::Matrix2d& J,
-                    const Eigen::Vector2d& qd, const Eigen::Vector2d& xd, const Eigen::Vector2d& u,
-                    const EndEffectorForces& forces, const WallParams& wall) {
-  const Eigen::Vector2d f = forces.total();
+// The stage's dynamics in plain doubles, so that they stay in registers (between small Eigen values
+// every stage paid stores and reloads): θ̈ from M θ̈ = u − Jᵀ f − C − G at trigonometry t, with the
+// stage's Jacobian J, speeds qd, Ẋ = J θ̇ and total force f, its contact power fᵀẊ and wall
+// dissipation P_Be. Every formula is the one of arm_model.cpp (massMatrix, coriolis,
+// gravityTorque) and solve2, in the same order of operations, so the result has their bits.
+StepStart dynamics(const ArmParams& p, const ArmTrig& t, const double (&J)[2][2], double qd0,
+                   double qd1, double xd0, double xd1, const Eigen::Vector2d& u, double f0,
+                   double f1, double wall_power) {
+  const double m2l2l2 = p.m2 * p.l2 * p.l2;
+  const double m2l1l2c2 = p.m2 * p.l1 * p.l2 * t.c2;
+  const double m00 = (p.m1 + p.m2) * p.l1 * p.l1 + m2l2l2 + 2.0 * m2l1l2c2;
+  const double m01 = m2l2l2 + m2l1l2c2, m11 = m2l2l2;
+  const double h = p.m2 * p.l1 * p.l2 * t.s2;
+  const double c0 = -h * (2.0 * qd0 * qd1 + qd1 * qd1), c1 = h * qd0 * qd0;
+  const double g2 = p.m2 * p.g * p.l2 * t.c12;
+  const double g0 = (p.m1 + p.m2) * p.g * p.l1 * t.c1 + g2;
+  const double b0 = u(0) - (J[0][0] * f0 + J[1][0] * f1) - c0 - g0;
+  const double b1 = u(1) - (J[0][1] * f0 + J[1][1] * f1) - c1 - g2;
+  const double inv_det = 1.0 / (m00 * m11 - m01 * m01);
   return {t,
-          solve2(massMatrix(arm, t),
-                 u - J.transpose() * f - coriolis(arm, t, qd) - gravityTorque(arm, t)),
-          f.dot(xd), wallDissipationPower(wall, forces.wall)};
+          {(m11 * b0 - m01 * b1) * inv_det, (m00 * b1 - m01 * b0) * inv_det},
+          f0 * xd0 + f1 * xd1,
+          wall_power};
 }
 
-// One integrator stage at trigonometry t, speeds qd and torques u: stageWith() of the forces at
-// the stage, written out in plain doubles so that it stays in registers (between the functions'
-// Eigen values every stage paid stores and reloads). Every formula is the one of arm_model.cpp
-// (jacobian, forwardKinematics, massMatrix, coriolis, gravityTorque), environment.cpp, wall.cpp,
-// energy.cpp (wallDissipationPower) and solve2, in the same order of operations, so the result
-// has their bits (simulator_test compares the two).
+// One integrator stage at trigonometry t, speeds qd and torques u: the Jacobian, Ẋ and the forces
+// at the stage, in plain doubles with the formulas of arm_model.cpp (jacobian, forwardKinematics),
+// environment.cpp, wall.cpp and energy.cpp (wallDissipationPower) in their order of operations,
+// then dynamics().
 StepStart stage(const ArmParams& p, const ArmTrig& t, const Eigen::Vector2d& qdv,
                 const Eigen::Vector2d& u, const Environment& env) {
   const double qd0 = qdv(0), qd1 = qdv(1);
-  const double j00 = -p.l1 * t.s1 - p.l2 * t.s12, j01 = -p.l2 * t.s12;
-  const double j10 = p.l1 * t.c1 + p.l2 * t.c12, j11 = p.l2 * t.c12;
+  const double J[2][2] = {{-p.l1 * t.s1 - p.l2 * t.s12, -p.l2 * t.s12},
+                          {p.l1 * t.c1 + p.l2 * t.c12, p.l2 * t.c12}};
   const double x0 = p.l1 * t.c1 + p.l2 * t.c12, x1 = p.l1 * t.s1 + p.l2 * t.s12;
-  const double xd0 = j00 * qd0 + j01 * qd1, xd1 = j10 * qd0 + j11 * qd1;
+  const double xd0 = J[0][0] * qd0 + J[0][1] * qd1, xd1 = J[1][0] * qd0 + J[1][1] * qd1;
   // wallContact: f = −n max(0, Ke δ + Be δ̇) while δ > 0.
   const WallParams& w = env.wall;
   double wf0 = 0.0, wf1 = 0.0, wall_power = 0.0;
@@ -52,29 +63,18 @@ StepStart stage(const ArmParams& p, const ArmTrig& t, const Eigen::Vector2d& qdv
     pf1 = -(pt.stiffness * (pt.anchor(1) - x1) - pt.damping * xd1);
   }
   const double f0 = wf0 + pf0 + -env.probe_force(0), f1 = wf1 + pf1 + -env.probe_force(1);
-  // M θ̈ = u − Jᵀ f − C − G.
-  const double m2l2l2 = p.m2 * p.l2 * p.l2;
-  const double m2l1l2c2 = p.m2 * p.l1 * p.l2 * t.c2;
-  const double m00 = (p.m1 + p.m2) * p.l1 * p.l1 + m2l2l2 + 2.0 * m2l1l2c2;
-  const double m01 = m2l2l2 + m2l1l2c2, m11 = m2l2l2;
-  const double h = p.m2 * p.l1 * p.l2 * t.s2;
-  const double c0 = -h * (2.0 * qd0 * qd1 + qd1 * qd1), c1 = h * qd0 * qd0;
-  const double g2 = p.m2 * p.g * p.l2 * t.c12;
-  const double g0 = (p.m1 + p.m2) * p.g * p.l1 * t.c1 + g2;
-  const double b0 = u(0) - (j00 * f0 + j10 * f1) - c0 - g0;
-  const double b1 = u(1) - (j01 * f0 + j11 * f1) - c1 - g2;
-  const double inv_det = 1.0 / (m00 * m11 - m01 * m01);
-  return {t,
-          {(m11 * b0 - m01 * b1) * inv_det, (m00 * b1 - m01 * b0) * inv_det},
-          f0 * xd0 + f1 * xd1,
-          wall_power};
+  return dynamics(p, t, J, qd0, qd1, xd0, xd1, u, f0, f1, wall_power);
 }
 }  // namespace
 
 StepStart analyticStepStart(const ArmParams& arm, const ArmTrig& t, const Eigen::Vector2d& qd,
                             const Eigen::Vector2d& xd, const Eigen::Vector2d& u,
                             const EndEffectorForces& forces, const WallParams& wall) {
-  return stageWith(arm, t, jacobian(arm, t), qd, xd, u, forces, wall);
+  const Eigen::Matrix2d Jm = jacobian(arm, t);
+  const double J[2][2] = {{Jm(0, 0), Jm(0, 1)}, {Jm(1, 0), Jm(1, 1)}};
+  const Eigen::Vector2d f = forces.total();
+  return dynamics(arm, t, J, qd(0), qd(1), xd(0), xd(1), u, f(0), f(1),
+                  wallDissipationPower(wall, forces.wall));
 }
 
 Eigen::Vector2d forwardDynamics(const ArmParams& arm, const ArmTrig& t, const Eigen::Vector2d& qd,
