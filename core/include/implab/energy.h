@@ -120,8 +120,9 @@ class EnergyAccount {
   // The step's start as P_Be needs it, for plants without stage values (evaluated only then).
   struct WallSample {
     bool contact = false;
-    double penetration = 0.0, ke = 0.0, normal_deg = 0.0;
+    double penetration = 0.0;
     Eigen::Vector2d xd = Eigen::Vector2d::Zero(), f_wall = Eigen::Vector2d::Zero();
+    WallParams wall;  // the wall in force at the step's start (it may ramp)
   };
   WallSample wall0_;
   std::deque<PortSample> window_;

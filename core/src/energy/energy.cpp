@@ -47,7 +47,7 @@ void EnergyAccount::start(const Snapshot& s, const Scenario& sc) {
 
 void EnergyAccount::before(const Snapshot& s, const Eigen::Vector2d& ed, const Scenario& sc) {
   q0_ = s.joints.q;
-  wall0_ = {s.contact, s.penetration, sc.wall.ke, sc.wall.normal_deg, s.xd, s.f_wall};
+  wall0_ = {s.contact, s.penetration, s.xd, s.f_wall, sc.wall};
   u0_ = s.u;
   ed0_ = ed;
   dt0_ = sc.impedance.dt;
@@ -64,10 +64,8 @@ void EnergyAccount::after(const Snapshot& s, const Eigen::Vector2d& ed, const St
     dissipated_be_ += work.wall_dissipated;
   } else {
     work_contact_ += 0.5 * h * (contact_power0_ + s.f.dot(s.xd));
-    WallParams wall0 = sc.wall;  // the wall in force at the step's start (it may ramp)
-    wall0.ke = wall0_.ke, wall0.normal_deg = wall0_.normal_deg;
     const double be_power0 =
-        wallPowerOf(wall0_.contact, wall0_.penetration, wall0_.xd, wall0_.f_wall, wall0);
+        wallPowerOf(wall0_.contact, wall0_.penetration, wall0_.xd, wall0_.f_wall, wall0_.wall);
     dissipated_be_ += 0.5 * h * (be_power0 + wallPowerOf(s, sc));
   }
   // The filter's damper.
