@@ -379,18 +379,11 @@ HWY_INLINE bool stepVector(LaneArrays& a, size_t i) {
   Vec2 vr = {vd.x - ed.x, vd.y - ed.y}, ar = {ad.x - edd.x, ad.y - edd.y};
   // 4. Inverse kinematics with the reach clamp (clampToReach, ikAngles, inverseKinematics).
   Vec2 pc = pr;
-  M out_of_reach;
-  {
-    const V rmax = load(a, kRMax, i), rmin = load(a, kRMin, i);
-    const V r = op::Sqrt(pc.x * pc.x + pc.y * pc.y);
-    const M beyond = op::Gt(r, rmax);
-    const M inside = op::AndNot(beyond, op::Lt(r, rmin));
-    out_of_reach = op::Or(beyond, inside);
-  }
+  const V rmax = load(a, kRMax, i), rmin = load(a, kRMin, i);
+  const V r = op::Sqrt(pc.x * pc.x + pc.y * pc.y);
+  const M beyond = op::Gt(r, rmax);
+  const M out_of_reach = op::Or(beyond, op::Lt(r, rmin));
   if (!op::AllFalse(d, out_of_reach)) {  // the clamp and its radial direction, where needed
-    const V rmax = load(a, kRMax, i), rmin = load(a, kRMin, i);
-    const V r = op::Sqrt(pc.x * pc.x + pc.y * pc.y);
-    const M beyond = op::Gt(r, rmax);
     const M tiny = op::Lt(r, op::Set(d, 1e-12));
     const Vec2 radial = {op::IfThenElse(tiny, op::Set(d, 1.0), pc.x / r),
                          op::IfThenElseZero(op::Not(tiny), pc.y / r)};
