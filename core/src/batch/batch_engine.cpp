@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <memory>
 #include <optional>
 
 #include "batch/lane_arrays.h"
@@ -16,7 +17,7 @@
 namespace implab {
 
 namespace {
-constexpr std::size_t kLanes = 32;  // 4 AVX-512 vectors, 8 AVX2 vectors
+constexpr std::size_t kLanes = batch::LaneArrays::kLanes;
 
 Eigen::Vector2d pair(const batch::LaneArrays& a, batch::Field f1, batch::Field f2, std::size_t i) {
   return {a.at(f1, i), a.at(f2, i)};
@@ -105,7 +106,8 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchO
       out[r] = simulateOne(runs[r], r, opts);
   }
   if (lane_runs.empty()) return out;
-  LaneArrays a(kLanes);
+  const auto lanes = std::make_unique<LaneArrays>();  // 26 KB: not on the thread's stack
+  LaneArrays& a = *lanes;
   std::vector<long> run_of(kLanes, -1);
   // A lane's sample k comes from stepLanes call number c0 + k, c0 the calls made when it took its
   // run: its last sample (k = n) is in the lanes once c0 + n + 1 calls are made.

@@ -39,6 +39,16 @@ enum Field : int {
   kTScale,  // 10^d for h's d decimals (t_k = round(k h 10^d) / 10^d), 0 when d < 0
   kRMax,
   kRMin,  // the reach annulus, l1 + l2 − ε and |l1 − l2| + ε
+  // Products of the arm's parameters, each the leading factors of a product the scalar code
+  // evaluates left to right (arm_model.cpp, inverse_kinematics.cpp), so the same bits.
+  kM12L1L1,  // (m1 + m2) l1 l1
+  kM2L2L2,   // m2 l2 l2
+  kM2L1L2,   // m2 l1 l2
+  kM12GL1,   // (m1 + m2) g l1
+  kM2GL2,    // m2 g l2
+  kL1L1,     // l1 l1
+  kL2L2,     // l2 l2
+  kTwoL1L2,  // 2 l1 l2
   // Trajectory: linear (ramp, hold, segment) p = a + v t on (0, dur), a before, b after; or circle.
   kCircle,
   kTa1,
@@ -115,28 +125,20 @@ enum Field : int {
   kFieldCount
 };
 
+// kLanes lanes, fixed at compile time: a field's address is then the object's plus a constant, so
+// the kernels address every field from one register (with a run-time count each load needed its
+// own address arithmetic: the kernel took 5% longer).
 class LaneArrays {
  public:
-  // `lanes` must be a multiple of kLaneAlign.
-  explicit LaneArrays(std::size_t lanes)
-      : lanes_(lanes), data_(lanes * kFieldCount + kLaneAlign, 0.0) {
-    // Align every field's start to 64 bytes (lanes is a multiple of 8 doubles).
-    const auto addr = reinterpret_cast<std::size_t>(data_.data());
-    offset_ = ((64 - addr % 64) % 64) / sizeof(double);
-  }
-  static constexpr std::size_t kLaneAlign = 8;
-  std::size_t lanes() const { return lanes_; }
-  double* operator[](Field f) { return data_.data() + offset_ + std::size_t(f) * lanes_; }
-  const double* operator[](Field f) const {
-    return data_.data() + offset_ + std::size_t(f) * lanes_;
-  }
-  double& at(Field f, std::size_t lane) { return (*this)[f][lane]; }
-  double at(Field f, std::size_t lane) const { return (*this)[f][lane]; }
+  static constexpr std::size_t kLanes = 32;  // 4 AVX-512 vectors, 8 AVX2 vectors
+  static constexpr std::size_t lanes() { return kLanes; }
+  double* operator[](Field f) { return data_[f]; }
+  const double* operator[](Field f) const { return data_[f]; }
+  double& at(Field f, std::size_t lane) { return data_[f][lane]; }
+  double at(Field f, std::size_t lane) const { return data_[f][lane]; }
 
  private:
-  std::size_t lanes_;
-  std::vector<double> data_;
-  std::size_t offset_ = 0;
+  alignas(64) double data_[kFieldCount][kLanes] = {};  // every field's start on 64 bytes
 };
 
 // Advances every active lane one step (fresh lanes are only evaluated), runtime-dispatched to the
