@@ -5,11 +5,11 @@
 // also counts the allocator's free blocks, and how fragmented the heap gets depends on how far the
 // window lags the unpaced simulation, so on the machine's load: it cannot carry the tight bound.
 #include <gtest/gtest.h>
+#include <malloc.h>
 
 #include <QApplication>
 #include <QFile>
 #include <cstdio>
-#include <malloc.h>
 
 #include "implab/scenario_io.h"
 #include "main_window.h"
