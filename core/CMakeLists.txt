@@ -66,6 +66,7 @@ target_include_directories(implab_core PUBLIC include PRIVATE src)
 # bits on every target, so no compiler may contract a*b+c into an FMA on its own, in the kernel
 # or in the scalar code (GCC's gnu++ default is -ffp-contract=fast, Clang's is on).
 target_compile_options(implab_core PRIVATE -ffp-contract=off)
+implab_fat_lto_objects(implab_core)  # the tests link its ordinary code, the programs its LTO form
 find_package(hwy 1.0 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SLEEF REQUIRED IMPORTED_TARGET GLOBAL sleef>=3.5)

@@ -1,6 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The test programs link without LTO: see implab_fat_lto_objects in the top CMakeLists.txt. (The
+# benchmarks, in bench/, set it back: they measure the programs' speed.)
+set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELEASE OFF)
+set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELWITHDEBINFO OFF)
+add_link_options(${IMPLAB_NO_LTO_LINK})
+
 # One test program per unit, mirroring core/src; gtest_discover_tests registers each TEST with CTest.
 function(implab_add_test name)
   add_executable(${name} ${ARGN})

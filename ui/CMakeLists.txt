@@ -37,6 +37,7 @@ target_include_directories(implab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(implab_ui PUBLIC implab_core Qt6::Widgets Qt6::Charts Qt6::Svg
   PRIVATE implab_warnings)
 set_target_properties(implab_ui PROPERTIES AUTOMOC ON)
+implab_fat_lto_objects(implab_ui)  # ui_test links its ordinary code, impedance-lab its LTO form
 # The Qt and Eigen headers nearly every widget includes, compiled once per build instead of once per
 # file: they are most of a widget's compile time (and CI builds the widgets three times).
 set(IMPLAB_UI_COMMON_HEADERS
