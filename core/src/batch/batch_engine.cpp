@@ -106,7 +106,7 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchO
       out[r] = simulateOne(runs[r], r, opts);
   }
   if (lane_runs.empty()) return out;
-  const auto lanes = std::make_unique<LaneArrays>();  // 26 KB: not on the thread's stack
+  const auto lanes = std::make_unique<LaneArrays>();  // 24 KB: not on the thread's stack
   LaneArrays& a = *lanes;
   std::vector<long> run_of(kLanes, -1);
   // A lane's sample k comes from stepLanes call number c0 + k, c0 the calls made when it took its

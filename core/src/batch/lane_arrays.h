@@ -39,16 +39,6 @@ enum Field : int {
   kTScale,  // 10^d for h's d decimals (t_k = round(k h 10^d) / 10^d), 0 when d < 0
   kRMax,
   kRMin,  // the reach annulus, l1 + l2 − ε and |l1 − l2| + ε
-  // Products of the arm's parameters, each the leading factors of a product the scalar code
-  // evaluates left to right (arm_model.cpp, inverse_kinematics.cpp), so the same bits.
-  kM12L1L1,  // (m1 + m2) l1 l1
-  kM2L2L2,   // m2 l2 l2
-  kM2L1L2,   // m2 l1 l2
-  kM12GL1,   // (m1 + m2) g l1
-  kM2GL2,    // m2 g l2
-  kL1L1,     // l1 l1
-  kL2L2,     // l2 l2
-  kTwoL1L2,  // 2 l1 l2
   // Trajectory: linear (ramp, hold, segment) p = a + v t on (0, dur), a before, b after; or circle.
   kCircle,
   kTa1,
