@@ -20,22 +20,21 @@ if(implab_ipo_ok AND IMPLAB_LTO)
   set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELEASE ON)
   set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELWITHDEBINFO ON)
 endif()
-# The test programs link without LTO (tests/CMakeLists.txt): an LTO link re-optimises the whole
-# library for each of some 30 programs, most of a build's time. So the libraries they link carry
-# ordinary code beside their LTO form (GCC's fat LTO objects): the programs we ship and the
+# With GCC the test programs link without LTO (tests/CMakeLists.txt): an LTO link re-optimises the
+# whole library for each of some 30 programs, most of a build's time. So the libraries they link
+# carry ordinary code beside their LTO form (GCC's fat LTO objects): the programs we ship and the
 # benchmarks take the LTO form, the tests the ordinary code, compiled from the same sources with
-# the same flags (-ffp-contract=off, no fast-math: the same bits either way).
+# the same flags (-ffp-contract=off, no fast-math: the same bits either way). Other compilers keep
+# LTO for the tests too.
+set(IMPLAB_TESTS_WITHOUT_LTO OFF)
+if(implab_ipo_ok AND IMPLAB_LTO AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(IMPLAB_TESTS_WITHOUT_LTO ON)
+endif()
 function(implab_fat_lto_objects target)
-  if(implab_ipo_ok AND IMPLAB_LTO AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  if(IMPLAB_TESTS_WITHOUT_LTO)
     target_compile_options(${target} PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-ffat-lto-objects>)
   endif()
 endfunction()
-# A program that links them without LTO must say so: GCC's linker plugin otherwise runs LTO on
-# any object with an LTO form, -flto or not.
-set(IMPLAB_NO_LTO_LINK "")
-if(implab_ipo_ok AND IMPLAB_LTO AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set(IMPLAB_NO_LTO_LINK $<$<CONFIG:Release,RelWithDebInfo>:-fno-lto>)
-endif()
 
 include(GNUInstallDirs)
 

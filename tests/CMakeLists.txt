@@ -1,11 +1,15 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# The test programs link without LTO: see implab_fat_lto_objects in the top CMakeLists.txt. (The
-# benchmarks, in bench/, set it back: they measure the programs' speed.)
-set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELEASE OFF)
-set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELWITHDEBINFO OFF)
-add_link_options(${IMPLAB_NO_LTO_LINK})
+# The test programs link without LTO where the libraries carry ordinary code for them
+# (IMPLAB_TESTS_WITHOUT_LTO, top CMakeLists.txt). -fno-lto must be said: GCC's linker plugin
+# otherwise runs LTO on any object with an LTO form, -flto or not. (The benchmarks, in bench/, set
+# both back: they measure the programs' speed.)
+if(IMPLAB_TESTS_WITHOUT_LTO)
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELEASE OFF)
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELWITHDEBINFO OFF)
+  add_link_options($<$<CONFIG:Release,RelWithDebInfo>:-fno-lto>)
+endif()
 
 # One test program per unit, mirroring core/src; gtest_discover_tests registers each TEST with CTest.
 function(implab_add_test name)
