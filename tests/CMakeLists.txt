@@ -20,6 +20,7 @@ function(implab_add_test name)
 endfunction()
 
 implab_add_test(arm_model_test core/arm_model_test.cpp)
+implab_add_test(reproducible_math_test core/reproducible_math_test.cpp)
 implab_add_test(inverse_kinematics_test core/inverse_kinematics_test.cpp)
 implab_add_test(wall_test core/wall_test.cpp)
 implab_add_test(trajectory_test core/trajectory_test.cpp)

@@ -6,14 +6,23 @@
 namespace implab {
 
 namespace {
+// Inlined into advanceFrom's three stages (and analyticStepStart): the arm's parameters and the
+// stage's values stay in registers across the stages, and no StepStart goes through memory.
+#if defined(__GNUC__)
+#define IMPLAB_STAGE_INLINE [[gnu::always_inline]] inline
+#else
+#define IMPLAB_STAGE_INLINE inline
+#endif
+
 // The stage's dynamics in plain doubles, so that they stay in registers (between small Eigen values
 // every stage paid stores and reloads): θ̈ from M θ̈ = u − Jᵀ f − C − G at trigonometry t, with the
 // stage's Jacobian J, speeds qd, Ẋ = J θ̇ and total force f, its contact power fᵀẊ and wall
 // dissipation P_Be. Every formula is the one of arm_model.cpp (massMatrix, coriolis,
 // gravityTorque) and solve2, in the same order of operations, so the result has their bits.
-StepStart dynamics(const ArmParams& p, const ArmTrig& t, const double (&J)[2][2], double qd0,
-                   double qd1, double xd0, double xd1, const Eigen::Vector2d& u, double f0,
-                   double f1, double wall_power) {
+IMPLAB_STAGE_INLINE StepStart dynamics(const ArmParams& p, const ArmTrig& t,
+                                       const double (&J)[2][2], double qd0, double qd1, double xd0,
+                                       double xd1, const Eigen::Vector2d& u, double f0, double f1,
+                                       double wall_power) {
   const double m2l2l2 = p.m2 * p.l2 * p.l2;
   const double m2l1l2c2 = p.m2 * p.l1 * p.l2 * t.c2;
   const double m00 = (p.m1 + p.m2) * p.l1 * p.l1 + m2l2l2 + 2.0 * m2l1l2c2;
@@ -35,8 +44,9 @@ StepStart dynamics(const ArmParams& p, const ArmTrig& t, const double (&J)[2][2]
 // at the stage, in plain doubles with the formulas of arm_model.cpp (jacobian, forwardKinematics),
 // environment.cpp, wall.cpp and energy.cpp (wallDissipationPower) in their order of operations,
 // then dynamics().
-StepStart stage(const ArmParams& p, const ArmTrig& t, const Eigen::Vector2d& qdv,
-                const Eigen::Vector2d& u, const Environment& env) {
+IMPLAB_STAGE_INLINE StepStart stage(const ArmParams& p, const ArmTrig& t,
+                                    const Eigen::Vector2d& qdv, const Eigen::Vector2d& u,
+                                    const Environment& env) {
   const double qd0 = qdv(0), qd1 = qdv(1);
   const double J[2][2] = {{-p.l1 * t.s1 - p.l2 * t.s12, -p.l2 * t.s12},
                           {p.l1 * t.c1 + p.l2 * t.c12, p.l2 * t.c12}};

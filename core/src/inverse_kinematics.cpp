@@ -36,9 +36,9 @@ Eigen::Vector2d ikAngles(const ArmParams& arm, const Eigen::Vector2d& p, ArmTrig
   D = std::clamp(D, -1.0, 1.0);              // guards round-off at the clamped limits only
   const double s2 = std::sqrt(1.0 - D * D);  // sin θ2 ≥ 0: the elbow branch; cos θ2 = D
   const double k1 = arm.l1 + arm.l2 * D, k2 = arm.l2 * s2;
-  double q2, beta;  // θ2 and β: two atan2 in one call
-  reproducibleAtan2x2(s2, D, k2, k1, &q2, &beta);
-  const double q1 = reproducibleAtan2(p(1), p(0)) - beta;
+  double a[3];  // θ2, β and φ: the three atan2 in one call
+  reproducibleAtan2x3({s2, k2, p(1)}, {D, k1, p(0)}, a);
+  const double q2 = a[0], q1 = a[2] - a[1];
   if (trig)
     *trig = ArmTrig::fromParts((p(1) * k1 - p(0) * k2) / r2, (p(0) * k1 + p(1) * k2) / r2, s2, D);
   return {q1, q2};

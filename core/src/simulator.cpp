@@ -244,15 +244,7 @@ bool Simulator::step() {
 
 std::string divergenceMessage(double t, const JointState& joints, const Eigen::Vector2d& e,
                               const Eigen::Vector2d& u, const Eigen::Vector2d& f) {
-  // The usual case first, with no message to build: the tests below all pass when every value is
-  // finite and within its limit (a NaN fails each comparison).
-  const auto below = [](const Eigen::Vector2d& v, double limit) {
-    return std::abs(v(0)) <= limit && std::abs(v(1)) <= limit;
-  };
-  constexpr double kFinite = std::numeric_limits<double>::max();
-  if (below(joints.q, kFinite) && below(joints.qd, kMaxJointSpeed) && below(e, kMaxFilterOffset) &&
-      below(u, kFinite) && below(f, kFinite))
-    return {};
+  if (withinDivergenceLimits(joints, e, u, f)) return {};  // the usual case: no message
   std::string why;
   if (!joints.q.allFinite() || !joints.qd.allFinite()) {
     why = "the joint state is no longer finite (NaN or Inf)";
@@ -273,6 +265,7 @@ std::string divergenceMessage(double t, const JointState& joints, const Eigen::V
 
 void Simulator::checkDivergence() {
   const Snapshot& s = snap_;
+  if (withinDivergenceLimits(s.joints, filter_.e, s.u, s.f)) return;
   std::string message = divergenceMessage(s.t, s.joints, filter_.e, s.u, s.f);
   if (message.empty()) return;
   status_ = SimStatus::kDiverged;

@@ -11,5 +11,8 @@ double reproducibleAtan2(double y, double x);             // atan2(y, x) in [−
 // The same for two arguments at once (one two-lane call: half the cost of two), the same bits.
 void reproducibleSinCos2(double x0, double x1, double* s0, double* c0, double* s1, double* c1);
 void reproducibleAtan2x2(double y0, double x0, double y1, double x1, double* r0, double* r1);
+// Three at once: r[i] = reproducibleAtan2(y[i], x[i]), in one four-lane AVX call on CPUs that
+// have AVX (checked once at run time), else a two-lane and a scalar call; the same bits.
+void reproducibleAtan2x3(const double (&y)[3], const double (&x)[3], double (&r)[3]);
 
 }  // namespace implab

@@ -20,6 +20,8 @@
 // and why.
 #pragma once
 
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -65,6 +67,18 @@ double onDecimalGrid(double t, int decimals);
 
 constexpr double kMaxJointSpeed = 1e4;    // |θ̇| [rad/s]
 constexpr double kMaxFilterOffset = 1e3;  // |e| [m]
+
+// Whether the state is finite and within the limits above: the test divergenceMessage makes, inline
+// for the step's usual case, where it passes (a NaN fails each comparison).
+inline bool withinDivergenceLimits(const JointState& joints, const Eigen::Vector2d& e,
+                                   const Eigen::Vector2d& u, const Eigen::Vector2d& f) {
+  const auto below = [](const Eigen::Vector2d& v, double limit) {
+    return std::abs(v(0)) <= limit && std::abs(v(1)) <= limit;
+  };
+  constexpr double kFinite = std::numeric_limits<double>::max();
+  return below(joints.q, kFinite) && below(joints.qd, kMaxJointSpeed) &&
+         below(e, kMaxFilterOffset) && below(u, kFinite) && below(f, kFinite);
+}
 
 // The message a run stops with when the state at t (θ, θ̇, the filter's e, the torque u and the
 // sensed force f) is no longer finite or has run away; empty when the state is fine. The one text

@@ -5,6 +5,13 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+// Not under Clang, like the batch kernel's vector calls (lane_kernel.cpp).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#include <immintrin.h>
+#define IMPLAB_ATAN2_AVX 1
+// sleef.h declares its AVX functions only where the whole file is compiled for AVX.
+extern "C" __m256d Sleef_cinz_atan2d4_u35avx(__m256d, __m256d);
+#endif
 
 namespace implab {
 
@@ -43,5 +50,28 @@ void reproducibleAtan2x2(double y0, double x0, double y1, double x1, double* r0,
   *r1 = reproducibleAtan2(y1, x1);
 }
 #endif
+
+#if IMPLAB_ATAN2_AVX
+namespace {
+[[gnu::target("avx")]] void atan2x3Avx(const double (&y)[3], const double (&x)[3], double (&r)[3]) {
+  alignas(32) double out[4];
+  _mm256_store_pd(out, Sleef_cinz_atan2d4_u35avx(_mm256_set_pd(0.0, y[2], y[1], y[0]),
+                                                 _mm256_set_pd(1.0, x[2], x[1], x[0])));
+  r[0] = out[0], r[1] = out[1], r[2] = out[2];
+}
+bool haveAvx() {
+  static const bool have = (__builtin_cpu_init(), __builtin_cpu_supports("avx"));
+  return have;
+}
+}  // namespace
+#endif
+
+void reproducibleAtan2x3(const double (&y)[3], const double (&x)[3], double (&r)[3]) {
+#if IMPLAB_ATAN2_AVX
+  if (haveAvx()) return atan2x3Avx(y, x, r);
+#endif
+  reproducibleAtan2x2(y[0], x[0], y[1], x[1], &r[0], &r[1]);
+  r[2] = reproducibleAtan2(y[2], x[2]);
+}
 
 }  // namespace implab
