@@ -116,7 +116,10 @@ void Simulator::reset() {
 }
 
 size_t SimState::bytes() const {
-  return sizeof(SimState) + message.capacity() + energy.bytes() - sizeof(EnergyAccount);
+  // The message's heap block, when it is too long for the string's own buffer.
+  const size_t message_heap =
+      message.capacity() > std::string().capacity() ? message.capacity() + 1 : 0;
+  return sizeof(SimState) + message_heap + energy.bytes() - sizeof(EnergyAccount);
 }
 
 size_t SimState::scenarioBytes(const Scenario& sc) {

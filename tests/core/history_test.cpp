@@ -6,6 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <memory>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "implab/run.h"
 #include "implab/run_log.h"
@@ -103,6 +107,36 @@ TEST(History, ThinsToItsBudgetAndStaysExact) {
   EXPECT_GT(h.interval(), 10);
   EXPECT_EQ(h.keyframeFor(0).k, 0);
 }
+
+// The budget is in the heap's bytes: what the history counts is what the allocator hands out for
+// it (glibc's own figure, mallinfo2: the bytes in use, headers included). Not under a sanitizer,
+// whose allocator has other figures.
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__) && \
+    !(defined(__has_feature) &&                                                              \
+      (__has_feature(address_sanitizer) || __has_feature(thread_sanitizer)))
+TEST(History, CountsItsBytesAsTheHeapSpendsThem) {
+  const auto heap = [] {
+    const struct mallinfo2 m = mallinfo2();
+    return double(m.uordblks + m.hblkhd);
+  };
+  Simulator sim(paperFor(10));
+  for (int k = 0; k < 2000; ++k) sim.step();  // the passivity window full
+  auto h = std::make_unique<History>(100);
+  const double heap0 = heap();
+  h->start(sim.scenario(), Keyframe{0, sim.save(), {}});
+  const double bytes0 = double(h->bytes());
+  for (long k = 1; k <= 50000; ++k) {  // 500 keyframes
+    sim.step();
+    if (h->wantsKeyframe(k)) h->addKeyframe(Keyframe{k, sim.save(), {}});
+  }
+  const double grown = heap() - heap0, counted = double(h->bytes());
+  RecordProperty("heap_bytes", std::to_string(grown));
+  RecordProperty("counted_bytes", std::to_string(counted));
+  EXPECT_GT(counted - bytes0, 500 * 3000.0);  // the keyframes are there
+  EXPECT_NEAR(counted, grown, 0.02 * grown)
+      << "counted " << counted << " B, heap " << grown << " B";
+}
+#endif
 
 // Runs the runner to step n at full speed, paused after.
 void runTo(SimRunner& r, long n) {

@@ -86,8 +86,8 @@ TEST(LongRun, OneSimulatedHourKeepsMemoryFlat) {
 #ifndef IMPLAB_UNDER_ASAN
   // Heap in use, less the history: it grew at most 16 MB from 10 to 60 min here, and at most 5 MB
   // in the second half hour, a plateau. What remains is what is in flight between the simulation
-  // thread and the window when sampled (a few MB either way) and what the history's own count
-  // leaves out (malloc's headers and the deques' partly filled blocks: some 3 MB in the hour).
+  // thread and the window when sampled (a few MB either way); the history counts its bytes as the
+  // heap spends them (within 0.4% over the hour).
   EXPECT_LT((heap_hour - hist_hour) - (heap_10min - hist_10min), 25.0);
   EXPECT_LT((heap_hour - hist_hour) - (heap_30min - hist_30min), 10.0);
   // Resident memory adds the allocator's free blocks: up to 38 MB more at the hour than at 10 min

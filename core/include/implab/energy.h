@@ -45,7 +45,9 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <deque>
+#include <array>
+#include <cstddef>
+#include <cstdint>
 
 #include "implab/impedance_filter.h"
 #include "implab/wall.h"
@@ -97,8 +99,9 @@ class EnergyAccount {
              double h);
   // Writes the figures of snapshot s (instantaneous terms from s, the integrals from here).
   void fill(Snapshot* s, const Eigen::Vector2d& ed, const Scenario& sc) const;
-  // Memory held, the passivity window included (the timeline's keyframes hold a copy).
-  size_t bytes() const { return sizeof(*this) + window_.size() * sizeof(PortSample); }
+  // Memory held, the passivity window included: the account holds no heap memory (the
+  // timeline's keyframes hold a copy each).
+  size_t bytes() const { return sizeof(*this); }
 
  private:
   struct PortSample {
@@ -125,7 +128,16 @@ class EnergyAccount {
     WallParams wall;  // the wall in force at the step's start (it may ramp)
   };
   WallSample wall0_;
-  std::deque<PortSample> window_;
+  // The window's samples, oldest first, in a ring inside the account. Samples are at least
+  // kPassivityWindowSpacing − 1e-9 apart and all but the first within the last W, so at most
+  // W / spacing + 3 = 103 are held (for any step h); a full ring would drop its oldest.
+  static constexpr std::uint32_t kWindowCapacity = 128;  // a power of two
+  std::array<PortSample, kWindowCapacity> window_{};
+  std::uint32_t window_first_ = 0, window_size_ = 0;
+  const PortSample& windowAt(std::uint32_t i) const {
+    return window_[(window_first_ + i) & (kWindowCapacity - 1)];
+  }
+  void windowPush(const PortSample& p);
 };
 
 }  // namespace implab

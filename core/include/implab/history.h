@@ -3,10 +3,12 @@
 // restoring the last exact keyframe at or before k and re-simulating to k with the recorded
 // events (SimRunner::seek does that on its thread).
 //
-// Memory budget: kBudgetBytes (200 MB). A keyframe is about 2.7 KB (the energy account's
-// passivity window, some 100 samples, is most of it; the scenario is shared by all the keyframes
-// saved while it ran). At the default interval of 10,000 steps (1 s of sim time at h = 1e-4) an
-// hour is 3,600 keyframes, about 10 MB; a restore re-simulates at most 10,000 steps (a few ms).
+// Memory budget: kBudgetBytes (200 MB), counted as the heap spends it (the blocks and their
+// headers; 13.93 MB counted against 13.98 MB of heap for an hour of keyframes). A keyframe is
+// about 4 KB, held in one block: the energy account keeps its passivity window (some 100 samples)
+// in a ring of its own, and the scenario is shared by all the keyframes saved while it ran. At
+// the default interval of 10,000 steps (1 s of sim time at h = 1e-4) an hour is 3,600 keyframes,
+// about 14 MB; a restore re-simulates at most 10,000 steps (a few ms).
 // Past the budget the history
 // drops every other keyframe and doubles its interval: restores get slower, never inexact.
 // Events are kept whole (a slider drag is some 60 events a second, about 100 bytes each).

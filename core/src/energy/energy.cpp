@@ -42,7 +42,16 @@ double wallDissipationPower(const WallParams& w, const WallContact& c) {
 void EnergyAccount::start(const Snapshot& s, const Scenario& sc) {
   *this = EnergyAccount{};
   initial_ = s.kinetic + s.potential;
-  window_.push_back({s.t, 0.0, portStorage(s, sc.impedance)});
+  windowPush({s.t, 0.0, portStorage(s, sc.impedance)});
+}
+
+void EnergyAccount::windowPush(const PortSample& p) {
+  if (window_size_ == kWindowCapacity) {  // not reached (energy.h); the oldest would go
+    window_first_ = (window_first_ + 1) & (kWindowCapacity - 1);
+    --window_size_;
+  }
+  window_[(window_first_ + window_size_) & (kWindowCapacity - 1)] = p;
+  ++window_size_;
 }
 
 void EnergyAccount::before(const Snapshot& s, const Eigen::Vector2d& ed, const Scenario& sc) {
@@ -77,11 +86,14 @@ void EnergyAccount::after(const Snapshot& s, const Eigen::Vector2d& ed, const St
   absorbed_ += 0.5 * h * (port_power0_ + portPower(s));
   // The window's samples are kept kPassivityWindowSpacing apart (about 100 in the window, so a
   // timeline keyframe that copies the account stays small); its start is then resolved to that.
-  if (s.t >= window_.back().t + kPassivityWindowSpacing - 1e-9)
-    window_.push_back({s.t, absorbed_, portStorage(s, sc.impedance)});
+  if (s.t >= windowAt(window_size_ - 1).t + kPassivityWindowSpacing - 1e-9)
+    windowPush({s.t, absorbed_, portStorage(s, sc.impedance)});
   // Keep the newest sample at or before t − W at the front: the window's start.
-  while (window_.size() > 1 && window_[1].t <= s.t - kPassivityWindow + 1e-9) window_.pop_front();
-  const PortSample& w0 = window_.front();
+  while (window_size_ > 1 && windowAt(1).t <= s.t - kPassivityWindow + 1e-9) {
+    window_first_ = (window_first_ + 1) & (kWindowCapacity - 1);
+    --window_size_;
+  }
+  const PortSample& w0 = windowAt(0);
   released_ = -(absorbed_ - w0.absorbed) - w0.storage;
   nonpassive_ = released_ > kPassivityTolerance;
   if (nonpassive_ && nonpassive_t_ < 0.0) nonpassive_t_ = s.t;

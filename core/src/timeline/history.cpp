@@ -13,8 +13,18 @@ size_t eventHeap(const Event& e) {
 }
 }  // namespace
 
+// What the heap spends on a block beside the bytes asked for: glibc malloc's 8-byte header, the
+// size rounded up to 16 (about 16 bytes a block).
+constexpr size_t kHeapBlockOverhead = 16;
+
 size_t Keyframe::bytes() const {
-  return sizeof(Keyframe) + main.bytes() - sizeof(SimState) + (ghost ? ghost->bytes() : 0);
+  // The keyframe is a node of the history's deque (one block each, at this size) with a pointer
+  // in the deque's map; the ghost's state is one make_shared block with its control block.
+  static_assert(sizeof(Keyframe) > 512, "a deque node holds one keyframe");
+  size_t n =
+      sizeof(Keyframe) + kHeapBlockOverhead + sizeof(void*) + main.bytes() - sizeof(SimState);
+  if (ghost) n += ghost->bytes() + 2 * sizeof(void*) + kHeapBlockOverhead;
+  return n;
 }
 
 size_t History::scenarioBytes(const Keyframe& kf) const {
