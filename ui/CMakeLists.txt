@@ -8,6 +8,7 @@ qt_add_library(implab_ui STATIC
   export.cpp export.h
   figure.cpp figure.h
   frame_renderer.cpp frame_renderer.h
+  flow_layout.cpp flow_layout.h
   help_overlay.cpp help_overlay.h
   kept_runs.cpp kept_runs.h
   labeled_slider.cpp labeled_slider.h

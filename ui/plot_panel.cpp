@@ -2,7 +2,6 @@
 
 #include <QCheckBox>
 #include <QDoubleSpinBox>
-#include <QHBoxLayout>
 #include <QLabel>
 #include <QPainter>
 #include <QPixmap>
@@ -20,6 +19,7 @@
 #include <cmath>
 
 #include "chart_style.h"
+#include "flow_layout.h"
 #include "implab/stability.h"
 #include "time_window_bar.h"
 #include "zoom_chart_view.h"
@@ -492,13 +492,12 @@ void PlotPanel::setKeptRuns(const std::vector<OverlayTrace>& runs) {
   kept_.clear();
   if (!kept_bar_) {
     kept_bar_ = new QWidget(this);
-    auto* l = new QHBoxLayout(kept_bar_);
+    auto* l = new FlowLayout(kept_bar_);  // wraps: any number of runs within the window's width
     l->setContentsMargins(4, 0, 4, 0);
     l->addWidget(new QLabel(tr("Kept runs:"), kept_bar_));
-    l->addStretch(1);
     static_cast<QVBoxLayout*>(layout())->insertWidget(opts_.controls ? 1 : 0, kept_bar_);
   }
-  auto* bar = static_cast<QHBoxLayout*>(kept_bar_->layout());
+  auto* bar = static_cast<FlowLayout*>(kept_bar_->layout());
   for (const OverlayTrace& t : runs) {
     Kept k{t, {}, nullptr};
     for (int c = 0; c < charts_.size(); ++c) {
@@ -520,7 +519,7 @@ void PlotPanel::setKeptRuns(const std::vector<OverlayTrace>& runs) {
         setKeptVisible(id, on);
         emit keptVisibilityToggled(id, on);
       });
-      bar->insertWidget(bar->count() - 1, k.box);
+      bar->insertWidget(bar->count(), k.box);
     }
     kept_.push_back(std::move(k));
   }
@@ -564,8 +563,16 @@ void PlotPanel::raiseLiveSeries() {
       charts_[c]->addSeries(s);
       for (QAbstractAxis* a : axes) s->attachAxis(a);
     }
-    for (QLegendMarker* m : charts_[c]->legend()->markers())
-      if (m->series()->name() == QStringLiteral("cursor")) m->setVisible(false);
+    // In the window the kept runs' strip is their legend (with check boxes); a chart's legend
+    // with a marker per kept run ran out of room and dropped the names. Exported figures have no
+    // strip: their legends keep the kept runs.
+    for (QLegendMarker* m : charts_[c]->legend()->markers()) {
+      const bool kept = std::any_of(kept_.begin(), kept_.end(), [&](const Kept& k) {
+        return k.series.contains(qobject_cast<QLineSeries*>(m->series()));
+      });
+      if (m->series()->name() == QStringLiteral("cursor") || (kept && opts_.controls))
+        m->setVisible(false);
+    }
   }
 }
 

@@ -6,17 +6,23 @@
 
 #include <gtest/gtest.h>
 
+#include <QCheckBox>
+#include <QCoreApplication>
 #include <QFile>
 #include <QSlider>
 #include <QSortFilterProxyModel>
 #include <QTableView>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QtCharts/QChart>
+#include <QtCharts/QLegend>
+#include <QtCharts/QLegendMarker>
 #include <QtCharts/QLineSeries>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "implab/atomic_file.h"
@@ -77,6 +83,67 @@ std::vector<std::string> splitCsv(const std::string& line) {  // no quoted field
   while (std::getline(ss, f, ',')) out.push_back(f);
   if (!line.empty() && line.back() == ',') out.push_back("");
   return out;
+}
+
+// The strip of kept-run check boxes wraps: fourteen long names fit a 700 px panel, on as many
+// rows as their widths need, none clipped or overlapping, and the panel's minimum width stays
+// that of its widest box (a one-row strip made the window as wide as all the names together).
+TEST(KeptRunsStrip, ManyRunsWrapWithinThePanelsWidth) {
+  PlotPanel panel;
+  std::vector<OverlayTrace> runs;
+  for (int i = 0; i < 14; ++i) {
+    OverlayTrace t;
+    t.id = i + 1;
+    t.name = QStringLiteral("Kt=%1 Dt=%2 Ke=%3").arg(10 * (i + 1)).arg(20 + i).arg(1000 * (i + 1));
+    t.colour = QColor::fromHsv((i * 25) % 360, 200, 200);
+    t.points = std::make_shared<const std::vector<OverlayPoint>>();
+    runs.push_back(t);
+  }
+  panel.setKeptRuns(runs);
+  panel.resize(700, 700);
+  panel.show();
+  QCoreApplication::processEvents();
+  QList<QCheckBox*> boxes;
+  for (QCheckBox* b : panel.findChildren<QCheckBox*>())
+    if (b->text().startsWith(QStringLiteral("Kt="))) boxes.append(b);
+  ASSERT_EQ(boxes.size(), 14);
+  QWidget* bar = boxes.front()->parentWidget();
+  EXPECT_LE(bar->width(), 700);
+  int total = 0, widest = 0;
+  std::set<int> rows;
+  for (QCheckBox* b : boxes) {
+    EXPECT_TRUE(b->isVisible());
+    EXPECT_GE(b->geometry().left(), 0);
+    EXPECT_LE(b->geometry().right(), bar->width() - 1) << b->text().toStdString();
+    EXPECT_LE(b->geometry().bottom(), bar->height() - 1) << b->text().toStdString();
+    total += b->width();
+    widest = std::max(widest, b->width());
+    rows.insert(b->y());
+    for (QCheckBox* o : boxes) {
+      if (o == b) continue;
+      EXPECT_FALSE(b->geometry().intersects(o->geometry()));
+    }
+  }
+  EXPECT_GE(int(rows.size()), (total + bar->width() - 1) / bar->width());  // at least this many
+  EXPECT_LT(panel.minimumSizeHint().width(), total / 2);
+  EXPECT_GE(panel.minimumSizeHint().width(), widest);
+  // The strip is the kept runs' legend: the charts' legends name only the live curves (fourteen
+  // more markers left no room for any name). An exported figure has no strip and keeps them.
+  PlotPanel::Options figure_opts;
+  figure_opts.controls = false;
+  PlotPanel figure(figure_opts);
+  figure.setKeptRuns(runs);
+  figure.resize(1200, 900);
+  figure.show();  // a legend lays its markers out when shown
+  QCoreApplication::processEvents();
+  for (const OverlayTrace& t : runs) {
+    QLineSeries* s = panel.keptSeries(t.id, 0);
+    ASSERT_NE(s, nullptr);
+    for (QLegendMarker* m : s->chart()->legend()->markers(s)) EXPECT_FALSE(m->isVisible());
+    QLineSeries* f = figure.keptSeries(t.id, 0);
+    ASSERT_NE(f, nullptr);
+    for (QLegendMarker* m : f->chart()->legend()->markers(f)) EXPECT_TRUE(m->isVisible());
+  }
 }
 
 TEST(KeptRunsWindow, DefaultNameListsTheParametersThatDifferFromThePaper) {
