@@ -64,9 +64,13 @@ EnergyPlot::EnergyPlot(QWidget* parent) : QWidget(parent) {
   connect(window_bar_, &TimeWindowBar::windowEdited, this, &EnergyPlot::setWindowSeconds);
   connect(window_bar_, &TimeWindowBar::wholeRunToggled, this, &EnergyPlot::setWholeRun);
 
-  for (int i = 0; i < kCurves; ++i)
+  for (int i = 0; i < kCurves; ++i) {
     series_[i] = makeSeries(QString::fromUtf8(kStyles[i].name), kStyles[i].colour, kStyles[i].style,
                             kStyles[i].width);
+    previous_series_[i] = makeSeries(QString::fromUtf8(kStyles[i].name) + tr(", previous branch"),
+                                     kStyles[i].colour, Qt::DashLine, 1.2);
+    previous_series_[i]->setVisible(false);
+  }
   using C = Curve;
   // W_u under ΔE: the two coincide but for W_f and the balance.
   addChart(tr("Arm: ΔE = W_u − W_f + B  (E₀ = T₀ + V₀)"), tr("energy [J]"),
@@ -105,7 +109,12 @@ void EnergyPlot::addChart(const QString& title, const QString& y_title, const QL
   band->setPen(Qt::NoPen);
   attach(band);
   flag_bands_.append(band);
+  for (int i : curves) attach(previous_series_[i]);  // under the live curves
   for (int i : curves) attach(series_[i]);
+  QLineSeries* previous = makeSeries(tr("previous branch"), QColor("#7f8c8d"), Qt::DashLine, 1.2);
+  previous->setVisible(false);
+  attach(previous);
+  previous_legend_.append(previous);
   QLineSeries* flag = makeSeries(tr("non-passive"), kFlagColour, Qt::DashLine, 2.0);
   attach(flag);
   flag_lines_.append(flag);
@@ -120,6 +129,15 @@ void EnergyPlot::addChart(const QString& title, const QString& y_title, const QL
   charts_.append(c);
   views_.append(v);
   chart_curves_.append(curves);
+  hidePreviousMarkers();
+}
+
+// The previous branch's curves have one legend entry per chart ("previous branch", dashed), not
+// one each: nine more names would not fit.
+void EnergyPlot::hidePreviousMarkers() {
+  for (QChart* c : charts_)
+    for (QLineSeries* p : previous_series_)
+      for (QLegendMarker* m : c->legend()->markers(p)) m->setVisible(false);
 }
 
 double EnergyPlot::value(Curve c, const Snapshot& s) const {
@@ -170,6 +188,7 @@ void EnergyPlot::append(const std::vector<RunnerSample>& samples) {
 }
 
 void EnergyPlot::clear() {
+  clearPreviousBranch();
   recent_.clear();
   whole_.clear();
   whole_period_ = 0.01;
@@ -179,11 +198,30 @@ void EnergyPlot::clear() {
 }
 
 void EnergyPlot::branchAt(double t) {
-  while (!recent_.empty() && recent_.back().t > t) recent_.pop_back();
+  std::deque<Point> abandoned;
+  while (!recent_.empty() && recent_.back().t > t) {
+    abandoned.push_front(recent_.back());
+    recent_.pop_back();
+  }
   while (!whole_.empty() && whole_.back().t > t) whole_.pop_back();
+  if (!abandoned.empty()) {  // nothing after the branch point: keep the previous one
+    previous_.swap(abandoned);
+    for (QLineSeries* p : previous_series_) p->setVisible(true);
+    for (QLineSeries* p : previous_legend_) p->setVisible(true);
+    hidePreviousMarkers();  // a series shown shows its marker again
+  }
   // The flag belongs to the future just abandoned if it came after t.
   if (flag_t_ && *flag_t_ > t) flag_t_.reset();
   updateFlag();
+}
+
+void EnergyPlot::clearPreviousBranch() {
+  previous_.clear();
+  for (QLineSeries* p : previous_series_) {
+    p->clear();
+    p->setVisible(false);
+  }
+  for (QLineSeries* p : previous_legend_) p->setVisible(false);
 }
 
 QString EnergyPlot::cursorText() const { return window_bar_->cursorText(); }
@@ -270,6 +308,7 @@ void EnergyPlot::refreshCharts(int only) {
   const std::deque<Point>& pts = (whole_run_ && !whole_.empty()) ? whole_ : recent_;
   if (pts.empty()) {
     for (QLineSeries* s : series_) s->clear();
+    for (QLineSeries* s : previous_series_) s->clear();
     return;
   }
   double t1 = pts.back().t;
@@ -281,26 +320,15 @@ void EnergyPlot::refreshCharts(int only) {
   fill(pts, t0, t1, only);
 }
 
-void EnergyPlot::fill(const std::deque<Point>& pts, double t0, double t1, int only) {
-  // Buckets of equal time from the first point at or after t0; each gives its minimum and
-  // maximum in time order (exact samples), so peaks (impacts, the flag's burst) survive.
-  QList<QPointF> out[kCurves];
-  float lo[kCurves], hi[kCurves];
-  std::fill(std::begin(lo), std::end(lo), 3e38f);
-  std::fill(std::begin(hi), std::end(hi), -3e38f);
-  struct Span {
-    double a, b;
-  };
-  std::vector<Span> flagged;
-  bool wanted[kCurves] = {};
-  for (int c = 0; c < charts_.size(); ++c)
-    if (only < 0 || only == c)
-      for (int i : chart_curves_[c]) wanted[i] = true;
-  const double bucket = (t1 - t0) / kBuckets;
+// Buckets of equal time from the first point at or after t0; each gives its minimum and maximum
+// in time order (exact samples), so peaks (impacts, the flag's burst) survive.
+void EnergyPlot::bucket(const std::deque<Point>& pts, double t0, double t1, const bool* wanted,
+                        QList<QPointF>* out, float* lo, float* hi, std::vector<Span>* flagged) {
+  const double width = (t1 - t0) / kBuckets;
   auto it = std::lower_bound(pts.begin(), pts.end(), t0,
                              [](const Point& p, double t) { return p.t < t; });
   while (it != pts.end() && it->t <= t1) {
-    const double end = t0 + (std::floor((it->t - t0) / bucket) + 1) * bucket;
+    const double end = t0 + (std::floor((it->t - t0) / width) + 1) * width;
     auto stop = std::next(it);  // at least one point per bucket, whatever the round-off
     while (stop != pts.end() && stop->t < end) ++stop;
     for (int i = 0; i < kCurves; ++i) {
@@ -317,17 +345,35 @@ void EnergyPlot::fill(const std::deque<Point>& pts, double t0, double t1, int on
       lo[i] = std::min(lo[i], l->v[i]);
       hi[i] = std::max(hi[i], h->v[i]);
     }
-    for (auto p = it; p != stop; ++p) {
+    for (auto p = it; flagged && p != stop; ++p) {
       if (!p->nonpassive) continue;
-      if (!flagged.empty() && p->t - flagged.back().b <= 2 * bucket)
-        flagged.back().b = p->t;
+      if (!flagged->empty() && p->t - flagged->back().b <= 2 * width)
+        flagged->back().b = p->t;
       else
-        flagged.push_back({p->t, p->t});
+        flagged->push_back({p->t, p->t});
     }
     it = stop;
   }
-  for (int i = 0; i < kCurves; ++i)
-    if (wanted[i]) series_[i]->replace(out[i]);
+}
+
+void EnergyPlot::fill(const std::deque<Point>& pts, double t0, double t1, int only) {
+  QList<QPointF> out[kCurves], previous[kCurves];
+  float lo[kCurves], hi[kCurves];
+  std::fill(std::begin(lo), std::end(lo), 3e38f);
+  std::fill(std::begin(hi), std::end(hi), -3e38f);
+  std::vector<Span> flagged;
+  bool wanted[kCurves] = {};
+  for (int c = 0; c < charts_.size(); ++c)
+    if (only < 0 || only == c)
+      for (int i : chart_curves_[c]) wanted[i] = true;
+  bucket(pts, t0, t1, wanted, out, lo, hi, &flagged);
+  // The previous branch over the same window; the axes span it too, so both outcomes show whole.
+  if (!previous_.empty()) bucket(previous_, t0, t1, wanted, previous, lo, hi, nullptr);
+  for (int i = 0; i < kCurves; ++i) {
+    if (!wanted[i]) continue;
+    series_[i]->replace(out[i]);
+    if (!previous_.empty()) previous_series_[i]->replace(previous[i]);
+  }
 
   for (int c = 0; c < charts_.size(); ++c) {
     if (only >= 0 && only != c) continue;

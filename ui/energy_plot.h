@@ -59,7 +59,12 @@ class EnergyPlot : public QWidget {
 
   void append(const std::vector<RunnerSample>& samples);
   void clear();
-  void branchAt(double t);  // the points after t are dropped (a branch of the timeline)
+  // A branch of the timeline at t: the points after it become the previous branch (replacing
+  // any), drawn dashed in the curves' colours until cleared, as in the plot panel.
+  void branchAt(double t);
+  void clearPreviousBranch();
+  bool hasPreviousBranch() const { return !previous_.empty(); }
+  QLineSeries* previousSeries(Curve c) const { return previous_series_[int(c)]; }
   void setCursor(const std::optional<Snapshot>& at);
   QString cursorText() const;  // the read-out at the cursor; empty without one
   void refresh();              // every chart
@@ -95,9 +100,17 @@ class EnergyPlot : public QWidget {
   void addChart(const QString& title, const QString& y_title, const QList<int>& curves);
   void refreshCharts(int only);  // −1: all
   void fill(const std::deque<Point>& pts, double t0, double t1, int only);
+  struct Span {
+    double a, b;
+  };
+  // The points of pts in [t0, t1] for the wanted curves, min/max per bucket, into out[i], with
+  // each curve's range widened into lo[i], hi[i] and (when flagged) the non-passive spans.
+  static void bucket(const std::deque<Point>& pts, double t0, double t1, const bool* wanted,
+                     QList<QPointF>* out, float* lo, float* hi, std::vector<Span>* flagged);
   void updateFlag();
+  void hidePreviousMarkers();
 
-  std::deque<Point> recent_, whole_;
+  std::deque<Point> recent_, whole_, previous_;
   double whole_period_ = 0.01;   // [s] between whole-run points
   double initial_energy_ = 0.0;  // T₀ + V₀ of the run [J]
   bool have_initial_ = false;
@@ -107,6 +120,8 @@ class EnergyPlot : public QWidget {
   int next_chart_ = 0;
   bool whole_run_ = false, paused_ = false, dark_ = false;
   QLineSeries* series_[kCurves] = {};
+  QLineSeries* previous_series_[kCurves] = {};  // dashed, no legend entry of their own
+  QList<QLineSeries*> previous_legend_;         // one empty series per chart: "previous branch"
   QList<QChart*> charts_;
   QList<QChartView*> views_;
   QList<QList<int>> chart_curves_;

@@ -173,6 +173,7 @@ void MainWindow::buildLayout() {
   connect(timeline_, &TimelineBar::scrubbed, this, [this](long k) { runner_->seek(k); });
   connect(timeline_, &TimelineBar::clearBranchRequested, this, [this] {
     plots_->clearPreviousBranch();
+    energy_->clearPreviousBranch();
     timeline_->setPreviousBranch(false);
   });
 

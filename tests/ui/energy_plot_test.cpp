@@ -7,14 +7,20 @@
 #include <gtest/gtest.h>
 
 #include <QtCharts/QAreaSeries>
+#include <QtCharts/QChart>
 #include <QtCharts/QChartView>
+#include <QtCharts/QLegend>
+#include <QtCharts/QLegendMarker>
 #include <QtCharts/QLineSeries>
 #include <cmath>
 #include <map>
 
 #include "implab/simulator.h"
+#include "labeled_slider.h"
 #include "main_window.h"
+#include "parameter_panel.h"
 #include "stability_panel.h"
+#include "timeline_bar.h"
 #include "window_fixture.h"
 
 namespace implab::ui {
@@ -92,6 +98,66 @@ TEST(EnergyPlot, SeriesAreTheRowsEnergyFiguresAndThePaperRunStaysPassive) {
   EXPECT_FALSE(plot->flagTime());
   EXPECT_TRUE(plot->flagLine()->points().isEmpty());
   EXPECT_EQ(w->stability()->passivityText(), "Passivity: ok");
+}
+
+// A branch of the timeline keeps the abandoned future in the energy plot too, dashed, as the plot
+// panel does: Kt 90 -> 45 at 6 s of a 7 s run. The previous branch's points are the first run's
+// rows after 6 s, the live curve is the new branch's, and "clear" drops the previous branch.
+TEST(EnergyPlot, ABranchKeepsThePreviousBranchUntilCleared) {
+  auto w = test::makeWindow(/*paused=*/true);
+  w->showEnergyPlot();
+  steps(*w, 70000);
+  std::map<double, Snapshot> first;  // the run before the branch
+  for (const Snapshot& s : w->recorded()) first[s.t] = s;
+  ASSERT_EQ(first.rbegin()->first, 7.0);
+  const double e0 = first.at(0.0).kinetic + first.at(0.0).potential;
+  emit w->timelineBar()->scrubbed(60000);
+  settle(*w);
+  w->parameters()->kt()->field()->setValue(45.0);  // typed into the field: a branch at 6 s
+  settle(*w);
+  EnergyPlot* plot = w->energyPlot();
+  ASSERT_TRUE(plot->hasPreviousBranch());
+  // One legend entry per chart says "previous branch"; the nine dashed curves have none of their
+  // own (their names would crowd out the live ones).
+  for (QChartView* v : plot->views()) {
+    int entries = 0;
+    for (QLegendMarker* m : v->chart()->legend()->markers()) {
+      if (!m->isVisible()) continue;
+      EXPECT_FALSE(m->label().endsWith(QStringLiteral(", previous branch")))
+          << m->label().toStdString();
+      entries += m->label() == QStringLiteral("previous branch");
+    }
+    EXPECT_EQ(entries, 1);
+  }
+  steps(*w, 10000);  // the new branch to 7 s
+  plot->refresh();
+  std::map<double, const Snapshot*> second;
+  for (const Snapshot& s : w->recorded()) second[s.t] = &s;
+  ASSERT_EQ(second.rbegin()->first, 7.0);
+
+  for (const Curve c : {Curve::kTargetSpring, Curve::kWorkU, Curve::kContactPower}) {
+    const QList<QPointF> prev = plot->previousSeries(c)->points();
+    ASSERT_GE(prev.size(), 30) << int(c);  // 1 s of a 10 s window of 300 buckets
+    EXPECT_TRUE(plot->previousSeries(c)->isVisible());
+    bool differs = false;
+    for (const QPointF& p : prev) {
+      ASSERT_GT(p.x(), 6.0);  // only the abandoned future
+      const auto it = first.find(p.x());
+      ASSERT_NE(it, first.end()) << "t = " << p.x();
+      EXPECT_EQ(p.y(), expected(c, it->second, e0)) << int(c) << ", t = " << p.x();
+      differs |= p.y() != expected(c, *second.at(p.x()), e0);
+    }
+    EXPECT_TRUE(differs) << "Kt 45 and Kt 90 gave the same curve " << int(c);
+    for (const QPointF& p : plot->series(c)->points()) {  // the live curve: the new branch
+      const auto it = second.find(p.x());
+      ASSERT_NE(it, second.end()) << "t = " << p.x();
+      EXPECT_EQ(p.y(), expected(c, *it->second, e0)) << int(c) << ", t = " << p.x();
+    }
+  }
+  emit w->timelineBar()->clearBranchRequested();
+  EXPECT_FALSE(plot->hasPreviousBranch());
+  EXPECT_TRUE(plot->previousSeries(Curve::kTargetSpring)->points().isEmpty());
+  EXPECT_FALSE(plot->previousSeries(Curve::kTargetSpring)->isVisible());
 }
 
 TEST(EnergyPlot, AStiffeningRaisesTheFlagWhereCoreSaysInThePlotAndTheStabilityPanel) {
