@@ -69,7 +69,11 @@ void TimelineBar::setMarks(std::vector<Mark> marks) {
 
 std::vector<TimelineBar::Mark> TimelineBar::marksOf(const Timeline& tl) {
   std::vector<Mark> out;
-  Scenario sc = tl.initial;
+  Scenario sc = tl.initial;  // the targets
+  // The ramps replayed as the Simulator runs them, for the values in force at each event: a
+  // change made while an earlier one still travels ramps from where the value has got to, not
+  // from the earlier target.
+  LiveRamps ramps;
   for (const Event& e : tl.events) {
     Mark m{e.step, e.step, {}};
     switch (e.kind) {
@@ -79,7 +83,10 @@ std::vector<TimelineBar::Mark> TimelineBar::marksOf(const Timeline& tl) {
           next = applySet(sc, e);
         } catch (const ScenarioError&) {
         }
-        const double ramp = LiveRamps::duration(sc, next);
+        Scenario in_force = sc;
+        ramps.apply(e.step, &in_force);
+        const double ramp = LiveRamps::duration(in_force, next);
+        ramps.retarget(in_force, next, e.step);
         m.end_k = e.step + std::lround(ramp / tl.step);
         m.text = QString::fromStdString(LiveRamps::describe(sc, next));
         sc = next;
@@ -89,7 +96,10 @@ std::vector<TimelineBar::Mark> TimelineBar::marksOf(const Timeline& tl) {
         m.text = e.on ? tr("perturbation at (%1, %2) m").arg(e.anchor(0)).arg(e.anchor(1))
                       : tr("perturbation released");
         break;
-      case Event::Kind::kReset: m.text = tr("reset"); break;
+      case Event::Kind::kReset:
+        m.text = tr("reset");
+        ramps.clear();  // the start pose with the values set: every ramp has arrived
+        break;
     }
     out.push_back(std::move(m));
   }

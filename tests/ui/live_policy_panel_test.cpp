@@ -5,6 +5,10 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 
+#include "implab/event.h"
+#include "implab/scenario_io.h"
+#include "implab/sim_runner.h"
+#include "implab/simulator.h"
 #include "labeled_slider.h"
 #include "parameter_panel.h"
 #include "timeline_bar.h"
@@ -48,6 +52,38 @@ TEST(LivePolicyPanel, PolicyAndTauReachTheRunAndTheTimelineShowsTheRamp) {
   settle(*w);
   EXPECT_EQ(w->runner().scenario().live.policy, LivePolicy::kInstant);
   EXPECT_FALSE(p->liveValue()->isEnabled());
+}
+
+// A change made while an earlier one still ramps travels from the value in force, and the
+// timeline's band says so: Kt 90 → 190 at 0.1 s under slew at 100 N/m per s, then → 200 at 0.11 s,
+// when 91 N/m is in force. The band must end where the Simulator's Kt arrives, (200 − 91) / 100 =
+// 1.09 s after the second change (measured from the first change's target it would say 0.1 s).
+TEST(TimelineBar, ARampRetargetedMidwayEndsWhereTheSimulatorsValueArrives) {
+  Timeline tl;
+  tl.initial = builtinScenario("paper");
+  tl.initial.live.policy = LivePolicy::kSlew;
+  tl.initial.live.rate = 100.0;
+  tl.step = tl.initial.sim.step;
+  Event a = Event::assign({{"impedance.kt", 190.0}});
+  a.step = 1000;
+  Event b = Event::assign({{"impedance.kt", 200.0}});
+  b.step = 1100;
+  tl.events = {a, b};
+  const std::vector<TimelineBar::Mark> marks = TimelineBar::marksOf(tl);
+  ASSERT_EQ(marks.size(), 2u);
+  EXPECT_EQ(marks[0].end_k, 1000 + 10000);  // 100 N/m at 100 N/m per s
+  // The Simulator with the same events: the first step with Kt = 200 in force.
+  Simulator sim(tl.initial);
+  long arrived = -1;
+  for (long k = 0; k < 20000 && arrived < 0; ++k) {
+    if (k == a.step) applyEvent(sim, a);
+    if (k == b.step) applyEvent(sim, b);
+    if (sim.applied().impedance.kt(0) == 200.0) arrived = k;
+    sim.step();
+  }
+  ASSERT_GT(arrived, 0);
+  EXPECT_NEAR(double(arrived), 1100 + 10900, 1.0);  // the closed form above
+  EXPECT_NEAR(double(marks[1].end_k), double(arrived), 1.0);
 }
 
 }  // namespace
