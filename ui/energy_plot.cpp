@@ -206,7 +206,10 @@ void EnergyPlot::branchAt(double t) {
   while (!whole_.empty() && whole_.back().t > t) whole_.pop_back();
   if (!abandoned.empty()) {  // nothing after the branch point: keep the previous one
     previous_.swap(abandoned);
-    for (QLineSeries* p : previous_series_) p->setVisible(true);
+    for (QLineSeries* p : previous_series_) {
+      p->clear();  // until the next refresh draws this branch (none while zoomed)
+      p->setVisible(true);
+    }
     for (QLineSeries* p : previous_legend_) p->setVisible(true);
     hidePreviousMarkers();  // a series shown shows its marker again
   }

@@ -35,21 +35,23 @@ int FlowLayout::heightForWidth(int width) const { return place(QRect(0, 0, width
 
 QSize FlowLayout::minimumSize() const {
   QSize size;
-  for (const QLayoutItem* item : items_) size = size.expandedTo(item->minimumSize());
+  for (const QLayoutItem* item : items_)
+    if (!item->isEmpty()) size = size.expandedTo(item->minimumSize());
   const QMargins m = contentsMargins();
   return size + QSize(m.left() + m.right(), m.top() + m.bottom());
 }
 
 QSize FlowLayout::sizeHint() const {
-  int width = 0, height = 0, shown = 0;
+  // Rows of about kHintWidth: a long strip asks for more rows, not for the window's width.
+  int one_row = 0, shown = 0;
   for (const QLayoutItem* item : items_) {
     if (item->isEmpty()) continue;
-    const QSize s = item->sizeHint();
-    width += s.width() + (shown++ > 0 ? spacing_ : 0);
-    height = std::max(height, s.height());
+    one_row += item->sizeHint().width() + (shown++ > 0 ? spacing_ : 0);
   }
   const QMargins m = contentsMargins();
-  return {width + m.left() + m.right(), height + m.top() + m.bottom()};
+  const int width =
+      std::max(minimumSize().width(), std::min(one_row + m.left() + m.right(), kHintWidth));
+  return {width, heightForWidth(width)};
 }
 
 void FlowLayout::setGeometry(const QRect& rect) {

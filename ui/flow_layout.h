@@ -22,8 +22,9 @@ class FlowLayout : public QLayout {
   Qt::Orientations expandingDirections() const override { return {}; }
   bool hasHeightForWidth() const override { return true; }
   int heightForWidth(int width) const override;
-  QSize minimumSize() const override;  // the widest item: any narrower width wraps
-  QSize sizeHint() const override;     // every item on one row
+  QSize minimumSize() const override;     // the widest item: any narrower width wraps
+  QSize sizeHint() const override;        // one row, or rows of kHintWidth when longer
+  static constexpr int kHintWidth = 480;  // [px]
   void setGeometry(const QRect& rect) override;
 
  private:

@@ -175,7 +175,10 @@ void PlotPanel::branchAt(double t) {
   while (!whole_.empty() && whole_.back().t > t) whole_.pop_back();
   if (abandoned.empty()) return;  // nothing after the branch point: keep the previous one
   previous_.swap(abandoned);
-  for (QLineSeries* p : {px_, py_, pfx_, pfy_}) p->setVisible(true);
+  for (QLineSeries* p : {px_, py_, pfx_, pfy_}) {
+    p->clear();  // until the next refresh draws this branch (none while zoomed)
+    p->setVisible(true);
+  }
 }
 
 void PlotPanel::clearPreviousBranch() {
@@ -533,6 +536,7 @@ void PlotPanel::setKeptVisible(int id, bool visible) {
     if (k.trace.id != id) continue;
     k.trace.visible = visible;
     for (QLineSeries* s : k.series) s->setVisible(visible);
+    hideMarkers();
     if (k.box) {
       const QSignalBlocker block(k.box);
       k.box->setChecked(visible);
@@ -563,10 +567,17 @@ void PlotPanel::raiseLiveSeries() {
       charts_[c]->addSeries(s);
       for (QAbstractAxis* a : axes) s->attachAxis(a);
     }
-    // In the window the kept runs' strip is their legend (with check boxes); a chart's legend
-    // with a marker per kept run ran out of room and dropped the names. Exported figures have no
-    // strip: their legends keep the kept runs.
-    for (QLegendMarker* m : charts_[c]->legend()->markers()) {
+  }
+  hideMarkers();
+}
+
+// In the window the kept runs' strip is their legend (with check boxes); a chart's legend with a
+// marker per kept run ran out of room and dropped the names. Exported figures have no strip:
+// their legends keep the kept runs. Called again whenever a series is shown, which shows its
+// marker again.
+void PlotPanel::hideMarkers() {
+  for (QChart* c : charts_) {
+    for (QLegendMarker* m : c->legend()->markers()) {
       const bool kept = std::any_of(kept_.begin(), kept_.end(), [&](const Kept& k) {
         return k.series.contains(qobject_cast<QLineSeries*>(m->series()));
       });

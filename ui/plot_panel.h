@@ -114,6 +114,7 @@ class PlotPanel : public QWidget {
   };
   void fillKept(double t0, double t1, int only);
   void raiseLiveSeries();  // the live run drawn over everything added after it
+  void hideMarkers();      // the cursor's, and the kept runs' in the window (their strip)
   void fillReference(double t0, double t1, int only);
 
   Options opts_;

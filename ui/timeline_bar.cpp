@@ -81,11 +81,12 @@ std::vector<TimelineBar::Mark> TimelineBar::marksOf(const Timeline& tl) {
         Scenario next = sc;
         try {
           next = applySet(sc, e);
-        } catch (const ScenarioError&) {
+        } catch (const ScenarioError&) {  // refused: changes nothing, so no band
         }
         Scenario in_force = sc;
         ramps.apply(e.step, &in_force);
-        const double ramp = LiveRamps::duration(in_force, next);
+        // Only the keys this event changes: another ramp still under way is not its band.
+        const double ramp = LiveRamps::duration(in_force, sc, next);
         ramps.retarget(in_force, next, e.step);
         m.end_k = e.step + std::lround(ramp / tl.step);
         m.text = QString::fromStdString(LiveRamps::describe(sc, next));

@@ -111,9 +111,17 @@ TEST(History, ThinsToItsBudgetAndStaysExact) {
 // The budget is in the heap's bytes: what the history counts is what the allocator hands out for
 // it (glibc's own figure, mallinfo2: the bytes in use, headers included). Not under a sanitizer,
 // whose allocator has other figures.
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__) && \
-    !(defined(__has_feature) &&                                                              \
-      (__has_feature(address_sanitizer) || __has_feature(thread_sanitizer)))
+#define IMPLAB_SANITIZED 0
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)  // GCC
+#undef IMPLAB_SANITIZED
+#define IMPLAB_SANITIZED 1
+#elif defined(__has_feature)  // Clang
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#undef IMPLAB_SANITIZED
+#define IMPLAB_SANITIZED 1
+#endif
+#endif
+#if defined(__GLIBC__) && __GLIBC_PREREQ(2, 33) && !IMPLAB_SANITIZED  // mallinfo2: glibc 2.33
 TEST(History, CountsItsBytesAsTheHeapSpendsThem) {
   const auto heap = [] {
     const struct mallinfo2 m = mallinfo2();

@@ -67,6 +67,22 @@ TEST(ReproducibleMath, ThreeAtan2InOneCallGiveTheScalarBits) {
   }
 }
 
+// Every pair of the special values (±0, ±inf, NaN, the extremes) in every lane.
+TEST(ReproducibleMath, ThreeAtan2InOneCallGiveTheScalarBitsForEverySpecialPair) {
+  const std::vector<double> all = arguments();
+  const std::vector<double> special(all.begin(), all.begin() + 11);
+  for (double y : special)
+    for (double x : special)
+      for (int lane = 0; lane < 3; ++lane) {
+        double ys[3] = {0.5, -0.25, 1.0}, xs[3] = {1.0, 0.75, -2.0}, r[3];
+        ys[lane] = y, xs[lane] = x;
+        reproducibleAtan2x3(ys, xs, r);
+        for (int k = 0; k < 3; ++k)
+          ASSERT_TRUE(sameBits(r[k], reproducibleAtan2(ys[k], xs[k])))
+              << "lane " << k << ": atan2(" << ys[k] << ", " << xs[k] << ")";
+      }
+}
+
 TEST(ReproducibleMath, TwoLaneCallsGiveTheScalarBits) {
   const std::vector<double> a = arguments();
   const size_t n = a.size();

@@ -144,6 +144,13 @@ TEST(KeptRunsStrip, ManyRunsWrapWithinThePanelsWidth) {
     ASSERT_NE(f, nullptr);
     for (QLegendMarker* m : f->chart()->legend()->markers(f)) EXPECT_TRUE(m->isVisible());
   }
+  // Hiding a run and showing it again (its check box) keeps its marker out of the legend: a
+  // series shown shows its marker again, unless the panel hides it.
+  boxes.front()->setChecked(false);
+  boxes.front()->setChecked(true);
+  QLineSeries* s = panel.keptSeries(runs.front().id, 0);
+  ASSERT_TRUE(s->isVisible());
+  for (QLegendMarker* m : s->chart()->legend()->markers(s)) EXPECT_FALSE(m->isVisible());
 }
 
 TEST(KeptRunsWindow, DefaultNameListsTheParametersThatDifferFromThePaper) {

@@ -68,10 +68,19 @@ TEST(TimelineBar, ARampRetargetedMidwayEndsWhereTheSimulatorsValueArrives) {
   a.step = 1000;
   Event b = Event::assign({{"impedance.kt", 200.0}});
   b.step = 1100;
-  tl.events = {a, b};
+  // Changes of other keys while Kt travels have no band of their own: Dt to the value it has,
+  // the run's duration, an unknown key (refused).
+  Event c = Event::assign({{"impedance.dt", 2.0}});
+  c.step = 1200;
+  Event d = Event::assign({{"sim.duration", 20.0}});
+  d.step = 1300;
+  Event bad = Event::assign({{"impedance.nope", 1.0}});
+  bad.step = 1400;
+  tl.events = {a, b, c, d, bad};
   const std::vector<TimelineBar::Mark> marks = TimelineBar::marksOf(tl);
-  ASSERT_EQ(marks.size(), 2u);
+  ASSERT_EQ(marks.size(), 5u);
   EXPECT_EQ(marks[0].end_k, 1000 + 10000);  // 100 N/m at 100 N/m per s
+  for (size_t i = 2; i < 5; ++i) EXPECT_EQ(marks[i].end_k, marks[i].k) << i;
   // The Simulator with the same events: the first step with Kt = 200 in force.
   Simulator sim(tl.initial);
   long arrived = -1;

@@ -43,6 +43,10 @@ class LiveRamps {
   // |Δ| / rate over the ramped keys that changed; filter: kFilterShownTaus·τ when any did; 0 for
   // instant or when none did).
   static double duration(const Scenario& before, const Scenario& after);
+  // The same for a change made while earlier ones may still travel: over the ramped keys that
+  // `after` changes from the targets `before`, each from its value `in_force` (slew: the largest
+  // |after − in_force| / rate).
+  static double duration(const Scenario& in_force, const Scenario& before, const Scenario& after);
   // A change for people: "Dt 2 → 200 (filter τ = 0.2 s)": the keys that differ (short names for
   // the gains), and the policy when a ramped key changed under slew or filter.
   static std::string describe(const Scenario& before, const Scenario& after);

@@ -95,11 +95,17 @@ bool LiveRamps::apply(long k, Scenario* applied) {
 }
 
 double LiveRamps::duration(const Scenario& before, const Scenario& after) {
+  return duration(before, before, after);
+}
+
+double LiveRamps::duration(const Scenario& in_force, const Scenario& before,
+                           const Scenario& after) {
   const LiveParams& p = after.live;
   if (p.policy == LivePolicy::kInstant || before.sim.step != after.sim.step) return 0.0;
   double longest = 0.0;
   for (int i = 0; i < kChannels; ++i) {
-    const double delta = std::abs(channel(after, i) - channel(before, i));
+    if (channel(after, i) == channel(before, i)) continue;  // not changed by this change
+    const double delta = std::abs(channel(after, i) - channel(in_force, i));
     if (delta == 0.0) continue;
     longest = std::max(longest,
                        p.policy == LivePolicy::kSlew ? delta / p.rate : kFilterShownTaus * p.tau);
