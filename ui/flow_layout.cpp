@@ -1,7 +1,6 @@
 #include "flow_layout.h"
 
 #include <QWidget>
-#include <QWidgetItem>
 #include <algorithm>
 
 namespace implab::ui {
@@ -13,12 +12,6 @@ FlowLayout::~FlowLayout() {
 }
 
 void FlowLayout::addItem(QLayoutItem* item) { items_.append(item); }
-
-void FlowLayout::insertWidget(int index, QWidget* w) {
-  addChildWidget(w);
-  items_.insert(std::clamp(index, 0, count()), new QWidgetItem(w));
-  invalidate();
-}
 
 QLayoutItem* FlowLayout::itemAt(int index) const {
   return index >= 0 && index < count() ? items_[index] : nullptr;

@@ -15,7 +15,6 @@ class FlowLayout : public QLayout {
   ~FlowLayout() override;
 
   void addItem(QLayoutItem* item) override;
-  void insertWidget(int index, QWidget* w);  // index clamped to [0, count()]
   int count() const override { return int(items_.size()); }
   QLayoutItem* itemAt(int index) const override;
   QLayoutItem* takeAt(int index) override;

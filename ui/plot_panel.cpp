@@ -500,7 +500,7 @@ void PlotPanel::setKeptRuns(const std::vector<OverlayTrace>& runs) {
     l->addWidget(new QLabel(tr("Kept runs:"), kept_bar_));
     static_cast<QVBoxLayout*>(layout())->insertWidget(opts_.controls ? 1 : 0, kept_bar_);
   }
-  auto* bar = static_cast<FlowLayout*>(kept_bar_->layout());
+  QLayout* bar = kept_bar_->layout();
   for (const OverlayTrace& t : runs) {
     Kept k{t, {}, nullptr};
     for (int c = 0; c < charts_.size(); ++c) {
@@ -522,7 +522,7 @@ void PlotPanel::setKeptRuns(const std::vector<OverlayTrace>& runs) {
         setKeptVisible(id, on);
         emit keptVisibilityToggled(id, on);
       });
-      bar->insertWidget(bar->count(), k.box);
+      bar->addWidget(k.box);
     }
     kept_.push_back(std::move(k));
   }
