@@ -138,6 +138,10 @@ class EnergyAccount {
     return window_[(window_first_ + i) & (kWindowCapacity - 1)];
   }
   void windowPush(const PortSample& p);
+  void windowPopFront() {
+    window_first_ = (window_first_ + 1) & (kWindowCapacity - 1);
+    --window_size_;
+  }
 };
 
 }  // namespace implab

@@ -46,10 +46,7 @@ void EnergyAccount::start(const Snapshot& s, const Scenario& sc) {
 }
 
 void EnergyAccount::windowPush(const PortSample& p) {
-  if (window_size_ == kWindowCapacity) {  // not reached (energy.h); the oldest would go
-    window_first_ = (window_first_ + 1) & (kWindowCapacity - 1);
-    --window_size_;
-  }
+  if (window_size_ == kWindowCapacity) windowPopFront();  // not reached (energy.h)
   window_[(window_first_ + window_size_) & (kWindowCapacity - 1)] = p;
   ++window_size_;
 }
@@ -89,10 +86,7 @@ void EnergyAccount::after(const Snapshot& s, const Eigen::Vector2d& ed, const St
   if (s.t >= windowAt(window_size_ - 1).t + kPassivityWindowSpacing - 1e-9)
     windowPush({s.t, absorbed_, portStorage(s, sc.impedance)});
   // Keep the newest sample at or before t − W at the front: the window's start.
-  while (window_size_ > 1 && windowAt(1).t <= s.t - kPassivityWindow + 1e-9) {
-    window_first_ = (window_first_ + 1) & (kWindowCapacity - 1);
-    --window_size_;
-  }
+  while (window_size_ > 1 && windowAt(1).t <= s.t - kPassivityWindow + 1e-9) windowPopFront();
   const PortSample& w0 = windowAt(0);
   released_ = -(absorbed_ - w0.absorbed) - w0.storage;
   nonpassive_ = released_ > kPassivityTolerance;
