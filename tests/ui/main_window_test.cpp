@@ -37,11 +37,14 @@ using test::waitUntil;
 
 TEST(MainWindow, BuildsAndRunsOneSecond) {
   auto w = makeWindow();
-  ASSERT_TRUE(waitUntil([&] { return w->runner().status().t >= 1.0; }));
+  // Frames keep coming while the run goes on. How many fit in one simulated second depends on the
+  // machine's load (ASan on two busy cores paints five), so the test waits for them rather than
+  // timing them; frame times are the benchmark's business.
+  ASSERT_TRUE(waitUntil(
+      [&] { return w->runner().status().t >= 1.0 && w->frameMilliseconds().size() > 10u; }));
   w->tick();
   EXPECT_FALSE(w->runner().status().diverged);
   EXPECT_GE(w->recorded().size(), 900u);  // one row per millisecond, drained by the frames
-  EXPECT_GT(w->frameMilliseconds().size(), 10u);
 }
 
 TEST(MainWindow, KtSliderChangesTheSimulationWithinOneTick) {
