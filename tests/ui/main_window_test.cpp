@@ -53,7 +53,8 @@ TEST(MainWindow, KtSliderChangesTheSimulationWithinOneTick) {
   kt->slider()->setValue(kt->slider()->value() + 100);  // as a user's drag does
   const double shown = kt->value();
   ASSERT_NE(shown, 90.0);
-  QTest::qWait(16);  // one frame
+  // The drag posts its command at once (no debounce timer to wait for): one sync applies it.
+  w->runner().sync();
   EXPECT_EQ(w->runner().appliedScenario().impedance.kt(0), shown);
   EXPECT_EQ(w->runner().appliedScenario().impedance.kt(1), shown);
 }
