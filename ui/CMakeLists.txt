@@ -16,6 +16,7 @@ qt_add_library(implab_ui STATIC
   measure_dialog.cpp measure_dialog.h
   parameter_panel.cpp parameter_panel.h
   overlay_trace.h
+  plot_buffers.h
   plot_panel.cpp plot_panel.h
   reference_mapping_dialog.cpp reference_mapping_dialog.h
   reference_panel.cpp reference_panel.h

@@ -85,4 +85,14 @@ void setNiceRange(QValueAxis* axis, double lo, double hi) {
   }
 }
 
+QValueAxis* axisOf(QChart* chart, Qt::Orientation o) {
+  return static_cast<QValueAxis*>(chart->axes(o).front());
+}
+
+void widenToShow(QValueAxis* axis, double lo, double hi) {
+  if (lo >= axis->min() && hi <= axis->max()) return;
+  const double a = std::min(lo, axis->min()), b = std::max(hi, axis->max());
+  setNiceRange(axis, a - 0.05 * (b - a), b + 0.05 * (b - a));
+}
+
 }  // namespace implab::ui

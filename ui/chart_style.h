@@ -19,6 +19,11 @@ void applyChartTheme(QChart* chart, bool dark);
 // The axis over [lo, hi] with ticks at round values (1, 2, 5 × 10^k) anchored at 0, about five;
 // nothing happens for a range that is empty or not finite.
 void setNiceRange(QValueAxis* axis, double lo, double hi);
+// A chart's value axis (every chart here has one per orientation).
+QValueAxis* axisOf(QChart* chart, Qt::Orientation o);
+// The axis grown to show [lo, hi] whole, with a 5% margin, when it does not already (a previous
+// branch, a kept run or a reference drawn over the live curves).
+void widenToShow(QValueAxis* axis, double lo, double hi);
 
 // Series colours, shared with the arm view's markers.
 namespace colours {

@@ -23,7 +23,6 @@
 namespace implab::ui {
 
 namespace {
-constexpr int kBuckets = 300;  // as the plot panel's: about two points per pixel column
 const QColor kFlagColour("#c0392b");
 
 struct CurveStyle {
@@ -45,9 +44,6 @@ const CurveStyle kStyles[EnergyPlot::kCurves] = {
     {"fᵀẊ", QColor("#c0392b"), Qt::SolidLine, 1.6},
 };
 
-QValueAxis* axisOf(QChart* c, Qt::Orientation o) {
-  return static_cast<QValueAxis*>(c->axes(o).front());
-}
 }  // namespace
 
 EnergyPlot::EnergyPlot(QWidget* parent) : QWidget(parent) {
@@ -159,7 +155,7 @@ double EnergyPlot::value(Curve c, const Snapshot& s) const {
 void EnergyPlot::append(const std::vector<RunnerSample>& samples) {
   for (const RunnerSample& r : samples) {
     const Snapshot& s = r.main;
-    if (!recent_.empty() && s.t < recent_.back().t) clear();  // a reset: start over
+    if (!buffers_.recent.empty() && s.t < buffers_.recent.back().t) clear();  // a reset
     if (!have_initial_) {
       // T₀ + V₀ from the balance's definition, B = T + V − (T₀ + V₀) − W_u + W_f: exact at t = 0
       // and right whichever sample the plot starts from.
@@ -169,43 +165,26 @@ void EnergyPlot::append(const std::vector<RunnerSample>& samples) {
     }
     Point p{s.t, {}, s.energy.nonpassive};
     for (int i = 0; i < kCurves; ++i) p.v[i] = float(value(Curve(i), s));
-    recent_.push_back(p);
-    if (whole_.empty() || p.t >= whole_.back().t + whole_period_ - 1e-9) whole_.push_back(p);
+    buffers_.push(p);
     if (s.energy.nonpassive_t >= 0.0)
       flag_t_ = s.energy.nonpassive_t;
     else
       flag_t_.reset();
   }
-  while (!recent_.empty() && recent_.back().t - recent_.front().t > kRecentSeconds)
-    recent_.pop_front();
-  if (whole_.size() > kMaxWholeRunPoints) {  // keep every other point, and sample half as often
-    std::deque<Point> thin;
-    for (size_t i = 0; i < whole_.size(); i += 2) thin.push_back(whole_[i]);
-    whole_.swap(thin);
-    whole_period_ *= 2;
-  }
+  buffers_.bound(kRecentSeconds, kMaxWholeRunPoints);
   if (!samples.empty()) updateFlag();
 }
 
 void EnergyPlot::clear() {
   clearPreviousBranch();
-  recent_.clear();
-  whole_.clear();
-  whole_period_ = 0.01;
+  buffers_.clearRun();
   have_initial_ = false;
   flag_t_.reset();
   updateFlag();
 }
 
 void EnergyPlot::branchAt(double t) {
-  std::deque<Point> abandoned;
-  while (!recent_.empty() && recent_.back().t > t) {
-    abandoned.push_front(recent_.back());
-    recent_.pop_back();
-  }
-  while (!whole_.empty() && whole_.back().t > t) whole_.pop_back();
-  if (!abandoned.empty()) {  // nothing after the branch point: keep the previous one
-    previous_.swap(abandoned);
+  if (buffers_.branchAt(t)) {  // else nothing came after the branch point: keep the previous one
     for (QLineSeries* p : previous_series_) {
       p->clear();  // until the next refresh draws this branch (none while zoomed)
       p->setVisible(true);
@@ -219,7 +198,7 @@ void EnergyPlot::branchAt(double t) {
 }
 
 void EnergyPlot::clearPreviousBranch() {
-  previous_.clear();
+  buffers_.previous.clear();
   for (QLineSeries* p : previous_series_) {
     p->clear();
     p->setVisible(false);
@@ -308,62 +287,48 @@ void EnergyPlot::refresh() { refreshCharts(-1); }
 void EnergyPlot::refreshCharts(int only) {
   // While paused the user may have zoomed: leave the axes alone then.
   if (paused_ && !charts_.isEmpty() && charts_.front()->isZoomed()) return;
-  const std::deque<Point>& pts = (whole_run_ && !whole_.empty()) ? whole_ : recent_;
+  const std::deque<Point>& pts =
+      (whole_run_ && !buffers_.whole.empty()) ? buffers_.whole : buffers_.recent;
   if (pts.empty()) {
     for (QLineSeries* s : series_) s->clear();
     for (QLineSeries* s : previous_series_) s->clear();
     return;
   }
-  double t1 = pts.back().t;
-  // Scrubbed back beyond the window: the window moves to show the cursor (as the plot panel's).
-  if (!whole_run_ && cursor_ && cursor_->t < t1 - 0.9 * window_s_)
-    t1 = std::max(pts.front().t + window_s_, cursor_->t + 0.5 * window_s_);
-  const double t0 = whole_run_ ? pts.front().t : std::max(pts.front().t, t1 - window_s_);
-  t1 = std::max(t1, t0 + 1e-3);
+  const auto [t0, t1] = shownSpan(pts, whole_run_, window_s_,
+                                  cursor_ ? std::optional<double>(cursor_->t) : std::nullopt);
   fill(pts, t0, t1, only);
 }
 
-// Buckets of equal time from the first point at or after t0; each gives its minimum and maximum
-// in time order (exact samples), so peaks (impacts, the flag's burst) survive.
+// From the first point at or after t0, min/max per bucket (plot_buffers.h), so peaks (impacts,
+// the flag's burst) survive.
 void EnergyPlot::bucket(const std::deque<Point>& pts, double t0, double t1, const bool* wanted,
-                        QList<QPointF>* out, float* lo, float* hi, std::vector<Span>* flagged) {
-  const double width = (t1 - t0) / kBuckets;
-  auto it = std::lower_bound(pts.begin(), pts.end(), t0,
-                             [](const Point& p, double t) { return p.t < t; });
-  while (it != pts.end() && it->t <= t1) {
-    const double end = t0 + (std::floor((it->t - t0) / width) + 1) * width;
-    auto stop = std::next(it);  // at least one point per bucket, whatever the round-off
-    while (stop != pts.end() && stop->t < end) ++stop;
-    for (int i = 0; i < kCurves; ++i) {
-      if (!wanted[i]) continue;
-      auto l = it, h = it;
-      for (auto p = it; p != stop; ++p) {
-        if (p->v[i] < l->v[i]) l = p;
-        if (p->v[i] > h->v[i]) h = p;
-      }
-      const Point& a = l->t <= h->t ? *l : *h;
-      const Point& b = l->t <= h->t ? *h : *l;
-      out[i].append({a.t, a.v[i]});
-      if (&a != &b) out[i].append({b.t, b.v[i]});
-      lo[i] = std::min(lo[i], l->v[i]);
-      hi[i] = std::max(hi[i], h->v[i]);
-    }
-    for (auto p = it; flagged && p != stop; ++p) {
+                        QList<QPointF>* out, double* lo, double* hi, std::vector<Span>* flagged) {
+  const double width = (t1 - t0) / kPlotBuckets;
+  const auto time = [](const Point& p) { return p.t; };
+  const auto first = std::lower_bound(pts.begin(), pts.end(), t0,
+                                      [](const Point& p, double t) { return p.t < t; });
+  forEachBucket(first, pts.end(), t0, width, time, [&](auto begin, auto end) {
+    if (begin->t > t1) return false;
+    for (int i = 0; i < kCurves; ++i)
+      if (wanted[i])
+        appendMinMax(
+            begin, end, time, [i](const Point& p) { return p.v[i]; }, &out[i], &lo[i], &hi[i]);
+    for (auto p = begin; flagged && p != end; ++p) {
       if (!p->nonpassive) continue;
       if (!flagged->empty() && p->t - flagged->back().b <= 2 * width)
         flagged->back().b = p->t;
       else
         flagged->push_back({p->t, p->t});
     }
-    it = stop;
-  }
+    return true;
+  });
 }
 
 void EnergyPlot::fill(const std::deque<Point>& pts, double t0, double t1, int only) {
   QList<QPointF> out[kCurves], previous[kCurves];
-  float lo[kCurves], hi[kCurves];
-  std::fill(std::begin(lo), std::end(lo), 3e38f);
-  std::fill(std::begin(hi), std::end(hi), -3e38f);
+  double lo[kCurves], hi[kCurves];
+  std::fill(std::begin(lo), std::end(lo), 1e300);
+  std::fill(std::begin(hi), std::end(hi), -1e300);
   std::vector<Span> flagged;
   bool wanted[kCurves] = {};
   for (int c = 0; c < charts_.size(); ++c)
@@ -371,19 +336,20 @@ void EnergyPlot::fill(const std::deque<Point>& pts, double t0, double t1, int on
       for (int i : chart_curves_[c]) wanted[i] = true;
   bucket(pts, t0, t1, wanted, out, lo, hi, &flagged);
   // The previous branch over the same window; the axes span it too, so both outcomes show whole.
-  if (!previous_.empty()) bucket(previous_, t0, t1, wanted, previous, lo, hi, nullptr);
+  if (!buffers_.previous.empty())
+    bucket(buffers_.previous, t0, t1, wanted, previous, lo, hi, nullptr);
   for (int i = 0; i < kCurves; ++i) {
     if (!wanted[i]) continue;
     series_[i]->replace(out[i]);
-    if (!previous_.empty()) previous_series_[i]->replace(previous[i]);
+    if (!buffers_.previous.empty()) previous_series_[i]->replace(previous[i]);
   }
 
   for (int c = 0; c < charts_.size(); ++c) {
     if (only >= 0 && only != c) continue;
     double ylo = 1e300, yhi = -1e300;
     for (int i : chart_curves_[c]) {
-      ylo = std::min(ylo, double(lo[i]));
-      yhi = std::max(yhi, double(hi[i]));
+      ylo = std::min(ylo, lo[i]);
+      yhi = std::max(yhi, hi[i]);
     }
     if (ylo > yhi) ylo = yhi = 0.0;
     const double min_span = c == 2 ? 1e-3 : 1e-4;  // [W], [J]: flat curves stay flat

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "implab/sim_runner.h"
+#include "plot_buffers.h"
 
 class QAreaSeries;
 class QChart;
@@ -63,7 +64,7 @@ class EnergyPlot : public QWidget {
   // any), drawn dashed in the curves' colours until cleared, as in the plot panel.
   void branchAt(double t);
   void clearPreviousBranch();
-  bool hasPreviousBranch() const { return !previous_.empty(); }
+  bool hasPreviousBranch() const { return !buffers_.previous.empty(); }
   QLineSeries* previousSeries(Curve c) const { return previous_series_[int(c)]; }
   void setCursor(const std::optional<Snapshot>& at);
   QString cursorText() const;  // the read-out at the cursor; empty without one
@@ -106,12 +107,11 @@ class EnergyPlot : public QWidget {
   // The points of pts in [t0, t1] for the wanted curves, min/max per bucket, into out[i], with
   // each curve's range widened into lo[i], hi[i] and (when flagged) the non-passive spans.
   static void bucket(const std::deque<Point>& pts, double t0, double t1, const bool* wanted,
-                     QList<QPointF>* out, float* lo, float* hi, std::vector<Span>* flagged);
+                     QList<QPointF>* out, double* lo, double* hi, std::vector<Span>* flagged);
   void updateFlag();
   void hidePreviousMarkers();
 
-  std::deque<Point> recent_, whole_, previous_;
-  double whole_period_ = 0.01;   // [s] between whole-run points
+  PlotBuffers<Point> buffers_;
   double initial_energy_ = 0.0;  // T₀ + V₀ of the run [J]
   bool have_initial_ = false;
   std::optional<double> flag_t_;  // [s]

@@ -27,9 +27,7 @@
 namespace implab::ui {
 
 namespace {
-// Buckets per series and frame, each giving its min and max: about two points per pixel column
-// of a chart, which is all a screen can show; Qt Charts' cost grows with the points it strokes.
-constexpr int kBuckets = 300;
+const auto pointTime = [](const auto& p) { return p.t; };  // a buffered point's time [s]
 }  // namespace
 
 PlotPanel::PlotPanel(const Options& opts, QWidget* parent) : QWidget(parent), opts_(opts) {
@@ -112,7 +110,7 @@ void PlotPanel::append(const std::vector<RunnerSample>& samples) {
   const Eigen::Vector2d n = wallNormal(sc_.wall.normal_deg);
   for (const RunnerSample& r : samples) {
     const Snapshot& s = r.main;
-    if (!recent_.empty() && s.t < recent_.back().t) clear();  // a reset: start over
+    if (!buffers_.recent.empty() && s.t < buffers_.recent.back().t) clear();  // a reset
     const double delta_ref = -n.dot(s.pd - Eigen::Vector2d(sc_.wall.x, sc_.wall.y));
     Point p{s.t,
             float(s.x(0)),
@@ -127,23 +125,13 @@ void PlotPanel::append(const std::vector<RunnerSample>& samples) {
             float(r.has_ghost ? r.ghost.f(1) : 0.0),
             float(delta_ref),
             r.has_ghost};
-    recent_.push_back(p);
-    if (whole_.empty() || p.t >= whole_.back().t + whole_period_ - 1e-9) whole_.push_back(p);
+    buffers_.push(p);
   }
-  while (!recent_.empty() && recent_.back().t - recent_.front().t > kRecentSeconds)
-    recent_.pop_front();
-  if (whole_.size() > kMaxWholeRunPoints) {  // keep every other point, and sample half as often
-    std::deque<Point> thin;
-    for (size_t i = 0; i < whole_.size(); i += 2) thin.push_back(whole_[i]);
-    whole_.swap(thin);
-    whole_period_ *= 2;
-  }
+  buffers_.bound(kRecentSeconds, kMaxWholeRunPoints);
 }
 
 void PlotPanel::clear() {
-  recent_.clear();
-  whole_.clear();
-  whole_period_ = 0.01;
+  buffers_.clearRun();
   clearPreviousBranch();
 }
 
@@ -167,14 +155,7 @@ QString PlotPanel::cursorText() const {
 }
 
 void PlotPanel::branchAt(double t) {
-  std::deque<Point> abandoned;
-  while (!recent_.empty() && recent_.back().t > t) {
-    abandoned.push_front(recent_.back());
-    recent_.pop_back();
-  }
-  while (!whole_.empty() && whole_.back().t > t) whole_.pop_back();
-  if (abandoned.empty()) return;  // nothing after the branch point: keep the previous one
-  previous_.swap(abandoned);
+  if (!buffers_.branchAt(t)) return;  // nothing after the branch point: keep the previous one
   for (QLineSeries* p : {px_, py_, pfx_, pfy_}) {
     p->clear();  // until the next refresh draws this branch (none while zoomed)
     p->setVisible(true);
@@ -182,7 +163,7 @@ void PlotPanel::branchAt(double t) {
 }
 
 void PlotPanel::clearPreviousBranch() {
-  previous_.clear();
+  buffers_.previous.clear();
   for (QLineSeries* p : {px_, py_, pfx_, pfy_}) {
     p->clear();
     p->setVisible(false);
@@ -232,19 +213,17 @@ void PlotPanel::refreshCharts(int only) {
   if (paused_ && !views_.isEmpty() && charts_.front()->isZoomed()) return;
   if (fixed_t1_ > fixed_t0_) {
     // The full-rate buffer while it still reaches back to t0, else the whole run's.
-    const bool recent = !recent_.empty() && recent_.front().t <= fixed_t0_ + 1e-9;
-    const std::deque<Point>& pts = recent || whole_.empty() ? recent_ : whole_;
+    const bool recent = !buffers_.recent.empty() && buffers_.recent.front().t <= fixed_t0_ + 1e-9;
+    const std::deque<Point>& pts =
+        recent || buffers_.whole.empty() ? buffers_.recent : buffers_.whole;
     if (!pts.empty()) fill(pts, fixed_t0_, fixed_t1_, only);
     return;
   }
-  const std::deque<Point>& pts = (whole_run_ && !whole_.empty()) ? whole_ : recent_;
+  const std::deque<Point>& pts =
+      (whole_run_ && !buffers_.whole.empty()) ? buffers_.whole : buffers_.recent;
   if (pts.empty()) return;
-  double t1 = pts.back().t;
-  // Scrubbed back beyond the window: the window moves to show the cursor.
-  if (!whole_run_ && cursor_ && cursor_->t < t1 - 0.9 * window_s_)
-    t1 = std::max(pts.front().t + window_s_, cursor_->t + 0.5 * window_s_);
-  const double t0 = whole_run_ ? pts.front().t : std::max(pts.front().t, t1 - window_s_);
-  t1 = std::max(t1, t0 + 1e-3);
+  const auto [t0, t1] = shownSpan(pts, whole_run_, window_s_,
+                                  cursor_ ? std::optional<double>(cursor_->t) : std::nullopt);
   fill(pts, t0, t1, only);
   fillPrevious(t0, t1, only);
   fillKept(t0, t1, only);
@@ -255,7 +234,8 @@ void PlotPanel::refreshCharts(int only) {
 
 // The previous branch over [t0, t1], min/max per bucket like the live series.
 void PlotPanel::fillPrevious(double t0, double t1, int only) {
-  if (previous_.empty()) return;
+  const std::deque<Point>& previous = buffers_.previous;
+  if (previous.empty()) return;
   const int kind_only = only < 0 ? -1 : chart_kind_[only];
   struct Track {
     QLineSeries* series;
@@ -264,39 +244,24 @@ void PlotPanel::fillPrevious(double t0, double t1, int only) {
   };
   const Track tracks[] = {
       {px_, &Point::x, 0}, {py_, &Point::y, 1}, {pfx_, &Point::fx, 2}, {pfy_, &Point::fy, 2}};
-  const double bucket = (t1 - t0) / kBuckets;
   for (const Track& tr : tracks) {
     if (kind_only >= 0 && tr.kind != kind_only) continue;
     QList<QPointF> out;
-    auto it = std::lower_bound(previous_.begin(), previous_.end(), t0,
-                               [](const Point& p, double t) { return p.t < t; });
-    while (it != previous_.end() && it->t <= t1) {
-      const double end = t0 + (std::floor((it->t - t0) / bucket) + 1) * bucket;
-      auto lo = it, hi = it, p = it;
-      for (; p != previous_.end() && (p == it || p->t < end); ++p) {
-        if ((*p).*tr.field < (*lo).*tr.field) lo = p;
-        if ((*p).*tr.field > (*hi).*tr.field) hi = p;
-      }
-      const Point& a = lo->t <= hi->t ? *lo : *hi;
-      const Point& b = lo->t <= hi->t ? *hi : *lo;
-      out.append({a.t, a.*tr.field});
-      if (&a != &b) out.append({b.t, b.*tr.field});
-      it = p;
-    }
+    double lo = 1e300, hi = -1e300;
+    const auto first = std::lower_bound(previous.begin(), previous.end(), t0,
+                                        [](const Point& p, double t) { return p.t < t; });
+    forEachBucket(
+        first, previous.end(), t0, (t1 - t0) / kPlotBuckets, pointTime, [&](auto begin, auto end) {
+          if (begin->t > t1) return false;
+          appendMinMax(
+              begin, end, pointTime, [&](const Point& p) { return p.*tr.field; }, &out, &lo, &hi);
+          return true;
+        });
     tr.series->replace(out);
     // The axis also spans the previous branch, so both outcomes show whole.
-    double lo = 1e300, hi = -1e300;
-    for (const QPointF& q : out) {
-      lo = std::min(lo, q.y());
-      hi = std::max(hi, q.y());
-    }
-    for (int c = 0; c < charts_.size(); ++c) {
-      if (chart_kind_[c] != tr.kind || out.isEmpty()) continue;
-      auto* ay = static_cast<QValueAxis*>(charts_[c]->axes(Qt::Vertical).front());
-      if (lo >= ay->min() && hi <= ay->max()) continue;
-      const double a = std::min(lo, ay->min()), b = std::max(hi, ay->max());
-      setNiceRange(ay, a - 0.05 * (b - a), b + 0.05 * (b - a));
-    }
+    if (out.isEmpty()) continue;
+    for (int c = 0; c < charts_.size(); ++c)
+      if (chart_kind_[c] == tr.kind) widenToShow(axisOf(charts_[c], Qt::Vertical), lo, hi);
   }
 }
 
@@ -307,14 +272,13 @@ void PlotPanel::placeCursor(int c) {
     line->clear();
     return;
   }
-  const auto* ay = static_cast<QValueAxis*>(charts_[c]->axes(Qt::Vertical).front());
+  const auto* ay = axisOf(charts_[c], Qt::Vertical);
   line->replace(QList<QPointF>{{cursor_->t, ay->min()}, {cursor_->t, ay->max()}});
 }
 
 void PlotPanel::fill(const std::deque<Point>& pts, double t0, double t1, int only) {
   const int kind_only = only < 0 ? -1 : chart_kind_[only];
-  // The first point at or after t0, then buckets of equal time; each bucket contributes its
-  // minimum and maximum in time order, so spikes (impacts) are never decimated away.
+  // From the first point at or after t0 to the last, min/max per bucket (plot_buffers.h).
   const auto first = std::lower_bound(pts.begin(), pts.end(), t0,
                                       [](const Point& p, double t) { return p.t < t; });
   const double k_series = seriesStiffness(sc_);
@@ -330,30 +294,17 @@ void PlotPanel::fill(const std::deque<Point>& pts, double t0, double t1, int onl
                     {y_, &Point::y, {}},   {yd_, &Point::yd, {}}, {yr_, &Point::yr, {}},
                     {fx_, &Point::fx, {}}, {fy_, &Point::fy, {}}, {gfx_, &Point::gfx, {}}};
   QList<QPointF> pred;
-  const double bucket = (t1 - t0) / kBuckets;
   bool any_ghost = false;
-  auto it = first;
-  while (it != pts.end()) {
-    const double end = t0 + (std::floor((it->t - t0) / bucket) + 1) * bucket;
-    auto stop = std::next(it);  // at least one point per bucket, whatever the round-off at its edge
-    while (stop != pts.end() && stop->t < end) ++stop;
-    for (Track& tr : tracks) {
-      auto lo = it, hi = it;
-      for (auto p = it; p != stop; ++p) {
-        if ((*p).*tr.field < (*lo).*tr.field) lo = p;
-        if ((*p).*tr.field > (*hi).*tr.field) hi = p;
-      }
-      const auto& a = lo->t <= hi->t ? *lo : *hi;
-      const auto& b = lo->t <= hi->t ? *hi : *lo;
-      tr.out.append({a.t, a.*tr.field});
-      if (&a != &b) tr.out.append({b.t, b.*tr.field});
-      tr.ymin = std::min(tr.ymin, double((*lo).*tr.field));
-      tr.ymax = std::max(tr.ymax, double((*hi).*tr.field));
-    }
-    if (predict) pred.append({it->t, k_series * std::max(0.0f, it->delta_ref)});
-    any_ghost = any_ghost || it->ghost;
-    it = stop;
-  }
+  forEachBucket(first, pts.end(), t0, (t1 - t0) / kPlotBuckets, pointTime,
+                [&](auto begin, auto end) {
+                  for (Track& tr : tracks)
+                    appendMinMax(
+                        begin, end, pointTime, [&](const Point& p) { return p.*tr.field; }, &tr.out,
+                        &tr.ymin, &tr.ymax);
+                  if (predict) pred.append({begin->t, k_series * std::max(0.0f, begin->delta_ref)});
+                  any_ghost = any_ghost || begin->ghost;
+                  return true;
+                });
   for (int i = 0; i < 9; ++i)
     if (kind_only < 0 || kind_only == i / 3) tracks[i].series->replace(tracks[i].out);
   if (kind_only < 0 || kind_only == 2) {
@@ -384,9 +335,8 @@ void PlotPanel::fill(const std::deque<Point>& pts, double t0, double t1, int onl
                          : range({6, 7, 8}, 1.0);
     if (kind == 2)
       for (const QPointF& q : pred) y.second = std::max(y.second, q.y() * 1.05);
-    setNiceRange(static_cast<QValueAxis*>(charts_[c]->axes(Qt::Horizontal).front()), t0, t1);
-    setNiceRange(static_cast<QValueAxis*>(charts_[c]->axes(Qt::Vertical).front()), y.first,
-                 y.second);
+    setNiceRange(axisOf(charts_[c], Qt::Horizontal), t0, t1);
+    setNiceRange(axisOf(charts_[c], Qt::Vertical), y.first, y.second);
   }
 }
 
@@ -437,38 +387,24 @@ QList<QLineSeries*> PlotPanel::referenceSeries() const {
 // The reference over [t0, t1], min/max per bucket; the value axis widened to show it whole.
 void PlotPanel::fillReference(double t0, double t1, int only) {
   const int kind_only = only < 0 ? -1 : chart_kind_[only];
-  const double bucket = (t1 - t0) / kBuckets;
   for (ReferenceTrack& r : reference_) {
     if (kind_only >= 0 && r.kind != kind_only) continue;
     QList<QPointF> out;
-    // From the last point before t0 to the first after t1, so the dashes reach the edges.
-    size_t i = size_t(std::lower_bound(r.t.begin(), r.t.end(), t0) - r.t.begin());
-    if (i > 0) --i;
     double lo = 1e300, hi = -1e300;
-    while (i < r.t.size()) {
-      const double end = t0 + (std::floor((r.t[i] - t0) / bucket) + 1) * bucket;
-      size_t a = i, b = i, j = i;
-      for (; j < r.t.size() && (j == i || r.t[j] < end); ++j) {
-        if (r.v[j] < r.v[a]) a = j;
-        if (r.v[j] > r.v[b]) b = j;
-      }
-      out.append({r.t[std::min(a, b)], r.v[std::min(a, b)]});
-      if (a != b) out.append({r.t[std::max(a, b)], r.v[std::max(a, b)]});
-      lo = std::min(lo, r.v[a]);
-      hi = std::max(hi, r.v[b]);
-      const bool past = r.t[i] > t1;
-      i = j;
-      if (past) break;
-    }
+    // The buckets walk the times; a time's value is the one at the same index.
+    const auto time = [](const double& t) { return t; };
+    const auto value = [&r](const double& t) { return r.v[size_t(&t - r.t.data())]; };
+    // From the last point before t0 to the first bucket after t1, so the dashes reach the edges.
+    auto first = std::lower_bound(r.t.begin(), r.t.end(), t0);
+    if (first != r.t.begin()) --first;
+    forEachBucket(first, r.t.end(), t0, (t1 - t0) / kPlotBuckets, time, [&](auto begin, auto end) {
+      appendMinMax(begin, end, time, value, &out, &lo, &hi);
+      return !(*begin > t1);
+    });
     r.series->replace(out);
     if (out.isEmpty()) continue;
-    for (int c = 0; c < charts_.size(); ++c) {
-      if (chart_kind_[c] != r.kind) continue;
-      auto* ay = static_cast<QValueAxis*>(charts_[c]->axes(Qt::Vertical).front());
-      if (lo >= ay->min() && hi <= ay->max()) continue;
-      const double a = std::min(lo, ay->min()), b = std::max(hi, ay->max());
-      setNiceRange(ay, a - 0.05 * (b - a), b + 0.05 * (b - a));
-    }
+    for (int c = 0; c < charts_.size(); ++c)
+      if (chart_kind_[c] == r.kind) widenToShow(axisOf(charts_[c], Qt::Vertical), lo, hi);
   }
 }
 
@@ -590,40 +526,28 @@ void PlotPanel::hideMarkers() {
 // Each visible kept run over [t0, t1], min/max per bucket like the live series; the Y axes grow
 // to show them whole.
 void PlotPanel::fillKept(double t0, double t1, int only) {
-  const double bucket = (t1 - t0) / kBuckets;
+  const auto time = [](const OverlayPoint& p) { return p.t; };
   for (const Kept& k : kept_) {
     if (!k.trace.visible || !k.trace.points) continue;
     const std::vector<OverlayPoint>& pts = *k.trace.points;
+    const auto first = std::lower_bound(pts.begin(), pts.end(), t0,
+                                        [](const OverlayPoint& p, double t) { return p.t < t; });
+    const auto last = std::upper_bound(first, pts.end(), t1,
+                                       [](double t, const OverlayPoint& p) { return t < p.t; });
     for (int c = 0; c < charts_.size() && c < k.series.size(); ++c) {
       if (only >= 0 && only != c) continue;
       const int kind = chart_kind_[c];
       auto value = [kind](const OverlayPoint& p) {
-        return double(kind == 0 ? p.x : kind == 1 ? p.y : p.force);
+        return kind == 0 ? p.x : kind == 1 ? p.y : p.force;
       };
       QList<QPointF> out;
       double lo = 1e300, hi = -1e300;
-      auto it = std::lower_bound(pts.begin(), pts.end(), t0,
-                                 [](const OverlayPoint& p, double t) { return p.t < t; });
-      while (it != pts.end() && it->t <= t1) {
-        const double end = t0 + (std::floor((it->t - t0) / bucket) + 1) * bucket;
-        auto a = it, b = it, p = it;
-        for (; p != pts.end() && (p == it || p->t < end) && p->t <= t1; ++p) {
-          if (value(*p) < value(*a)) a = p;
-          if (value(*p) > value(*b)) b = p;
-        }
-        if (b->t < a->t) std::swap(a, b);
-        out.append({a->t, value(*a)});
-        if (a != b) out.append({b->t, value(*b)});
-        lo = std::min({lo, value(*a), value(*b)});
-        hi = std::max({hi, value(*a), value(*b)});
-        it = p;
-      }
+      forEachBucket(first, last, t0, (t1 - t0) / kPlotBuckets, time, [&](auto begin, auto end) {
+        appendMinMax(begin, end, time, value, &out, &lo, &hi);
+        return true;
+      });
       k.series[c]->replace(out);
-      if (out.isEmpty()) continue;
-      auto* ay = static_cast<QValueAxis*>(charts_[c]->axes(Qt::Vertical).front());
-      if (lo >= ay->min() && hi <= ay->max()) continue;
-      const double a = std::min(lo, ay->min()), b = std::max(hi, ay->max());
-      setNiceRange(ay, a - 0.05 * (b - a), b + 0.05 * (b - a));
+      if (!out.isEmpty()) widenToShow(axisOf(charts_[c], Qt::Vertical), lo, hi);
     }
   }
 }

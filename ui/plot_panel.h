@@ -22,6 +22,7 @@
 #include "implab/scenario.h"
 #include "implab/sim_runner.h"
 #include "overlay_trace.h"
+#include "plot_buffers.h"
 
 class QChart;
 class QChartView;
@@ -58,8 +59,8 @@ class PlotPanel : public QWidget {
   // A branch at time t: the points after it become the previous branch (replacing any).
   void branchAt(double t);
   void clearPreviousBranch();
-  bool hasPreviousBranch() const { return !previous_.empty(); }
-  size_t previousBranchPoints() const { return previous_.size(); }
+  bool hasPreviousBranch() const { return !buffers_.previous.empty(); }
+  size_t previousBranchPoints() const { return buffers_.previous.size(); }
   void refresh();  // every chart, from the buffers
   // One chart per call, in turn: the main window's frame refreshes the charts round-robin, so each
   // updates at a third of the frame rate and a frame stays cheap. Returns the chart's view.
@@ -75,7 +76,7 @@ class PlotPanel : public QWidget {
   // The charts drawn into a painter over a rectangle, stacked (PNG or SVG export).
   void renderTo(QPainter* painter, const QRectF& target);
   QList<QChartView*> views() const { return views_; }
-  size_t bufferedPoints() const { return recent_.size() + whole_.size(); }
+  size_t bufferedPoints() const { return buffers_.recent.size() + buffers_.whole.size(); }
 
   // Kept runs, drawn under the live run: one series per run in each chart (X, Y, |f|) in the
   // run's colour, and a check box per run above the charts that shows or hides it. Replaces the
@@ -119,11 +120,10 @@ class PlotPanel : public QWidget {
 
   Options opts_;
   Scenario sc_;
-  std::deque<Point> recent_, whole_, previous_;
+  PlotBuffers<Point> buffers_;
   std::optional<Snapshot> cursor_;
   QList<QLineSeries*> cursor_lines_;                                             // one per chart
   QLineSeries *px_ = nullptr, *py_ = nullptr, *pfx_ = nullptr, *pfy_ = nullptr;  // previous
-  double whole_period_ = 0.01;  // [s] between whole-run points
   double window_s_ = 10.0;
   double fixed_t0_ = 0.0, fixed_t1_ = 0.0;  // [s], the held time axis when t1 > t0
   bool whole_run_ = false, paused_ = false, dark_ = false;

@@ -1,0 +1,125 @@
+// The time-ordered buffers behind a live time plot, and the min/max decimation that draws them:
+// one mechanism for the plot panel's and the energy plot's live curves, their previous branch, the
+// kept runs and the reference curve.
+//   PlotBuffers   the last N seconds at full rate, the whole run at a coarser rate (halved again
+//                 whenever full), and the previous branch of the timeline.
+//   shownSpan     the span a chart shows: the whole run, or a window that follows the data or the
+//                 cursor.
+//   forEachBucket buckets of equal time counted from t0, so that a chart shows about two points per
+//                 pixel column; minMaxIn and appendMinMax give a bucket's minimum and maximum as
+//                 exact samples in time order, so peaks (impacts, bursts) are never decimated away.
+#pragma once
+
+#include <QList>
+#include <QPointF>
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <deque>
+#include <iterator>
+#include <optional>
+#include <utility>
+
+namespace implab::ui {
+
+// Buckets per series and frame, each giving its min and max: about two points per pixel column of a
+// chart, which is all a screen can show; Qt Charts' cost grows with the points it strokes.
+constexpr int kPlotBuckets = 300;
+
+template <class Point>
+struct PlotBuffers {
+  std::deque<Point> recent, whole, previous;
+  double whole_period = 0.01;  // [s] between whole-run points
+
+  // One sample, in time order: always into the recent buffer, into the whole run's when a period
+  // has passed since its last point.
+  void push(const Point& p) {
+    recent.push_back(p);
+    if (whole.empty() || p.t >= whole.back().t + whole_period - 1e-9) whole.push_back(p);
+  }
+  // After a batch: the recent buffer keeps its last `recent_seconds`; a full whole-run buffer keeps
+  // every other point and samples half as often from then on.
+  void bound(double recent_seconds, size_t max_whole) {
+    while (!recent.empty() && recent.back().t - recent.front().t > recent_seconds)
+      recent.pop_front();
+    if (whole.size() > max_whole) {
+      std::deque<Point> thin;
+      for (size_t i = 0; i < whole.size(); i += 2) thin.push_back(whole[i]);
+      whole.swap(thin);
+      whole_period *= 2;
+    }
+  }
+  // The run itself forgotten (a reset); the previous branch is the caller's to clear.
+  void clearRun() {
+    recent.clear();
+    whole.clear();
+    whole_period = 0.01;
+  }
+  // A branch of the timeline at t: the recent points after t become the previous branch (replacing
+  // the one before) and the whole run's after t are dropped. Returns false, and keeps the previous
+  // branch as it was, when nothing came after t.
+  bool branchAt(double t) {
+    std::deque<Point> abandoned;
+    while (!recent.empty() && recent.back().t > t) {
+      abandoned.push_front(recent.back());
+      recent.pop_back();
+    }
+    while (!whole.empty() && whole.back().t > t) whole.pop_back();
+    if (abandoned.empty()) return false;
+    previous.swap(abandoned);
+    return true;
+  }
+};
+
+// The time span a chart shows of pts (not empty): the whole of it, or the last window_s seconds;
+// a cursor scrubbed back beyond that window moves the window to show it.
+template <class Point>
+std::pair<double, double> shownSpan(const std::deque<Point>& pts, bool whole_run, double window_s,
+                                    std::optional<double> cursor_t) {
+  double t1 = pts.back().t;
+  if (!whole_run && cursor_t && *cursor_t < t1 - 0.9 * window_s)
+    t1 = std::max(pts.front().t + window_s, *cursor_t + 0.5 * window_s);
+  const double t0 = whole_run ? pts.front().t : std::max(pts.front().t, t1 - window_s);
+  return {t0, std::max(t1, t0 + 1e-3)};
+}
+
+// The time-ordered elements [first, last) in buckets of equal time `width` counted from t0: a
+// bucket runs from its first element to the last one before the next multiple of width beyond it,
+// and holds at least one element whatever the round-off at its edge. fn(begin, end) is called for
+// each bucket in time order; it returns false to stop.
+template <class It, class TimeOf, class Fn>
+void forEachBucket(It first, It last, double t0, double width, TimeOf time, Fn&& fn) {
+  while (first != last) {
+    const double end = t0 + (std::floor((time(*first) - t0) / width) + 1) * width;
+    It stop = std::next(first);
+    while (stop != last && time(*stop) < end) ++stop;
+    if (!fn(first, stop)) return;
+    first = stop;
+  }
+}
+
+// The first minimum and the first maximum of value over [begin, end) (not empty).
+template <class It, class ValueOf>
+std::pair<It, It> minMaxIn(It begin, It end, ValueOf value) {
+  It lo = begin, hi = begin;
+  for (It p = begin; p != end; ++p) {
+    if (value(*p) < value(*lo)) lo = p;
+    if (value(*p) > value(*hi)) hi = p;
+  }
+  return {lo, hi};
+}
+
+// A bucket's minimum and maximum appended to out as exact samples, the earlier first (one point
+// when they are the same element); [*lo, *hi] widened to include them.
+template <class It, class TimeOf, class ValueOf>
+void appendMinMax(It begin, It end, TimeOf time, ValueOf value, QList<QPointF>* out, double* lo,
+                  double* hi) {
+  auto [a, b] = minMaxIn(begin, end, value);
+  *lo = std::min(*lo, double(value(*a)));
+  *hi = std::max(*hi, double(value(*b)));
+  if (std::distance(a, b) < 0) std::swap(a, b);
+  out->append({double(time(*a)), double(value(*a))});
+  if (a != b) out->append({double(time(*b)), double(value(*b))});
+}
+
+}  // namespace implab::ui
