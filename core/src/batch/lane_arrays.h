@@ -85,6 +85,7 @@ enum Field : int {
   kF2,
   kPen,
   kContact,
+  kStageContact,  // a later RK4 stage of the step that led here touched the wall
   kOutOfReach,
   kSuspect,  // the divergence check must look at this lane
   kTime,     // t_k on h's decimal grid, as Simulator::evaluate gives it

@@ -234,11 +234,13 @@ HWY_INLINE Contact wallContact(D d, const Params& p, const Vec2& x, const Vec2& 
   return c;
 }
 
-// forwardDynamics: θ̈ = M⁻¹ (u − Jᵀ f − C − G), f the wall's force at this stage.
-HWY_INLINE Vec2 forwardDynamics(D d, const Params& p, const Trig& t, const Vec2& qd,
-                                const Vec2& u) {
+// forwardDynamics: θ̈ = M⁻¹ (u − Jᵀ f − C − G), f the wall's force at this stage; *contact says
+// where the stage touched the wall.
+HWY_INLINE Vec2 forwardDynamics(D d, const Params& p, const Trig& t, const Vec2& qd, const Vec2& u,
+                                M* contact) {
   const Mat2 J = jacobian(p, t);
   const Contact c = wallContact(d, p, forwardKinematics(p, t), mul(J, qd));
+  *contact = c.contact;
   const Vec2 C = coriolis(p, t, qd), G = gravityTorque(p, t);
   const Vec2 tau = {u.x - (J.a00 * c.f1 + J.a10 * c.f2) - C.x - G.x,
                     u.y - (J.a01 * c.f1 + J.a11 * c.f2) - C.y - G.y};
@@ -301,6 +303,7 @@ HWY_INLINE bool stepVector(LaneArrays& a, size_t i) {
   Vec2 e = {load(a, kE1, i), load(a, kE2, i)}, ed = {load(a, kEd1, i), load(a, kEd2, i)};
   V k = load(a, kK, i);
   Trig t;
+  M stage_contact = op::Lt(op::Zero(d), op::Zero(d));  // none
   if (!op::AllFalse(d, advance)) {
     // 6. The plant over [t_k, t_k + h] with u_k held: RK4 (AnalyticPlant::advance).
     const Vec2 u = {load(a, kU1, i), load(a, kU2, i)};
@@ -308,11 +311,15 @@ HWY_INLINE bool stepVector(LaneArrays& a, size_t i) {
     const V hh = load(a, kHalfH, i);                     // 0.5 * h, from the loader
     const Vec2 a1 = {load(a, kA1, i), load(a, kA2, i)};  // forwardDynamics(d, p, t0, qd, u)
     const Vec2 v2 = {qd.x + hh * a1.x, qd.y + hh * a1.y};
-    const Vec2 a2 = forwardDynamics(d, p, shifted(d, t0, hh * qd.x, hh * qd.y, advance), v2, u);
+    M c2, c3, c4;
+    const Vec2 a2 =
+        forwardDynamics(d, p, shifted(d, t0, hh * qd.x, hh * qd.y, advance), v2, u, &c2);
     const Vec2 v3 = {qd.x + hh * a2.x, qd.y + hh * a2.y};
-    const Vec2 a3 = forwardDynamics(d, p, shifted(d, t0, hh * v2.x, hh * v2.y, advance), v3, u);
+    const Vec2 a3 =
+        forwardDynamics(d, p, shifted(d, t0, hh * v2.x, hh * v2.y, advance), v3, u, &c3);
     const Vec2 v4 = {qd.x + h * a3.x, qd.y + h * a3.y};
-    const Vec2 a4 = forwardDynamics(d, p, shifted(d, t0, h * v3.x, h * v3.y, advance), v4, u);
+    const Vec2 a4 = forwardDynamics(d, p, shifted(d, t0, h * v3.x, h * v3.y, advance), v4, u, &c4);
+    stage_contact = op::And(advance, op::Or(c2, op::Or(c3, c4)));
     const V h6 = load(a, kSixthH, i);  // h / 6.0, from the loader
     const V two = op::Set(d, 2.0);
     const Vec2 q1 = {q.x + h6 * (qd.x + two * v2.x + two * v3.x + v4.x),
@@ -458,6 +465,7 @@ HWY_INLINE bool stepVector(LaneArrays& a, size_t i) {
   store(a, kF1, i, keep, c.f1), store(a, kF2, i, keep, c.f2);
   store(a, kPen, i, keep, c.pen);
   store(a, kContact, i, keep, op::IfThenElseZero(c.contact, one));
+  store(a, kStageContact, i, keep, op::IfThenElseZero(stage_contact, one));
   store(a, kOutOfReach, i, keep, op::IfThenElseZero(out_of_reach, one));
   store(a, kSuspect, i, keep, op::IfThenElseZero(op::Not(fine), one));
   store(a, kTime, i, keep, time);
