@@ -26,6 +26,7 @@ add_library(implab_core STATIC
   src/batch/lane_kernel.cpp
   src/batch/lane_loader.cpp
   src/batch/lane_metrics.cpp
+  src/batch/shared_prefix.cpp
   src/box2d_plant.cpp
   src/computed_torque.cpp
   src/environment.cpp

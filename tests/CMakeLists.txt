@@ -42,6 +42,8 @@ implab_add_test(impedance_measurement_test core/impedance_measurement_test.cpp)
 implab_add_test(atomic_file_test core/atomic_file_test.cpp)
 implab_add_test(stability_map_test core/stability_map_test.cpp)
 implab_add_test(batch_engine_test core/batch_engine_test.cpp)
+implab_add_test(shared_prefix_test core/shared_prefix_test.cpp)
+target_include_directories(shared_prefix_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)  # internal
 implab_add_test(metrics_test core/metrics_test.cpp)
 implab_add_test(sweep_test core/sweep_test.cpp)
 implab_add_test(video_settings_test core/video_settings_test.cpp)

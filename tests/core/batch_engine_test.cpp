@@ -404,5 +404,101 @@ TEST(BatchEngine, EmptyAndShortRuns) {
   EXPECT_EQ(samples, 4);
 }
 
+// Runs that differ only in Mt, Dt, Kt, Ke and Be: one group, enough runs to share its start
+// (shared_prefix.h). The wall at X = 0.104 m: Xd reaches it at 0.2 s.
+std::vector<Scenario> contactGroup(std::size_t count) {
+  std::vector<Scenario> runs;
+  for (std::size_t i = 0; i < count; ++i) {
+    Scenario sc = builtinScenario("paper");
+    sc.wall.x = 0.104;
+    sc.sim.duration = 0.6;
+    setParameter(sc, "impedance.kt", 10.0 * double(1 + i % 5) * double(1 + i % 3));
+    setParameter(sc, "impedance.dt", 1.0 + double(i % 4));
+    setParameter(sc, "impedance.mt", 1.0 + 0.5 * double(i % 3));
+    sc.wall.ke = 500.0 * double(1 + i % 7);
+    sc.wall.be = 0.1 * double(i % 2);
+    sc.description = "contact group run " + std::to_string(i);
+    runs.push_back(sc);
+  }
+  return runs;
+}
+
+// The shared start is the Simulator's own run: every sample of every member, before and after the
+// fork, has the Simulator's bits, and so have the metrics.
+TEST(BatchEngine, RunsSharingTheirStartMatchTheSimulatorAtEverySample) {
+  expectMatchesSimulatorAll(contactGroup(30), "contact group");
+}
+
+// An RK4 stage can touch the wall where no sample does: at a turning point just short of the wall,
+// the stages between two samples reach past them. Such a step reads Ke, so the runs of a group
+// must not share it. Pd on a circle whose far point grazes the wall; the wall just beyond the
+// farthest sample of the free run, by less than the sag of the path between two samples. Without
+// metrics (whose predicted force would end the sharing as Pd reaches the wall), only the contact
+// itself ends it.
+TEST(BatchEngine, AStageTouchingTheWallBetweenSamplesEndsTheSharedStart) {
+  Scenario base = builtinScenario("paper");
+  base.trajectory.kind = TrajectoryKind::kCircle;
+  base.trajectory.cx = 0.2, base.trajectory.cy = -0.1, base.trajectory.radius = 0.05;
+  base.trajectory.period = 2.0, base.trajectory.phase_deg = -90.0;  // farthest X at t = 0.5 s
+  base.sim.duration = 0.6;
+  base.wall.x = 1.0;  // far: the free run
+  std::vector<double> free_x;
+  const Reference free_run = simulate(base);
+  double x_max = -1e300;
+  for (const BatchSample& s : free_run.samples) x_max = std::max(x_max, s.metric.x(0));
+  int stage_only = 0;  // offsets where a stage touched and no sample did
+  for (double offset : {1e-12, 3e-12, 1e-11, 3e-11, 1e-10, 3e-10}) {
+    std::vector<Scenario> runs;
+    for (int i = 0; i < 24; ++i) {
+      Scenario sc = base;
+      sc.wall.x = x_max + offset;
+      sc.wall.ke = 1e4 * (1 + i);
+      runs.push_back(sc);
+    }
+    std::vector<std::vector<BatchSample>> got(runs.size());
+    BatchOptions opts;
+    opts.metrics = false;
+    opts.on_sample = [&](std::size_t run, const BatchSample& s) { got[run].push_back(s); };
+    runBatch(runs, opts);
+    for (std::size_t r = 0; r < runs.size(); ++r) {
+      const Reference ref = simulate(runs[r]);
+      ASSERT_EQ(got[r].size(), ref.samples.size());
+      long different = 0;
+      for (std::size_t k = 0; k < ref.samples.size(); ++k)
+        different += !sameBits(got[r][k], ref.samples[k]);
+      EXPECT_EQ(different, 0) << "offset " << offset << ", Ke = " << runs[r].wall.ke;
+      if (r > 0) continue;
+      bool sample_contact = false, left_free_run = false;
+      for (std::size_t k = 0; k < ref.samples.size(); ++k) {
+        sample_contact = sample_contact || ref.samples[k].metric.contact;
+        left_free_run = left_free_run || !sameBits(ref.samples[k], free_run.samples[k]);
+      }
+      stage_only += !sample_contact && left_free_run;
+    }
+  }
+  EXPECT_GT(stage_only, 0) << "no offset had a stage touch the wall without a sample: the test "
+                              "did not reach the case it is about";
+}
+
+// Through a kept prefix (a sweep's chunks): the same bits as each run alone (a group of one, so
+// nothing shared), for the call that computes the prefix and for a later call of a few runs that
+// only takes it.
+TEST(BatchEngine, AKeptSharedStartGivesTheBitsOfEachRunAlone) {
+  const std::vector<Scenario> runs = contactGroup(32);
+  const std::shared_ptr<PrefixCache> cache = makePrefixCache();
+  BatchOptions opts;
+  opts.prefixes = cache.get();
+  const std::vector<RunMetrics> first = runBatch(runs, opts);
+  const std::vector<Scenario> few(runs.begin(), runs.begin() + 5);
+  const std::vector<RunMetrics> later = runBatch(few, opts);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    SCOPED_TRACE(runs[i].description);
+    const RunMetrics alone = runBatch({runs[i]}).front();
+    ASSERT_TRUE(alone.first_contact_s.has_value());
+    expectSameBits(first[i], alone);
+    if (i < few.size()) expectSameBits(later[i], alone);
+  }
+}
+
 }  // namespace
 }  // namespace implab

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -33,11 +34,20 @@ struct BatchSample {
   Eigen::Vector2d u = Eigen::Vector2d::Zero();  // [N·m]
 };
 
+// Runs that differ only in their contact parameters (Mt, Dt, Kt, Ke, Be) are the same run, bit for
+// bit, until the arm first touches the wall; the engine computes that start once per group and
+// runs each member on from its last step (core/src/batch/shared_prefix.h). A PrefixCache keeps
+// those starts across calls (a sweep's chunks, on any thread; thread-safe, bounded): without one,
+// each call computes its own. The results are the same bits either way.
+class PrefixCache;
+std::shared_ptr<PrefixCache> makePrefixCache();
+
 struct BatchOptions {
   // Called for every sample of every run (k = 0 .. n, the diverged one excluded), with the run's
   // index in `runs`; the samples of one run come in order, those of different runs interleave.
   std::function<void(std::size_t run, const BatchSample&)> on_sample;
   bool metrics = true;  // false: no MetricsAccumulator, only status and message are filled in
+  PrefixCache* prefixes = nullptr;  // shared starts kept across calls (not with on_sample)
 };
 std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchOptions& opts);
 

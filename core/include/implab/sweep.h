@@ -41,6 +41,7 @@
 #include <string_view>
 #include <vector>
 
+#include "implab/batch_engine.h"
 #include "implab/metrics.h"
 #include "implab/scenario.h"
 
@@ -106,8 +107,10 @@ RunMetrics runMetrics(const Scenario& sc, const std::atomic<bool>* cancel = null
 
 // The metrics of a chunk of valid scenarios, in order. THE routing point: a batch engine takes
 // the runs it can here. Polls `cancel` between (and within) runs.
+// `prefixes` keeps the runs' shared starts across the chunks of one sweep (batch_engine.h).
 std::vector<RunMetrics> runChunk(const std::vector<Scenario>& runs,
-                                 const std::atomic<bool>* cancel = nullptr);
+                                 const std::atomic<bool>* cancel = nullptr,
+                                 PrefixCache* prefixes = nullptr);
 
 struct SweepRow {
   long run = 0;

@@ -4,13 +4,16 @@
 #include "implab/batch_engine.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 
 #include "batch/lane_arrays.h"
 #include "batch/lane_loader.h"
 #include "batch/lane_metrics.h"
+#include "batch/shared_prefix.h"
 #include "implab/run.h"
 #include "implab/simulator.h"
 
@@ -18,6 +21,9 @@ namespace implab {
 
 namespace {
 constexpr std::size_t kLanes = batch::LaneArrays::kLanes;
+// A group shares its prefix from this many runs on: the prefix is computed in lanes of its own,
+// where one run costs a whole vector pair's step, about as much as 16 runs' share of a full one.
+constexpr std::size_t kMinSharedGroup = 24;
 
 Eigen::Vector2d pair(const batch::LaneArrays& a, batch::Field f1, batch::Field f2, std::size_t i) {
   return {a.at(f1, i), a.at(f2, i)};
@@ -108,6 +114,48 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchO
   if (lane_runs.empty()) return out;
   const auto lanes = std::make_unique<LaneArrays>();  // 24 KB: not on the thread's stack
   LaneArrays& a = *lanes;
+
+  // Runs that differ only in contact parameters share their start (shared_prefix.h): the groups,
+  // and for each large enough its prefix, computed once; with on_sample, its samples too.
+  struct Group {
+    std::vector<std::uint64_t> key;
+    std::vector<std::size_t> runs;  // indices into `runs`
+    std::shared_ptr<const SharedPrefix> prefix;
+    std::vector<BatchSample> samples;  // k = 0 .. prefix->k, for on_sample
+  };
+  std::vector<Group> groups;
+  std::vector<long> group_of(runs.size(), -1);
+  {
+    std::map<std::vector<std::uint64_t>, std::size_t> by_key;
+    for (std::size_t r : lane_runs) {
+      const Scenario& sc = runs[r];
+      loadLane(a, 0, sc);
+      if (opts.metrics) loadLaneMetrics(a, 0, MetricsAccumulator(sc));
+      if (!std::isfinite(a.at(kMKSeries, 0))) continue;
+      std::vector<std::uint64_t> key = prefixKey(a, 0, stepCount(sc.sim.duration, sc.sim.step));
+      key.push_back(opts.metrics ? 1 : 0);
+      const auto [it, fresh] = by_key.try_emplace(std::move(key), groups.size());
+      if (fresh) groups.push_back({it->first, {}, nullptr, {}});
+      groups[it->second].runs.push_back(r);
+      group_of[r] = static_cast<long>(it->second);
+    }
+    for (Group& g : groups) {
+      const Scenario& sc = runs[g.runs.front()];
+      const long n = stepCount(sc.sim.duration, sc.sim.step);
+      const bool large = g.runs.size() >= kMinSharedGroup;
+      if (opts.prefixes && !opts.on_sample) {  // a group of any size takes a kept prefix
+        g.prefix = opts.prefixes->get(g.key, large,
+                                      [&] { return sharedPrefix(sc, n, opts.metrics, nullptr); });
+      } else if (large) {
+        std::function<void(const LaneArrays&, std::size_t)> on_step;
+        if (opts.on_sample)
+          on_step = [&g](const LaneArrays& la, std::size_t lane) {
+            g.samples.push_back(batchSampleOf(la, lane, metricSampleOf(la, lane)));
+          };
+        g.prefix = std::make_shared<const SharedPrefix>(sharedPrefix(sc, n, opts.metrics, on_step));
+      }
+    }
+  }
   std::vector<long> run_of(kLanes, -1);
   // A lane's sample k comes from stepLanes call number c0 + k, c0 the calls made when it took its
   // run: its last sample (k = n) is in the lanes once c0 + n + 1 calls are made.
@@ -122,13 +170,22 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchO
       clearLane(a, lane);
       return;
     }
-    const Scenario& sc = runs[lane_runs[next]];
+    const std::size_t r = lane_runs[next];
+    const Scenario& sc = runs[r];
     loadLane(a, lane, sc);
-    run_of[lane] = static_cast<long>(lane_runs[next]);
+    run_of[lane] = static_cast<long>(r);
     end_calls[lane] = calls + stepCount(sc.sim.duration, sc.sim.step) + 1;
     if (opts.metrics) {
       acc[lane].emplace(sc);
       loadLaneMetrics(a, lane, *acc[lane]);
+    }
+    const Group* g = group_of[r] >= 0 ? &groups[std::size_t(group_of[r])] : nullptr;
+    if (g && g->prefix && g->prefix->k > 0) {
+      // From the group's last shared step: sample k comes from call calls + (k − prefix.k).
+      loadPrefix(a, lane, *g->prefix);
+      end_calls[lane] = calls + stepCount(sc.sim.duration, sc.sim.step) - g->prefix->k;
+      if (opts.on_sample)
+        for (const BatchSample& s : g->samples) opts.on_sample(r, s);
     }
     ++next, ++busy;
   };

@@ -53,14 +53,16 @@ RunMetrics runMetrics(const Scenario& sc, const std::atomic<bool>* cancel) {
   return runToEnd(*sim, opts).metrics;
 }
 
-std::vector<RunMetrics> runChunk(const std::vector<Scenario>& runs,
-                                 const std::atomic<bool>* cancel) {
+std::vector<RunMetrics> runChunk(const std::vector<Scenario>& runs, const std::atomic<bool>* cancel,
+                                 PrefixCache* prefixes) {
   // The batch engine takes the chunk: its lanes give the Simulator's bits for the runs it can
   // take, and it sends the others (Box2D, waypoints) through the Simulator itself. A cancel is
   // seen between chunks (a chunk of batch lanes lasts well under a second at sweep sizes).
   if (cancel && cancel->load(std::memory_order_relaxed))
     return std::vector<RunMetrics>(runs.size());
-  return runBatch(runs);
+  BatchOptions opts;
+  opts.prefixes = prefixes;
+  return runBatch(runs, opts);
 }
 
 SweepSummary runSweep(const SweepSpec& spec, const SweepOptions& opts) {
@@ -93,6 +95,8 @@ SweepSummary runSweep(const SweepSpec& spec, const SweepOptions& opts) {
   bool stop = false;
   std::exception_ptr error;
   auto cancelled = [&] { return opts.cancel && opts.cancel->load(std::memory_order_relaxed); };
+  // The runs' shared starts, computed once for the whole sweep whichever worker needs them first.
+  const std::shared_ptr<PrefixCache> prefixes = makePrefixCache();
 
   auto work = [&] {
     if (opts.low_priority) lowerThisThreadsPriority();
@@ -122,7 +126,7 @@ SweepSummary runSweep(const SweepSpec& spec, const SweepOptions& opts) {
             row.metrics = refused(e.what());
           }
         }
-        std::vector<RunMetrics> metrics = runChunk(valid, opts.cancel);
+        std::vector<RunMetrics> metrics = runChunk(valid, opts.cancel, prefixes.get());
         for (size_t i = 0; i < where.size(); ++i) rows[where[i]].metrics = std::move(metrics[i]);
       } catch (...) {
         std::lock_guard lock(mu);
