@@ -102,5 +102,32 @@ TEST(SharedPrefix, ARunStartingInContactSharesNothing) {
   EXPECT_EQ(sharedPrefix(sc, n, true, nullptr).k, 0);
 }
 
+// The cache counts a key's runs over every call: small groups in many chunks share too, once they
+// reach kMinSharedRuns in all, and the start is computed once.
+TEST(SharedPrefix, TheCacheSharesOnceAKeyHasHadEnoughRunsAndComputesOnce) {
+  PrefixCache cache;
+  int computed = 0;
+  const auto compute = [&] {
+    ++computed;
+    SharedPrefix p;
+    p.k = 42;
+    return p;
+  };
+  const std::vector<std::uint64_t> key = {1, 2, 3};
+  EXPECT_EQ(cache.get(key, kMinSharedRuns / 2, compute), nullptr);
+  EXPECT_EQ(computed, 0);
+  const auto p = cache.get(key, kMinSharedRuns - kMinSharedRuns / 2, compute);
+  ASSERT_NE(p, nullptr);
+  EXPECT_EQ(p->k, 42);
+  EXPECT_EQ(cache.get(key, 1, compute), p);  // kept: the same start, not computed again
+  EXPECT_EQ(computed, 1);
+  // When full, a new key is shared only by a large enough group of its own call.
+  for (std::uint64_t i = 0; i < PrefixCache::kMaxEntries; ++i) cache.get({100 + i}, 0, compute);
+  EXPECT_EQ(cache.get({5000}, kMinSharedRuns - 1, compute), nullptr);
+  EXPECT_EQ(cache.get({5000}, kMinSharedRuns - 1, compute), nullptr);  // not counted: no room
+  EXPECT_NE(cache.get({5001}, kMinSharedRuns, compute), nullptr);
+  EXPECT_EQ(computed, 2);
+}
+
 }  // namespace
 }  // namespace implab::batch

@@ -21,9 +21,6 @@ namespace implab {
 
 namespace {
 constexpr std::size_t kLanes = batch::LaneArrays::kLanes;
-// A group shares its prefix from this many runs on: the prefix is computed in lanes of its own,
-// where one run costs a whole vector pair's step, about as much as 16 runs' share of a full one.
-constexpr std::size_t kMinSharedGroup = 24;
 
 Eigen::Vector2d pair(const batch::LaneArrays& a, batch::Field f1, batch::Field f2, std::size_t i) {
   return {a.at(f1, i), a.at(f2, i)};
@@ -142,11 +139,10 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchO
     for (Group& g : groups) {
       const Scenario& sc = runs[g.runs.front()];
       const long n = stepCount(sc.sim.duration, sc.sim.step);
-      const bool large = g.runs.size() >= kMinSharedGroup;
-      if (opts.prefixes && !opts.on_sample) {  // a group of any size takes a kept prefix
-        g.prefix = opts.prefixes->get(g.key, large,
+      if (opts.prefixes && !opts.on_sample) {  // counted with the key's runs of earlier calls
+        g.prefix = opts.prefixes->get(g.key, g.runs.size(),
                                       [&] { return sharedPrefix(sc, n, opts.metrics, nullptr); });
-      } else if (large) {
+      } else if (g.runs.size() >= kMinSharedRuns) {
         std::function<void(const LaneArrays&, std::size_t)> on_step;
         if (opts.on_sample)
           on_step = [&g](const LaneArrays& la, std::size_t lane) {

@@ -102,23 +102,27 @@ void loadPrefix(LaneArrays& a, std::size_t lane, const SharedPrefix& prefix) {
 namespace implab {
 
 struct PrefixCache::Entry {
+  std::size_t runs = 0;  // the key's runs over every call so far
   std::once_flag once;
   batch::SharedPrefix prefix;
 };
 
 std::shared_ptr<const batch::SharedPrefix> PrefixCache::get(
-    const std::vector<std::uint64_t>& key, bool may_compute,
+    const std::vector<std::uint64_t>& key, std::size_t runs,
     const std::function<batch::SharedPrefix()>& compute) {
   std::shared_ptr<Entry> e;
   {
     std::lock_guard lock(mu_);
-    const auto it = entries_.find(key);
+    auto it = entries_.find(key);
+    if (it == entries_.end() && entries_.size() < kMaxEntries)
+      it = entries_.emplace(key, std::make_shared<Entry>()).first;
     if (it != entries_.end()) {
       e = it->second;
-    } else {
-      if (!may_compute) return nullptr;
+      e->runs += runs;
+      if (e->runs < batch::kMinSharedRuns) return nullptr;
+    } else {  // no room: this call's group alone
+      if (runs < batch::kMinSharedRuns) return nullptr;
       e = std::make_shared<Entry>();
-      if (entries_.size() < kMaxEntries) entries_.emplace(key, e);
     }
   }
   std::call_once(e->once, [&] { e->prefix = compute(); });

@@ -22,6 +22,10 @@
 
 namespace implab::batch {
 
+// A group's start is shared from this many runs on: it is computed in lanes of its own, where one
+// run costs a whole vector pair's step, about as much as 16 runs' share of a full one.
+constexpr std::size_t kMinSharedRuns = 24;
+
 // The lane of a run at step k, shared by its group.
 struct SharedPrefix {
   long k = 0;                              // the last step shared; 0: nothing worth sharing
@@ -50,15 +54,17 @@ void loadPrefix(LaneArrays& a, std::size_t lane, const SharedPrefix& prefix);
 
 namespace implab {
 // The shared starts of a sweep, by group key, computed once each (the first caller computes, the
-// others wait for it). At most kMaxEntries are kept (about 1.5 KB each); a group beyond that
-// computes its own, as without a cache.
+// others wait for it) once the key's runs, counted over every call so far, reach kMinSharedRuns:
+// a map whose groups are small in each chunk (Kp × Kt with 12 values of Kt, say) shares too. At
+// most kMaxEntries keys are kept (about 1.5 KB each); a key beyond that is shared only within a
+// call, as without a cache.
 class PrefixCache {
  public:
   static constexpr std::size_t kMaxEntries = 256;
-  // The prefix for key: the kept one, or compute() run once and kept when there is room;
-  // nullptr when there is no entry and `may_compute` is false.
+  // The prefix for key, whose group has `runs` runs in this call: the kept one, or compute() run
+  // once; nullptr while the key has had fewer than kMinSharedRuns runs in all.
   std::shared_ptr<const batch::SharedPrefix> get(
-      const std::vector<std::uint64_t>& key, bool may_compute,
+      const std::vector<std::uint64_t>& key, std::size_t runs,
       const std::function<batch::SharedPrefix()>& compute);
 
  private:
