@@ -426,7 +426,15 @@ std::vector<Scenario> contactGroup(std::size_t count) {
 // The shared start is the Simulator's own run: every sample of every member, before and after the
 // fork, has the Simulator's bits, and so have the metrics.
 TEST(BatchEngine, RunsSharingTheirStartMatchTheSimulatorAtEverySample) {
-  expectMatchesSimulatorAll(contactGroup(30), "contact group");
+  const std::vector<Scenario> runs = contactGroup(30);
+  expectMatchesSimulatorAll(runs, "contact group");
+  // And the start was shared: Pd reaches the wall at 0.2 s, about 2000 steps in.
+  long shared = 0;
+  BatchOptions opts;
+  opts.shared_steps = &shared;
+  runBatch(runs, opts);
+  EXPECT_GE(shared, 30 * 1990);
+  EXPECT_LE(shared, 30 * 2000);
 }
 
 // An RK4 stage can touch the wall where no sample does: at a turning point just short of the wall,
@@ -480,17 +488,63 @@ TEST(BatchEngine, AStageTouchingTheWallBetweenSamplesEndsTheSharedStart) {
                               "did not reach the case it is about";
 }
 
+// Lanes freed by diverging runs take runs of a group from their shared start in the middle of a
+// call: every run still gets each of its samples once, in order, with the Simulator's bits.
+TEST(BatchEngine, RunsTakenFromASharedStartWhereOthersDivergedMatchTheSimulator) {
+  std::vector<Scenario> runs;
+  for (int i = 0; i < 8; ++i) {  // the runaway case of the divergence test: gone by t = 0.45 s
+    Scenario sc = builtinScenario("paper");
+    sc.trajectory.x0 = 0.195;
+    sc.impedance.mt.setConstant(1e-3);
+    sc.impedance.dt.setConstant(0.0);
+    sc.wall.ke = 1e6 * (1.0 + 0.01 * i);
+    sc.sim.step = 2e-4;
+    sc.control.kp = 400, sc.control.kv = 40;
+    sc.sim.duration = 0.5;
+    sc.description = "runaway " + std::to_string(i);
+    runs.push_back(sc);
+  }
+  for (Scenario& sc : contactGroup(40)) {
+    sc.sim.duration = 1.2;  // longer than the runaways: some start after they diverged
+    runs.push_back(sc);
+  }
+  std::vector<std::vector<long>> steps(runs.size());
+  long shared = 0;
+  BatchOptions opts;
+  opts.on_sample = [&](std::size_t run, const BatchSample& s) {
+    steps[run].push_back(s.metric.step);
+  };
+  opts.shared_steps = &shared;
+  const std::vector<RunMetrics> m = runBatch(runs, opts);
+  EXPECT_GE(shared, 40 * 1990);
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    SCOPED_TRACE(runs[r].description);
+    if (r < 8) {
+      EXPECT_EQ(m[r].status, RunStatus::kDiverged);
+    } else {
+      ASSERT_EQ(long(steps[r].size()), stepCount(runs[r].sim.duration, runs[r].sim.step) + 1);
+    }
+    for (std::size_t k = 0; k < steps[r].size(); ++k) ASSERT_EQ(steps[r][k], long(k));
+  }
+  expectMatchesSimulatorAll(runs, "runaways and a group");
+}
+
 // Through a kept prefix (a sweep's chunks): the same bits as each run alone (a group of one, so
 // nothing shared), for the call that computes the prefix and for a later call of a few runs that
 // only takes it.
 TEST(BatchEngine, AKeptSharedStartGivesTheBitsOfEachRunAlone) {
   const std::vector<Scenario> runs = contactGroup(32);
   const std::shared_ptr<PrefixCache> cache = makePrefixCache();
+  long shared = 0;
   BatchOptions opts;
   opts.prefixes = cache.get();
+  opts.shared_steps = &shared;
   const std::vector<RunMetrics> first = runBatch(runs, opts);
+  EXPECT_GE(shared, 32 * 1990);
   const std::vector<Scenario> few(runs.begin(), runs.begin() + 5);
+  shared = 0;
   const std::vector<RunMetrics> later = runBatch(few, opts);
+  EXPECT_GE(shared, 5 * 1990);  // five runs alone take the kept start
   for (std::size_t i = 0; i < runs.size(); ++i) {
     SCOPED_TRACE(runs[i].description);
     const RunMetrics alone = runBatch({runs[i]}).front();

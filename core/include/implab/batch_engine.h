@@ -48,6 +48,9 @@ struct BatchOptions {
   std::function<void(std::size_t run, const BatchSample&)> on_sample;
   bool metrics = true;  // false: no MetricsAccumulator, only status and message are filled in
   PrefixCache* prefixes = nullptr;  // shared starts kept across calls (not with on_sample)
+  // When set, the steps this call's runs took from shared starts instead of computing them are
+  // added to it.
+  long* shared_steps = nullptr;
 };
 std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchOptions& opts);
 

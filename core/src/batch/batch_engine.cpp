@@ -179,13 +179,15 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchO
     if (g && g->prefix && g->prefix->k > 0) {
       // From the group's last shared step: sample k comes from call calls + (k − prefix.k).
       loadPrefix(a, lane, *g->prefix);
+      if (opts.shared_steps) *opts.shared_steps += g->prefix->k;
       end_calls[lane] = calls + stepCount(sc.sim.duration, sc.sim.step) - g->prefix->k;
       if (opts.on_sample)
         for (const BatchSample& s : g->samples) opts.on_sample(r, s);
     }
     ++next, ++busy;
   };
-  auto finish = [&](std::size_t lane, RunStatus status, std::string message) {
+  // The lane's run ends: its metrics are written and the lane holds no run until take().
+  auto complete = [&](std::size_t lane, RunStatus status, std::string message) {
     RunMetrics& m = out[static_cast<std::size_t>(run_of[lane])];
     if (opts.metrics) {
       acc[lane]->restore(laneMetricsState(a, lane));
@@ -195,8 +197,11 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchO
       m.message = std::move(message);
     }
     --busy;
-    take(lane);
+    run_of[lane] = -1;
+    end_calls[lane] = std::numeric_limits<long>::max();
+    clearLane(a, lane);
   };
+  std::vector<std::size_t> diverged;
   auto soonest = [&] { return *std::min_element(end_calls.begin(), end_calls.end()); };
   // Padding lanes hold a finite copy of the first run, inactive.
   for (std::size_t lane = 0; lane < kLanes; ++lane) {
@@ -206,9 +211,10 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchO
   for (std::size_t lane = 0; lane < kLanes; ++lane) take(lane);
   long next_end = soonest();
   // Each step: the kernel evaluates every lane (SIMD); a lane the kernel flags suspect gets the
-  // Simulator's divergence check (the diverged sample is not fed, as in runToEnd, and the lane
-  // takes its next run at once, fresh, so that the metrics pass skips it); the metrics pass feeds
-  // the sample to every other lane (SIMD); lanes at their last sample finish.
+  // Simulator's divergence check (the diverged sample is not fed, as in runToEnd: the lane is
+  // cleared, so that the metrics pass skips it); the metrics pass feeds the sample to every other
+  // lane (SIMD); then the lanes whose run diverged or took its last sample take their next run,
+  // after the pass (a run taken from a shared start holds a sample already fed).
   while (busy > 0) {
     const bool suspect = stepLanes(a);
     ++calls;
@@ -218,9 +224,10 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchO
         const MetricSample m = metricSampleOf(a, lane);
         const BatchSample s = batchSampleOf(a, lane, m);
         std::string message = divergenceMessage(m.t, s.joints, s.e, s.u, m.f);
-        if (!message.empty()) finish(lane, RunStatus::kDiverged, std::move(message));
+        if (message.empty()) continue;
+        complete(lane, RunStatus::kDiverged, std::move(message));
+        diverged.push_back(lane);
       }
-      next_end = soonest();
     }
     if (opts.metrics) feedLaneMetrics(a);
     if (opts.on_sample) {
@@ -229,9 +236,15 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchO
           opts.on_sample(static_cast<std::size_t>(run_of[lane]),
                          batchSampleOf(a, lane, metricSampleOf(a, lane)));
     }
+    for (std::size_t lane : diverged) take(lane);
+    if (!diverged.empty()) next_end = soonest();
+    diverged.clear();
     if (calls == next_end) {
-      for (std::size_t lane = 0; lane < kLanes; ++lane)
-        if (end_calls[lane] == calls) finish(lane, RunStatus::kOk, {});
+      for (std::size_t lane = 0; lane < kLanes; ++lane) {
+        if (end_calls[lane] != calls) continue;
+        complete(lane, RunStatus::kOk, {});
+        take(lane);
+      }
       next_end = soonest();
     }
   }
