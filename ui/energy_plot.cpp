@@ -304,15 +304,13 @@ void EnergyPlot::refreshCharts(int only) {
 void EnergyPlot::bucket(const std::deque<Point>& pts, double t0, double t1, const bool* wanted,
                         QList<QPointF>* out, double* lo, double* hi, std::vector<Span>* flagged) {
   const double width = (t1 - t0) / kPlotBuckets;
-  const auto time = [](const Point& p) { return p.t; };
-  const auto first = std::lower_bound(pts.begin(), pts.end(), t0,
-                                      [](const Point& p, double t) { return p.t < t; });
-  forEachBucket(first, pts.end(), t0, width, time, [&](auto begin, auto end) {
+  const auto first = firstAtOrAfter(pts, t0);
+  forEachBucket(first, pts.end(), t0, width, pointTime, [&](auto begin, auto end) {
     if (begin->t > t1) return false;
     for (int i = 0; i < kCurves; ++i)
       if (wanted[i])
         appendMinMax(
-            begin, end, time, [i](const Point& p) { return p.v[i]; }, &out[i], &lo[i], &hi[i]);
+            begin, end, pointTime, [i](const Point& p) { return p.v[i]; }, &out[i], &lo[i], &hi[i]);
     for (auto p = begin; flagged && p != end; ++p) {
       if (!p->nonpassive) continue;
       if (!flagged->empty() && p->t - flagged->back().b <= 2 * width)

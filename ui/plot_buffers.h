@@ -83,6 +83,21 @@ std::pair<double, double> shownSpan(const std::deque<Point>& pts, bool whole_run
   return {t0, std::max(t1, t0 + 1e-3)};
 }
 
+// A buffered point's time [s] (every point type here has its time in `t`).
+inline constexpr auto pointTime = [](const auto& p) { return p.t; };
+
+// The first point of the time-ordered pts at or after t, and the first after t.
+template <class Points>
+auto firstAtOrAfter(const Points& pts, double t) {
+  return std::lower_bound(pts.begin(), pts.end(), t,
+                          [](const auto& p, double x) { return p.t < x; });
+}
+template <class Points>
+auto firstAfter(const Points& pts, double t) {
+  return std::upper_bound(pts.begin(), pts.end(), t,
+                          [](double x, const auto& p) { return x < p.t; });
+}
+
 // The time-ordered elements [first, last) in buckets of equal time `width` counted from t0: a
 // bucket runs from its first element to the last one before the next multiple of width beyond it,
 // and holds at least one element whatever the round-off at its edge. fn(begin, end) is called for

@@ -26,10 +26,6 @@
 
 namespace implab::ui {
 
-namespace {
-const auto pointTime = [](const auto& p) { return p.t; };  // a buffered point's time [s]
-}  // namespace
-
 PlotPanel::PlotPanel(const Options& opts, QWidget* parent) : QWidget(parent), opts_(opts) {
   auto* root = new QVBoxLayout(this);
   root->setContentsMargins(0, 0, 0, 0);
@@ -248,8 +244,7 @@ void PlotPanel::fillPrevious(double t0, double t1, int only) {
     if (kind_only >= 0 && tr.kind != kind_only) continue;
     QList<QPointF> out;
     double lo = 1e300, hi = -1e300;
-    const auto first = std::lower_bound(previous.begin(), previous.end(), t0,
-                                        [](const Point& p, double t) { return p.t < t; });
+    const auto first = firstAtOrAfter(previous, t0);
     forEachBucket(
         first, previous.end(), t0, (t1 - t0) / kPlotBuckets, pointTime, [&](auto begin, auto end) {
           if (begin->t > t1) return false;
@@ -279,8 +274,7 @@ void PlotPanel::placeCursor(int c) {
 void PlotPanel::fill(const std::deque<Point>& pts, double t0, double t1, int only) {
   const int kind_only = only < 0 ? -1 : chart_kind_[only];
   // From the first point at or after t0 to the last, min/max per bucket (plot_buffers.h).
-  const auto first = std::lower_bound(pts.begin(), pts.end(), t0,
-                                      [](const Point& p, double t) { return p.t < t; });
+  const auto first = firstAtOrAfter(pts, t0);
   const double k_series = seriesStiffness(sc_);
   const bool predict = sc_.wall.enabled && sc_.impedance.enabled;
 
@@ -526,14 +520,10 @@ void PlotPanel::hideMarkers() {
 // Each visible kept run over [t0, t1], min/max per bucket like the live series; the Y axes grow
 // to show them whole.
 void PlotPanel::fillKept(double t0, double t1, int only) {
-  const auto time = [](const OverlayPoint& p) { return p.t; };
   for (const Kept& k : kept_) {
     if (!k.trace.visible || !k.trace.points) continue;
     const std::vector<OverlayPoint>& pts = *k.trace.points;
-    const auto first = std::lower_bound(pts.begin(), pts.end(), t0,
-                                        [](const OverlayPoint& p, double t) { return p.t < t; });
-    const auto last = std::upper_bound(first, pts.end(), t1,
-                                       [](double t, const OverlayPoint& p) { return t < p.t; });
+    const auto first = firstAtOrAfter(pts, t0), last = firstAfter(pts, t1);
     for (int c = 0; c < charts_.size() && c < k.series.size(); ++c) {
       if (only >= 0 && only != c) continue;
       const int kind = chart_kind_[c];
@@ -542,10 +532,11 @@ void PlotPanel::fillKept(double t0, double t1, int only) {
       };
       QList<QPointF> out;
       double lo = 1e300, hi = -1e300;
-      forEachBucket(first, last, t0, (t1 - t0) / kPlotBuckets, time, [&](auto begin, auto end) {
-        appendMinMax(begin, end, time, value, &out, &lo, &hi);
-        return true;
-      });
+      forEachBucket(first, last, t0, (t1 - t0) / kPlotBuckets, pointTime,
+                    [&](auto begin, auto end) {
+                      appendMinMax(begin, end, pointTime, value, &out, &lo, &hi);
+                      return true;
+                    });
       k.series[c]->replace(out);
       if (!out.isEmpty()) widenToShow(axisOf(charts_[c], Qt::Vertical), lo, hi);
     }
