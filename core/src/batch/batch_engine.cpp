@@ -168,9 +168,10 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchO
     }
     const std::size_t r = lane_runs[next];
     const Scenario& sc = runs[r];
+    const long n = stepCount(sc.sim.duration, sc.sim.step);
     loadLane(a, lane, sc);
     run_of[lane] = static_cast<long>(r);
-    end_calls[lane] = calls + stepCount(sc.sim.duration, sc.sim.step) + 1;
+    end_calls[lane] = calls + n + 1;
     if (opts.metrics) {
       acc[lane].emplace(sc);
       loadLaneMetrics(a, lane, *acc[lane]);
@@ -180,7 +181,7 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchO
       // From the group's last shared step: sample k comes from call calls + (k − prefix.k).
       loadPrefix(a, lane, *g->prefix);
       if (opts.shared_steps) *opts.shared_steps += g->prefix->k;
-      end_calls[lane] = calls + stepCount(sc.sim.duration, sc.sim.step) - g->prefix->k;
+      end_calls[lane] = calls + n - g->prefix->k;
       if (opts.on_sample)
         for (const BatchSample& s : g->samples) opts.on_sample(r, s);
     }
@@ -203,11 +204,7 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchO
   };
   std::vector<std::size_t> diverged;
   auto soonest = [&] { return *std::min_element(end_calls.begin(), end_calls.end()); };
-  // Padding lanes hold a finite copy of the first run, inactive.
-  for (std::size_t lane = 0; lane < kLanes; ++lane) {
-    loadLane(a, lane, runs[lane_runs.front()]);
-    clearLane(a, lane);
-  }
+  padLanes(a, runs[lane_runs.front()]);
   for (std::size_t lane = 0; lane < kLanes; ++lane) take(lane);
   long next_end = soonest();
   // Each step: the kernel evaluates every lane (SIMD); a lane the kernel flags suspect gets the

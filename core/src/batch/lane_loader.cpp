@@ -59,4 +59,11 @@ void clearLane(LaneArrays& a, std::size_t lane) {
     a.at(f, lane) = 0.0;
 }
 
+void padLanes(LaneArrays& a, const Scenario& sc) {
+  for (std::size_t lane = 0; lane < LaneArrays::kLanes; ++lane) {
+    loadLane(a, lane, sc);
+    clearLane(a, lane);
+  }
+}
+
 }  // namespace implab::batch

@@ -13,5 +13,7 @@ namespace implab::batch {
 void loadLane(LaneArrays& a, std::size_t lane, const Scenario& sc);
 // The lane stops taking part: inactive, with a finite state so that it costs nothing odd.
 void clearLane(LaneArrays& a, std::size_t lane);
+// Every lane inactive, holding a finite copy of sc (padding, before lanes take their runs).
+void padLanes(LaneArrays& a, const Scenario& sc);
 
 }  // namespace implab::batch

@@ -71,11 +71,7 @@ SharedPrefix sharedPrefix(const Scenario& sc, long n, bool metrics,
   SharedPrefix prefix;
   const auto lanes = std::make_unique<LaneArrays>();  // 24 KB: not on the thread's stack
   LaneArrays& a = *lanes;
-  // Lane 0 runs; the others are padding, as in the engine.
-  for (std::size_t lane = 0; lane < LaneArrays::kLanes; ++lane) {
-    loadLane(a, lane, sc);
-    clearLane(a, lane);
-  }
+  padLanes(a, sc);  // lane 0 runs; the others are padding, as in the engine
   loadLane(a, 0, sc);
   if (metrics) loadLaneMetrics(a, 0, MetricsAccumulator(sc));
   for (long k = 0; k < n; ++k) {  // stepLanes evaluates step k (k = 0: the fresh lane)
