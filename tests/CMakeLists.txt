@@ -11,11 +11,23 @@ if(IMPLAB_TESTS_WITHOUT_LTO)
   add_link_options($<$<CONFIG:Release,RelWithDebInfo>:-fno-lto>)
 endif()
 
+# The core test programs all parse GoogleTest, Eigen and the core's own headers. Those are
+# compiled once, into a precompiled header that every core test program reuses (REUSE_FROM an
+# OBJECT library: CMake 3.25 cannot reuse one from an executable). It takes about a quarter off
+# these programs' build. ccache caches compilations through it only with its pch_defines and
+# time_macros sloppiness (.ci/run sets it); without, it compiles them, uncached.
+add_library(implab_core_test_pch OBJECT support/core_test_pch.cpp)
+target_link_libraries(implab_core_test_pch PRIVATE implab_core GTest::gtest implab_warnings)
+target_include_directories(implab_core_test_pch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_precompile_headers(implab_core_test_pch PRIVATE <gtest/gtest.h> <Eigen/Core> <cmath>
+  <string> <vector> <algorithm> "${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.h")
+
 # One test program per unit, mirroring core/src; gtest_discover_tests registers each TEST with CTest.
 function(implab_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE implab_core GTest::gtest GTest::gtest_main implab_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_precompile_headers(${name} REUSE_FROM implab_core_test_pch)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 endfunction()
 
