@@ -13,9 +13,10 @@ endif()
 
 # The core test programs all parse GoogleTest, Eigen and the core's own headers. Those are
 # compiled once, into a precompiled header that every core test program reuses (REUSE_FROM an
-# OBJECT library: CMake 3.25 cannot reuse one from an executable). It takes about a quarter off
-# these programs' build. ccache caches compilations through it only with its pch_defines and
-# time_macros sloppiness (.ci/run sets it); without, it compiles them, uncached.
+# OBJECT library: CMake 3.25 cannot reuse one from an executable). Measured side by side (Qt-free,
+# no ccache) it took their build from 174 s to 158 s. ccache caches compilations through it only
+# with its pch_defines and time_macros sloppiness, and shares them between build folders only with
+# a base folder (.ci/run sets both); without, it compiles them, uncached.
 add_library(implab_core_test_pch OBJECT support/core_test_pch.cpp)
 target_link_libraries(implab_core_test_pch PRIVATE implab_core GTest::gtest implab_warnings)
 target_include_directories(implab_core_test_pch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
