@@ -72,7 +72,10 @@ add_subdirectory(core)
 if(IMPLAB_BUILD_UI)
   add_subdirectory(ui)
 endif()
-add_subdirectory(app)
+# The programs need the whole core; the fuzz tree builds only its targets' part (core/CMakeLists.txt).
+if(NOT IMPLAB_FUZZ)
+  add_subdirectory(app)
+endif()
 include(cmake/packaging.cmake)
 
 include(CTest)

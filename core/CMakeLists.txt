@@ -13,54 +13,64 @@ endforeach()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${scenario_files})
 configure_file(src/builtin_scenarios.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp @ONLY)
 
-add_library(implab_core STATIC
-  src/timeline/event.cpp
-  src/timeline/history.cpp
+# The simulation of one scenario: the model, the plants, the run loop and what a scenario's text
+# and a run need (its metrics, events and kept-run records). The fuzz targets link only these.
+set(implab_core_run_sources
+  src/analytic_plant.cpp
+  src/arm_model.cpp
+  src/box2d_plant.cpp
+  src/computed_torque.cpp
+  src/energy/energy.cpp
+  src/environment.cpp
+  src/impedance_filter.cpp
+  src/inverse_kinematics.cpp
   src/kept/kept_runs.cpp
   src/live/live_policy.cpp
   src/live/live_ramp.cpp
-  src/analytic_plant.cpp
-  src/arm_model.cpp
+  src/math/reproducible_math.cpp
+  src/measure/force_probe.cpp
+  src/plant.cpp
+  src/plant_factory.cpp
+  src/run.cpp
+  src/scenario.cpp
+  src/scenario_io.cpp
+  src/simulator.cpp
+  src/sweep/metrics.cpp
+  src/timeline/event.cpp
+  src/trajectory.cpp
+  src/wall.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
+# What is built on runs: the batch engine and sweeps, the live runner and the timeline's history,
+# comparisons, measurements, video and the files they write.
+set(implab_core_tool_sources
   src/atomic_file.cpp
   src/batch/batch_engine.cpp
   src/batch/lane_kernel.cpp
   src/batch/lane_loader.cpp
   src/batch/lane_metrics.cpp
   src/batch/shared_prefix.cpp
-  src/box2d_plant.cpp
-  src/computed_torque.cpp
-  src/environment.cpp
-  src/impedance_filter.cpp
-  src/inverse_kinematics.cpp
-  src/math/reproducible_math.cpp
-  src/plant.cpp
-  src/plant_factory.cpp
-  src/run.cpp
-  src/run_log.cpp
-  src/scenario.cpp
-  src/scenario_io.cpp
-  src/sim_runner.cpp
-  src/simulator.cpp
-  src/stability.cpp
-  src/sweep/stability_map.cpp
-  src/sweep/sweep_job.cpp
-  src/sweep/metrics.cpp
-  src/sweep/run_sweep.cpp
-  src/sweep/sweep_csv.cpp
-  src/sweep/sweep_merge.cpp
-  src/sweep/sweep_spec.cpp
-  src/trajectory.cpp
-  src/wall.cpp
-  src/compare/reference_curve.cpp
   src/compare/reference_comparison.cpp
-  src/energy/energy.cpp
-  src/measure/force_probe.cpp
+  src/compare/reference_curve.cpp
   src/measure/impedance_fit.cpp
   src/measure/impedance_measurement.cpp
   src/measure/measurement_record.cpp
+  src/run_log.cpp
+  src/sim_runner.cpp
+  src/stability.cpp
+  src/sweep/run_sweep.cpp
+  src/sweep/stability_map.cpp
+  src/sweep/sweep_csv.cpp
+  src/sweep/sweep_job.cpp
+  src/sweep/sweep_merge.cpp
+  src/sweep/sweep_spec.cpp
+  src/timeline/history.cpp
   src/video/ffmpeg_encoder.cpp
-  src/video/video_settings.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
+  src/video/video_settings.cpp)
+# The fuzz build (its own tree, the fuzz preset) compiles, instrumented, only what its targets link.
+if(IMPLAB_FUZZ)
+  set(implab_core_tool_sources "")
+endif()
+add_library(implab_core STATIC ${implab_core_run_sources} ${implab_core_tool_sources})
 target_include_directories(implab_core PUBLIC include PRIVATE src)
 # The batch engine's SIMD kernel (src/batch/lane_kernel.cpp): Highway compiles it once per x86
 # target and dispatches at run time (no -march in the shipped binary). It gives the Simulator's
