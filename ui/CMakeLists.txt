@@ -39,7 +39,11 @@ target_include_directories(implab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(implab_ui PUBLIC implab_core Qt6::Widgets Qt6::Charts Qt6::Svg
   PRIVATE implab_warnings)
 set_target_properties(implab_ui PROPERTIES AUTOMOC ON)
-implab_fat_lto_objects(implab_ui)  # ui_test links its ordinary code, impedance-lab its LTO form
+# No LTO for the widgets: they call the core for what takes time (the simulation runs in core's
+# SimRunner), so link-time inlining across them buys nothing, while their LTO form doubled their
+# compile and most of the programs' LTO links. The core keeps it (top CMakeLists.txt).
+set_target_properties(implab_ui PROPERTIES INTERPROCEDURAL_OPTIMIZATION_RELEASE OFF
+  INTERPROCEDURAL_OPTIMIZATION_RELWITHDEBINFO OFF)
 # The Qt and Eigen headers nearly every widget includes, compiled once per build instead of once per
 # file: they are most of a widget's compile time (and CI builds the widgets three times).
 set(IMPLAB_UI_COMMON_HEADERS
