@@ -21,8 +21,8 @@ if(implab_ipo_ok AND IMPLAB_LTO)
   set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELWITHDEBINFO ON)
 endif()
 # With GCC the test programs link without LTO (tests/CMakeLists.txt): an LTO link re-optimises the
-# whole library for each of some 30 programs, most of a build's time. So the libraries they link
-# carry ordinary code beside their LTO form (GCC's fat LTO objects): the programs we ship and the
+# whole library for each of some 30 programs, most of a build's time. So the core library carries
+# ordinary code beside its LTO form (GCC's fat LTO objects): the programs we ship and the
 # benchmarks take the LTO form, the tests the ordinary code, compiled from the same sources with
 # the same flags (-ffp-contract=off, no fast-math: the same bits either way). Other compilers keep
 # LTO for the tests too.

@@ -40,8 +40,9 @@ target_link_libraries(implab_ui PUBLIC implab_core Qt6::Widgets Qt6::Charts Qt6:
   PRIVATE implab_warnings)
 set_target_properties(implab_ui PROPERTIES AUTOMOC ON)
 # No LTO for the widgets: they call the core for what takes time (the simulation runs in core's
-# SimRunner), so link-time inlining across them buys nothing, while their LTO form doubled their
-# compile and most of the programs' LTO links. The core keeps it (top CMakeLists.txt).
+# SimRunner), so link-time inlining across them buys nothing, while their LTO form made the
+# programs' LTO links longer. Measured from a cold cache: the GUI's link 37.5 s -> 21.7 s, the
+# CLI's 38.0 s -> 28.6 s, the widgets' own compile about 5% shorter. The core keeps LTO.
 set_target_properties(implab_ui PROPERTIES INTERPROCEDURAL_OPTIMIZATION_RELEASE OFF
   INTERPROCEDURAL_OPTIMIZATION_RELWITHDEBINFO OFF)
 # The Qt and Eigen headers nearly every widget includes, compiled once per build instead of once per
