@@ -16,13 +16,6 @@ constexpr double kPickPixels = 8.0;
 
 QPointF qp(const Eigen::Vector2d& v) { return {v(0), v(1)}; }
 
-double niceStep(double raw) {  // 1, 2, 5 × 10^k at or above raw
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * p >= raw) return m * p;
-  return 10 * p;
-}
-
 }  // namespace
 
 ViewPalette ViewPalette::light() {

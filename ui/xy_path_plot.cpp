@@ -31,14 +31,6 @@ QString reachLabel(const QList<double>& radii) {
 
 double distance(QPointF a, QPointF b) { return std::hypot(a.x() - b.x(), a.y() - b.y()); }
 
-// A round step (1, 2, 5 × 10^k) of at least `raw`.
-double niceStep(double raw) {
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0})
-    if (m * p >= raw) return m * p;
-  return 10 * p;
-}
-
 // The part of a convex polygon where n·(p − p0) <= 0 (Sutherland–Hodgman, one edge).
 QPolygonF clipBehind(const QPolygonF& poly, QPointF p0, QPointF n) {
   auto side = [&](QPointF p) { return n.x() * (p.x() - p0.x()) + n.y() * (p.y() - p0.y()); };

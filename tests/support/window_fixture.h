@@ -4,9 +4,12 @@
 
 #include <QApplication>
 #include <QElapsedTimer>
+#include <QFile>
 #include <QThread>
+#include <cstdlib>
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "implab/scenario_io.h"
 #include "main_window.h"
@@ -44,6 +47,28 @@ inline void settle(MainWindow& w) {
   w.runner().sync();
   w.runner().sync();
   w.tick();
+}
+
+// Runs n steps of the simulation and settles.
+inline void steps(MainWindow& w, long n) {
+  w.runner().stepBy(n);
+  settle(w);
+}
+
+// Runs the command-line program (IMPLAB_CLI, set by the test target) with args; its exit code, or
+// −1 when it did not exit normally.
+inline int runCli(const std::string& args) {
+  std::string cmd(IMPLAB_CLI);
+  cmd += ' ';
+  cmd += args;
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+// A file's bytes (empty when it cannot be read).
+inline QByteArray readAll(const QString& path) {
+  QFile f(path);
+  return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
 }
 
 }  // namespace implab::ui::test

@@ -27,12 +27,8 @@ namespace implab::ui {
 namespace {
 
 using test::settle;
+using test::steps;
 using Curve = EnergyPlot::Curve;
-
-void steps(MainWindow& w, long n) {
-  w.runner().stepBy(n);
-  settle(w);
-}
 
 // The figure a curve must show for a row, read from the row's own fields (the plot keeps floats).
 double exact(Curve c, const Snapshot& s, double e0);

@@ -22,12 +22,8 @@
 namespace implab::ui {
 namespace {
 
+using test::readAll;
 using test::waitUntil;
-
-QByteArray readAll(const QString& path) {
-  QFile f(path);
-  return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
-}
 
 // Short probes: the test stays quick under the sanitizers.
 MeasureOptions shortProbe(int axis, ProbeKind kind) {

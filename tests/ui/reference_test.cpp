@@ -27,15 +27,11 @@ namespace implab::ui {
 namespace {
 
 using test::settle;
+using test::steps;
 
 constexpr double kTol = 1e-12;
 constexpr double kOffset = 0.001;  // x_ref = x + 1 mm [m]
 constexpr double kSlope = 0.002;   // y_ref = y + 0.002·t [m/s]
-
-void steps(MainWindow& w, long n) {
-  w.runner().stepBy(n);
-  settle(w);
-}
 
 // The paper scenario's rows from a headless run, one per millisecond, to t_end.
 std::vector<Snapshot> headlessRows(double t_end) {

@@ -30,7 +30,7 @@ namespace implab::ui {
 namespace {
 
 // A sweep may take a while under the sanitizers.
-bool waitUntil(const std::function<bool()>& pred, int timeout_ms = 60000) {
+bool waitLong(const std::function<bool()>& pred, int timeout_ms = 60000) {
   return test::waitUntil(pred, timeout_ms);
 }
 
@@ -53,7 +53,7 @@ void smallSweep(SweepPanel& p) {
 // Starts the panel's sweep and waits until every row has arrived.
 testing::AssertionResult runToEnd(SweepPanel& p) {
   if (!p.startSweep()) return testing::AssertionFailure() << "the sweep did not start";
-  if (!waitUntil([&] { return !p.running(); })) return testing::AssertionFailure() << "timed out";
+  if (!waitLong([&] { return !p.running(); })) return testing::AssertionFailure() << "timed out";
   p.poll();
   return testing::AssertionSuccess();
 }
@@ -151,7 +151,7 @@ TEST(SweepPanel, CancelStopsALongSweepSoon) {
   ASSERT_TRUE(p.running());
   p.cancelSweep();
   // A liveness bound, not a speed figure: one chunk in flight per worker at most.
-  ASSERT_TRUE(waitUntil([&] { return !p.running(); }, 60000));
+  ASSERT_TRUE(waitLong([&] { return !p.running(); }, 60000));
   p.poll();
   long done = 0;
   for (const auto& r : p.rows()) done += r.has_value();
@@ -181,22 +181,18 @@ TEST(SweepPanel, FigureExportsDecode) {
   EXPECT_TRUE(svg.isValid());
 }
 
-int cli(const std::string& args) {
-  const int rc = std::system((std::string(IMPLAB_CLI) + " " + args).c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
 TEST(SweepPlot, HeatmapAndLineAreDrawnAtTheirSize) {
   QTemporaryDir dir;
   const std::string d = dir.path().toStdString();
   ASSERT_EQ(
-      cli("sweep -q --duration 0.2 --grid impedance.kt=log:30:300:3 --grid wall.ke=1000:5000:2"
+      test::runCli(
+          "sweep -q --duration 0.2 --grid impedance.kt=log:30:300:3 --grid wall.ke=1000:5000:2"
           " --out " +
           d + "/two.csv --plot " + d + "/two.png --map peak_force_n"),
       0);
   EXPECT_EQ(QImage(dir.filePath("two.png")).size(), QSize(1100, 900));
-  ASSERT_EQ(cli("sweep -q --duration 0.2 --grid impedance.kt=30:300:4 --out " + d +
-                "/one.csv --plot " + d + "/one.svg --map final_force_n"),
+  ASSERT_EQ(test::runCli("sweep -q --duration 0.2 --grid impedance.kt=30:300:4 --out " + d +
+                         "/one.csv --plot " + d + "/one.svg --map final_force_n"),
             0);
   EXPECT_TRUE(QSvgRenderer(dir.filePath("one.svg")).isValid());
 }
@@ -206,17 +202,17 @@ TEST(SweepPlot, MapsItCannotDrawAreRefusedBeforeAnythingRuns) {
   const std::string d = dir.path().toStdString();
   const std::string three =
       " --grid impedance.kt=30:300:2 --grid wall.ke=1000:5000:2 --grid impedance.dt=1:5:2";
-  EXPECT_EQ(cli("sweep -q --duration 0.2" + three + " --out " + d + "/a.csv --plot " + d +
-                "/a.png --map peak_force_n 2>/dev/null"),
+  EXPECT_EQ(test::runCli("sweep -q --duration 0.2" + three + " --out " + d + "/a.csv --plot " + d +
+                         "/a.png --map peak_force_n 2>/dev/null"),
             2);
-  EXPECT_EQ(cli("sweep -q --duration 0.2 --grid impedance.kt=30:300:2 --random 5 --out " + d +
-                "/b.csv --plot " + d + "/b.png --map peak_force_n 2>/dev/null"),
+  EXPECT_EQ(test::runCli("sweep -q --duration 0.2 --grid impedance.kt=30:300:2 --random 5 --out " +
+                         d + "/b.csv --plot " + d + "/b.png --map peak_force_n 2>/dev/null"),
             2);
-  EXPECT_EQ(cli("sweep -q --duration 0.2 --grid impedance.kt=30:300:2 --out " + d +
-                "/c.csv --plot " + d + "/c.png --map no_such_metric 2>/dev/null"),
+  EXPECT_EQ(test::runCli("sweep -q --duration 0.2 --grid impedance.kt=30:300:2 --out " + d +
+                         "/c.csv --plot " + d + "/c.png --map no_such_metric 2>/dev/null"),
             2);
-  EXPECT_EQ(cli("sweep -q --duration 0.2 --grid impedance.kt=30:300:2 --out " + d +
-                "/e.csv --plot " + d + "/e.jpg --map peak_force_n 2>/dev/null"),
+  EXPECT_EQ(test::runCli("sweep -q --duration 0.2 --grid impedance.kt=30:300:2 --out " + d +
+                         "/e.csv --plot " + d + "/e.jpg --map peak_force_n 2>/dev/null"),
             2);
   EXPECT_TRUE(QDir(dir.path()).entryList(QDir::Files).isEmpty()) << "nothing may be written";
 }

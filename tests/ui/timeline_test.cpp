@@ -31,27 +31,15 @@
 namespace implab::ui {
 namespace {
 
+using test::readAll;
+using test::runCli;
 using test::settle;
+using test::steps;
 
-std::unique_ptr<MainWindow> makeWindow() { return test::makeWindow(/*paused=*/true); }
-
-void steps(MainWindow& w, long n) {
-  w.runner().stepBy(n);
-  settle(w);
-}
-
-QByteArray readAll(const QString& path) {
-  QFile f(path);
-  return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
-}
-
-int runCli(const std::string& args) {
-  const std::string cmd = std::string(IMPLAB_CLI) + " run -q " + args;
-  return WEXITSTATUS(std::system(cmd.c_str()));
-}
+std::unique_ptr<MainWindow> makePausedWindow() { return test::makeWindow(/*paused=*/true); }
 
 TEST(Timeline, GuiExperimentReplaysByteForByteFromItsRecord) {
-  auto w = makeWindow();
+  auto w = makePausedWindow();
   steps(*w, 20000);  // 2 s
   LabeledSlider* kt = w->parameters()->kt();
   kt->slider()->setValue(kt->slider()->value() + 80);  // a slider move, as a drag does
@@ -105,7 +93,7 @@ TEST(Timeline, GuiExperimentReplaysByteForByteFromItsRecord) {
   EXPECT_EQ(rec["events"].size(), tl.events.size());
 
   const QString again = dir.path() + "/again.csv";
-  ASSERT_EQ(runCli("--scenario " + (dir.path() + "/exp.json").toStdString() + " --csv " +
+  ASSERT_EQ(runCli("run -q --scenario " + (dir.path() + "/exp.json").toStdString() + " --csv " +
                    again.toStdString()),
             0);
   const QByteArray cli = readAll(again);
@@ -114,7 +102,7 @@ TEST(Timeline, GuiExperimentReplaysByteForByteFromItsRecord) {
 }
 
 TEST(Timeline, ScrubbingShowsThePastAndStepsBackAndForth) {
-  auto w = makeWindow();
+  auto w = makePausedWindow();
   steps(*w, 30000);
   const Snapshot at3 = w->runner().latest();
   steps(*w, 30000);
@@ -148,7 +136,7 @@ TEST(Timeline, ScrubbingShowsThePastAndStepsBackAndForth) {
 }
 
 TEST(Timeline, BranchAtSixSecondsWithKt45EqualsTheHeadlessRunWithThatEvent) {
-  auto w = makeWindow();
+  auto w = makePausedWindow();
   steps(*w, 70000);
   emit w->timelineBar()->scrubbed(60000);
   settle(*w);
@@ -162,7 +150,7 @@ TEST(Timeline, BranchAtSixSecondsWithKt45EqualsTheHeadlessRunWithThatEvent) {
 
   std::ofstream(dir.path().toStdString() + "/scripted.json")
       << R"({"sim": {"duration": 7}, "events": [{"t": 6, "set": {"impedance.kt": 45}}]})";
-  ASSERT_EQ(runCli("--scenario " + dir.path().toStdString() + "/scripted.json --csv " +
+  ASSERT_EQ(runCli("run -q --scenario " + dir.path().toStdString() + "/scripted.json --csv " +
                    dir.path().toStdString() + "/headless.csv"),
             0);
   const QByteArray gui = readAll(dir.path() + "/branch.csv");
@@ -176,7 +164,7 @@ TEST(Timeline, BranchAtSixSecondsWithKt45EqualsTheHeadlessRunWithThatEvent) {
 // A scenario file's events, opened in the desktop program, run when the run reaches them and are
 // recorded like live changes.
 TEST(Timeline, OpenedFileEventsRunWhenReached) {
-  auto w = makeWindow();
+  auto w = makePausedWindow();
   const Scenario sc = builtinScenario("paper");
   auto events =
       eventsFromJson(nlohmann::json::parse(R"([{"t": 0.5, "set": {"impedance.kt": 45}}])"), sc);

@@ -54,7 +54,7 @@ TEST(VideoExport, WritesTheChosenRangeWithRangeTimesFpsFrames) {
   ASSERT_TRUE(dlg.exportVideo()) << dlg.error().toStdString();
   EXPECT_EQ(w->runner().commandsPosted(), commands) << "the export sent commands to the live run";
   EXPECT_FALSE(w->runner().status().paused);
-  const test::Probe p = test::probeVideo(file.toStdString());
+  const implab::test::Probe p = implab::test::probeVideo(file.toStdString());
   EXPECT_EQ(p.codec, "h264");
   EXPECT_EQ(p.width, 320);
   EXPECT_EQ(p.height, 240);

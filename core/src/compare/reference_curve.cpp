@@ -12,11 +12,11 @@
 namespace implab {
 
 namespace {
-[[noreturn]] void refuse(const std::string& source, const std::string& why) {
+[[noreturn]] void refuseCurve(const std::string& source, const std::string& why) {
   throw ScenarioError("compare", "reference '" + source + "': " + why);
 }
 
-std::string_view trim(std::string_view s) {
+std::string_view trimView(std::string_view s) {
   auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '"' || c == '\''; };
   while (!s.empty() && blank(s.front())) s.remove_prefix(1);
   while (!s.empty() && blank(s.back())) s.remove_suffix(1);
@@ -34,7 +34,7 @@ std::vector<std::string_view> splitCells(std::string_view line) {
   size_t start = 0;
   for (;;) {
     const size_t comma = line.find(',', start);
-    cells.push_back(trim(line.substr(start, comma - start)));
+    cells.push_back(trimView(line.substr(start, comma - start)));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -51,7 +51,7 @@ std::vector<std::pair<int, std::string_view>> dataLines(std::string_view text) {
     if (end == std::string_view::npos) end = text.size();
     const std::string_view line = text.substr(start, end - start);
     ++number;
-    const std::string_view t = trim(line);
+    const std::string_view t = trimView(line);
     if (!t.empty() && t.front() != '#') lines.emplace_back(number, line);
     if (end == text.size()) break;
     start = end + 1;
@@ -87,17 +87,17 @@ std::vector<std::string> csvColumnNames(std::string_view text) {
 ReferenceCurve parseReferenceCsv(std::string_view text, const ReferenceColumnMap& map,
                                  const std::string& source) {
   const auto lines = dataLines(text);
-  if (lines.empty()) refuse(source, "the file is empty (a header line is needed)");
+  if (lines.empty()) refuseCurve(source, "the file is empty (a header line is needed)");
   const std::vector<std::string_view> header = splitCells(lines.front().second);
 
   int time_col = -1;
   if (!map.time.empty()) {
     time_col = findColumn(header, map.time);
-    if (time_col < 0) refuse(source, "no time column named '" + map.time + "'");
+    if (time_col < 0) refuseCurve(source, "no time column named '" + map.time + "'");
   } else {
     time_col = findColumn(header, "t");
     if (time_col < 0) time_col = findColumn(header, "time");
-    if (time_col < 0) refuse(source, "no time column (a column named t or time is needed)");
+    if (time_col < 0) refuseCurve(source, "no time column (a column named t or time is needed)");
   }
   ReferenceCurve ref;
   ref.source = source;
@@ -108,22 +108,23 @@ ReferenceCurve parseReferenceCsv(std::string_view text, const ReferenceColumnMap
     const std::string name = mapped.empty() ? refQuantityName(RefQuantity(q)) : mapped;
     const int c = findColumn(header, name);
     if (c < 0) {
-      if (!mapped.empty()) refuse(source, "no column named '" + mapped + "'");
+      if (!mapped.empty()) refuseCurve(source, "no column named '" + mapped + "'");
       continue;
     }
     ref.quantities.push_back(RefQuantity(q));
     cols.push_back(c);
   }
   if (cols.empty())
-    refuse(source, "no usable column: none of x, y, fx, fy is in the header (map them by name)");
+    refuseCurve(source,
+                "no usable column: none of x, y, fx, fy is in the header (map them by name)");
   ref.values.assign(cols.size(), {});
 
   auto number = [&](std::string_view cell, int line, std::string_view column) {
     double v = 0.0;
     const auto r = std::from_chars(cell.data(), cell.data() + cell.size(), v);
     if (r.ec != std::errc() || r.ptr != cell.data() + cell.size() || !std::isfinite(v))
-      refuse(source, "line " + std::to_string(line) + ", column " + std::string(column) + ": '" +
-                         std::string(cell) + "' is not a finite number");
+      refuseCurve(source, "line " + std::to_string(line) + ", column " + std::string(column) +
+                              ": '" + std::string(cell) + "' is not a finite number");
     return v;
   };
   const size_t needed =
@@ -132,21 +133,21 @@ ReferenceCurve parseReferenceCsv(std::string_view text, const ReferenceColumnMap
     const auto [line, textline] = lines[i];
     const std::vector<std::string_view> cells = splitCells(textline);
     if (cells.size() < needed)
-      refuse(source, "line " + std::to_string(line) + " has " + std::to_string(cells.size()) +
-                         " cells, " + std::to_string(needed) + " needed");
+      refuseCurve(source, "line " + std::to_string(line) + " has " + std::to_string(cells.size()) +
+                              " cells, " + std::to_string(needed) + " needed");
     const double t = number(cells[time_col], line, header[time_col]);
     if (!ref.t.empty() && !(t > ref.t.back())) {
       std::ostringstream os;
       os.precision(10);
       os << "time is not strictly increasing at line " << line << " (t = " << t
          << " s after t = " << ref.t.back() << " s)";
-      refuse(source, os.str());
+      refuseCurve(source, os.str());
     }
     ref.t.push_back(t);
     for (size_t c = 0; c < cols.size(); ++c)
       ref.values[c].push_back(number(cells[cols[c]], line, header[cols[c]]));
   }
-  if (ref.t.empty()) refuse(source, "no data rows after the header");
+  if (ref.t.empty()) refuseCurve(source, "no data rows after the header");
   return ref;
 }
 
@@ -164,7 +165,7 @@ void checkOverlap(const ReferenceCurve& ref, double t0, double t1) {
   std::ostringstream os;
   os << "no overlap with the run: the reference spans t = " << ref.t.front() << " to "
      << ref.t.back() << " s, the run t = " << t0 << " to " << t1 << " s";
-  refuse(ref.source, os.str());
+  refuseCurve(ref.source, os.str());
 }
 
 }  // namespace implab

@@ -10,29 +10,30 @@ namespace implab {
 
 namespace {
 
-[[noreturn]] void refuse(const std::string& field, const std::string& what) {
+[[noreturn]] void refuseKept(const std::string& field, const std::string& what) {
   throw ScenarioError(field, field + " " + what);
 }
 
 KeptRunSpec keptRunFromJson(const nlohmann::json& j, const Scenario& base,
                             const std::string& where) {
   if (!j.is_object())
-    refuse(where,
-           "must be an object such as {\"name\": \"Kt=45\", \"set\": {\"impedance.kt\": 45}}");
+    refuseKept(where,
+               "must be an object such as {\"name\": \"Kt=45\", \"set\": {\"impedance.kt\": 45}}");
   KeptRunSpec run;
   run.experiment.scenario = base;
   for (auto it = j.begin(); it != j.end(); ++it)
     if (it.key() != "name" && it.key() != "set" && it.key() != "events")
-      refuse(where + "." + it.key(), "is not a kept-run key: allowed name, set, events");
+      refuseKept(where + "." + it.key(), "is not a kept-run key: allowed name, set, events");
   if (!j.contains("name") || !j["name"].is_string() || j["name"].get<std::string>().empty())
-    refuse(where + ".name", "must be a non-empty string, got " +
-                                (j.contains("name") ? j["name"].dump() : std::string("nothing")));
+    refuseKept(where + ".name",
+               "must be a non-empty string, got " +
+                   (j.contains("name") ? j["name"].dump() : std::string("nothing")));
   run.name = j["name"].get<std::string>();
   if (j.contains("set")) {
     const nlohmann::json& set = j["set"];
     if (!set.is_object())
-      refuse(where + ".set",
-             "must be an object of parameters {\"impedance.kt\": 45}, got " + set.dump());
+      refuseKept(where + ".set",
+                 "must be an object of parameters {\"impedance.kt\": 45}, got " + set.dump());
     for (auto it = set.begin(); it != set.end(); ++it) {
       try {
         setParameter(run.experiment.scenario, it.key(), *it);
@@ -57,8 +58,8 @@ std::vector<KeptRunSpec> keptRunsFromJson(const nlohmann::json& kept, const Scen
   std::vector<KeptRunSpec> out;
   if (kept.is_null()) return out;
   if (!kept.is_array())
-    refuse("kept_runs",
-           "must be a list of kept runs [{\"name\": ..., \"set\": {...}}], got " + kept.dump());
+    refuseKept("kept_runs",
+               "must be a list of kept runs [{\"name\": ..., \"set\": {...}}], got " + kept.dump());
   for (size_t i = 0; i < kept.size(); ++i)
     out.push_back(keptRunFromJson(kept[i], base, "kept_runs[" + std::to_string(i) + "]"));
   return out;

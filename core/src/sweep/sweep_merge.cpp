@@ -13,7 +13,9 @@ namespace implab {
 
 namespace {
 
-[[noreturn]] void refuse(const std::string& msg) { throw ScenarioError("merge", "merge: " + msg); }
+[[noreturn]] void refuseMerge(const std::string& msg) {
+  throw ScenarioError("merge", "merge: " + msg);
+}
 
 // One CSV record per call (RFC 4180: a quoted field may hold line breaks), without its newline.
 bool readRecord(std::istream& in, std::string* rec) {
@@ -41,7 +43,7 @@ long runOf(const std::string& rec, const std::string& file) {
   const auto res = std::from_chars(
       rec.data(), rec.data() + (comma == std::string::npos ? rec.size() : comma), r);
   if (res.ec != std::errc() || r < 0)
-    refuse("'" + file + "': a row does not start with a run index");
+    refuseMerge("'" + file + "': a row does not start with a run index");
   return r;
 }
 
@@ -59,12 +61,12 @@ std::vector<Shard> openShards(const std::vector<std::string>& paths, std::string
     Shard s;
     s.path = p;
     s.in = std::make_unique<std::ifstream>(p, std::ios::binary);
-    if (!*s.in) refuse("cannot read '" + p + "'");
+    if (!*s.in) refuseMerge("cannot read '" + p + "'");
     std::string h;
-    if (!readRecord(*s.in, &h)) refuse("'" + p + "' is empty");
+    if (!readRecord(*s.in, &h)) refuseMerge("'" + p + "' is empty");
     if (header->empty()) *header = h;
     if (h != *header)
-      refuse("'" + p + "' has other columns than '" + paths.front() + "': not the same sweep");
+      refuseMerge("'" + p + "' has other columns than '" + paths.front() + "': not the same sweep");
     s.advance();
     shards.push_back(std::move(s));
   }
@@ -78,31 +80,32 @@ void walk(std::vector<Shard>& shards, long runs, Emit emit) {
     Shard* from = nullptr;
     for (auto& s : shards) {
       if (s.run >= 0 && s.run < r)
-        refuse("'" + s.path + "': row " + std::to_string(s.run) + " is duplicated or out of order");
+        refuseMerge("'" + s.path + "': row " + std::to_string(s.run) +
+                    " is duplicated or out of order");
       if (s.run == r) {
         if (from)
-          refuse("row " + std::to_string(r) + " is in both '" + from->path + "' and '" + s.path +
-                 "'");
+          refuseMerge("row " + std::to_string(r) + " is in both '" + from->path + "' and '" +
+                      s.path + "'");
         from = &s;
       }
     }
     if (!from)
-      refuse("row " + std::to_string(r) + " of " + std::to_string(runs) +
-             " is missing (a shard not given, or cut short?)");
+      refuseMerge("row " + std::to_string(r) + " of " + std::to_string(runs) +
+                  " is missing (a shard not given, or cut short?)");
     emit(from->head);
     from->advance();
   }
   for (auto& s : shards)
     if (s.run >= 0)
-      refuse("'" + s.path + "': row " + std::to_string(s.run) + " is beyond the sweep's " +
-             std::to_string(runs) + " runs or repeated");
+      refuseMerge("'" + s.path + "': row " + std::to_string(s.run) + " is beyond the sweep's " +
+                  std::to_string(runs) + " runs or repeated");
 }
 
 }  // namespace
 
 MergeSummary mergeSweepShards(const std::vector<std::string>& paths, const std::string& out,
                               const std::string& version) {
-  if (paths.empty()) refuse("no shard given");
+  if (paths.empty()) refuseMerge("no shard given");
   // The records: one sweep (same identity), one shard count, each shard once.
   nlohmann::ordered_json identity;
   long shard_n = 0;
@@ -113,39 +116,40 @@ MergeSummary mergeSweepShards(const std::vector<std::string>& paths, const std::
     const std::string rp = recordPathFor(p);
     std::ifstream in(rp, std::ios::binary);
     if (!in)
-      refuse("'" + p + "' has no record '" + rp + "' beside it: cannot tell which sweep it is");
+      refuseMerge("'" + p + "' has no record '" + rp +
+                  "' beside it: cannot tell which sweep it is");
     nlohmann::ordered_json rec;
     try {
       rec = nlohmann::ordered_json::parse(in);
     } catch (const std::exception& e) {
-      refuse("'" + rp + "' is not a sweep record: " + e.what());
+      refuseMerge("'" + rp + "' is not a sweep record: " + e.what());
     }
     if (!rec.contains("sweep") || !rec.contains("output") || !rec["output"].contains("shard"))
-      refuse("'" + rp + "' is not a sweep record");
+      refuseMerge("'" + rp + "' is not a sweep record");
     if (identity.is_null()) identity = rec["sweep"];
     if (rec["sweep"] != identity)
-      refuse("'" + p + "' is from another sweep than '" + paths.front() +
-             "' (base scenario, grid, random, seed or version of the columns differ)");
+      refuseMerge("'" + p + "' is from another sweep than '" + paths.front() +
+                  "' (base scenario, grid, random, seed or version of the columns differ)");
     long k = 0, n = 0;
     try {
       parseShard(rec["output"]["shard"].get<std::string>(), &k, &n);
     } catch (const std::exception&) {
-      refuse("'" + rp + "' has no valid shard K/N");
+      refuseMerge("'" + rp + "' has no valid shard K/N");
     }
     if (shard_n == 0) shard_n = n;
     if (n != shard_n)
-      refuse("'" + p + "' is shard " + std::to_string(k) + "/" + std::to_string(n) +
-             ", the others are of " + std::to_string(shard_n));
+      refuseMerge("'" + p + "' is shard " + std::to_string(k) + "/" + std::to_string(n) +
+                  ", the others are of " + std::to_string(shard_n));
     for (long s : seen)
       if (s == k)
-        refuse("shard " + std::to_string(k) + "/" + std::to_string(n) + " is given twice");
+        refuseMerge("shard " + std::to_string(k) + "/" + std::to_string(n) + " is given twice");
     seen.push_back(k);
     if (rec["output"].contains("wall_clock_s") && rec["output"]["wall_clock_s"].is_number())
       wall += rec["output"]["wall_clock_s"].get<double>();
     sources.push_back(std::filesystem::path(p).filename().string());
   }
   if (!identity.contains("runs") || !identity["runs"].is_number_integer())
-    refuse("the records do not say how many runs the sweep has");
+    refuseMerge("the records do not say how many runs the sweep has");
   const long runs = identity["runs"].get<long>();
 
   // Pass 1: check every row is there once, before anything is written.

@@ -15,53 +15,56 @@ namespace {
 
 constexpr double kAnchorLimit = 10.0;  // [m], as the wall's position
 
-std::string num(double v) {
+std::string tenDigits(double v) {
   std::ostringstream os;
   os.precision(10);
   os << v;
   return os.str();
 }
 
-[[noreturn]] void refuse(const std::string& field, const std::string& message) {
+[[noreturn]] void refuseEvent(const std::string& field, const std::string& message) {
   throw ScenarioError(field, field + ": " + message);
 }
 
 long stepOf(const nlohmann::json& j, const std::string& where, const Scenario& sc, long last) {
   const bool has_t = j.contains("t"), has_step = j.contains("step");
   if (has_t == has_step)
-    refuse(where,
-           "give the event's time as \"t\" (seconds) or \"step\" (a step index), one of them");
+    refuseEvent(where,
+                "give the event's time as \"t\" (seconds) or \"step\" (a step index), one of them");
   long k = 0;
   if (has_t) {
     const nlohmann::json& t = j["t"];
     if (!t.is_number() || !std::isfinite(t.get<double>()))
-      refuse(where + ".t", "= " + t.dump() + " is not a number of seconds");
+      refuseEvent(where + ".t", "= " + t.dump() + " is not a number of seconds");
     const double ts = t.get<double>();
     if (ts < 0.0 || ts > sc.sim.duration)
-      refuse(where + ".t", "= " + num(ts) + " s is outside the run: allowed 0 to sim.duration = " +
-                               num(sc.sim.duration) + " s");
+      refuseEvent(where + ".t", "= " + tenDigits(ts) +
+                                    " s is outside the run: allowed 0 to sim.duration = " +
+                                    tenDigits(sc.sim.duration) + " s");
     k = std::lround(ts / sc.sim.step);
   } else {
     const nlohmann::json& s = j["step"];
     if (!s.is_number_integer())
-      refuse(where + ".step", "= " + s.dump() + " is not a whole step index");
+      refuseEvent(where + ".step", "= " + s.dump() + " is not a whole step index");
     const auto v = s.get<long long>();
     if (v < 0 || v > last)
-      refuse(where + ".step", "= " + s.dump() + " is outside the run: allowed 0 to " +
-                                  std::to_string(last) + " (sim.duration / sim.step)");
+      refuseEvent(where + ".step", "= " + s.dump() + " is outside the run: allowed 0 to " +
+                                       std::to_string(last) + " (sim.duration / sim.step)");
     k = static_cast<long>(v);
   }
   return std::min(k, last);
 }
 
 Event perturbationOf(const nlohmann::json& p, const std::string& where) {
-  if (!p.is_object()) refuse(where, "must be an object {\"anchor\": [x, y], \"on\": true|false}");
+  if (!p.is_object())
+    refuseEvent(where, "must be an object {\"anchor\": [x, y], \"on\": true|false}");
   Event e;
   e.kind = Event::Kind::kPerturbation;
   for (auto it = p.begin(); it != p.end(); ++it)
     if (it.key() != "anchor" && it.key() != "on")
-      refuse(where + "." + it.key(), "is not a perturbation key: allowed anchor, on");
-  if (!p.contains("on") || !p["on"].is_boolean()) refuse(where + ".on", "must be true or false");
+      refuseEvent(where + "." + it.key(), "is not a perturbation key: allowed anchor, on");
+  if (!p.contains("on") || !p["on"].is_boolean())
+    refuseEvent(where + ".on", "must be true or false");
   e.on = p["on"].get<bool>();
   if (p.contains("anchor")) {
     const nlohmann::json& a = p["anchor"];
@@ -71,9 +74,9 @@ Event perturbationOf(const nlohmann::json& p, const std::string& where) {
       ok = std::isfinite(v) && std::abs(v) <= kAnchorLimit;
       e.anchor(i) = v;
     }
-    if (!ok) refuse(where + ".anchor", "= " + a.dump() + " must be [x, y], each -10 to 10 m");
+    if (!ok) refuseEvent(where + ".anchor", "= " + a.dump() + " must be [x, y], each -10 to 10 m");
   } else if (e.on) {
-    refuse(where + ".anchor", "is needed when the perturbation is on ([x, y] in m)");
+    refuseEvent(where + ".anchor", "is needed when the perturbation is on ([x, y] in m)");
   }
   return e;
 }
@@ -104,9 +107,9 @@ Event Event::reset() {
 void checkLiveKeys(const Event& e, const std::string& where) {
   for (const auto& [key, value] : e.set) {
     if (!findParameterKey(key))
-      refuse(where + "." + key, "is not a parameter key (see `impedance-lab-cli list`)");
+      refuseEvent(where + "." + key, "is not a parameter key (see `impedance-lab-cli list`)");
     if (key == "sim.step" || key == "sim.duration")
-      refuse(
+      refuseEvent(
           where + "." + key,
           "cannot change during a run: events count steps of the initial sim.step, and the run's "
           "length is the scenario's");
@@ -123,29 +126,29 @@ std::vector<Event> eventsFromJson(const nlohmann::json& events, const Scenario& 
   std::vector<Event> out;
   if (events.is_null()) return out;
   if (!events.is_array())
-    refuse("events", "must be a list of events [{\"t\": ..., \"set\": {...}}]");
+    refuseEvent("events", "must be a list of events [{\"t\": ..., \"set\": {...}}]");
   const long last = stepCount(initial.sim.duration, initial.sim.step);
   for (size_t i = 0; i < events.size(); ++i) {
     const std::string where = "events[" + std::to_string(i) + "]";
     const nlohmann::json& j = events[i];
-    if (!j.is_object()) refuse(where, "must be an object such as {\"t\": 8, \"set\": {...}}");
+    if (!j.is_object()) refuseEvent(where, "must be an object such as {\"t\": 8, \"set\": {...}}");
     int kinds = 0;
     for (auto it = j.begin(); it != j.end(); ++it) {
       const std::string& k = it.key();
       if (k == "set" || k == "perturbation" || k == "reset")
         ++kinds;
       else if (k != "t" && k != "step")
-        refuse(where + "." + k,
-               "is not an event key: allowed t or step, and one of set, "
-               "perturbation, reset");
+        refuseEvent(where + "." + k,
+                    "is not an event key: allowed t or step, and one of set, "
+                    "perturbation, reset");
     }
-    if (kinds != 1) refuse(where, "needs exactly one of \"set\", \"perturbation\", \"reset\"");
+    if (kinds != 1) refuseEvent(where, "needs exactly one of \"set\", \"perturbation\", \"reset\"");
     const long k = stepOf(j, where, initial, last);
     Event e;
     if (j.contains("set")) {
       const nlohmann::json& s = j["set"];
       if (!s.is_object() || s.empty())
-        refuse(where + ".set", "must be an object of parameters {\"impedance.kt\": 45, ...}");
+        refuseEvent(where + ".set", "must be an object of parameters {\"impedance.kt\": 45, ...}");
       std::vector<std::pair<std::string, nlohmann::json>> values;
       for (auto it = s.begin(); it != s.end(); ++it) {
         if (it->is_object()) {  // {"impedance": {"kt": 45}}, as in a scenario file
@@ -161,7 +164,7 @@ std::vector<Event> eventsFromJson(const nlohmann::json& events, const Scenario& 
       e = perturbationOf(j["perturbation"], where + ".perturbation");
     } else {
       if (!j["reset"].is_boolean() || !j["reset"].get<bool>())
-        refuse(where + ".reset", "must be true");
+        refuseEvent(where + ".reset", "must be true");
       e = Event::reset();
     }
     e.step = k;
@@ -178,7 +181,8 @@ std::vector<Event> eventsFromJson(const nlohmann::json& events, const Scenario& 
       validate(sc);
     } catch (const ScenarioError& err) {
       std::ostringstream os;
-      os << "the event at step " << out[i].step << " (t = " << num(out[i].step * initial.sim.step)
+      os << "the event at step " << out[i].step
+         << " (t = " << tenDigits(out[i].step * initial.sim.step)
          << " s) is refused: " << err.what();
       throw ScenarioError("events." + err.field(), os.str());
     }

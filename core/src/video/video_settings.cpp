@@ -11,7 +11,7 @@
 namespace implab {
 
 namespace {
-[[noreturn]] void refuse(const std::string& message) { throw ScenarioError("video", message); }
+[[noreturn]] void refuseVideo(const std::string& message) { throw ScenarioError("video", message); }
 
 std::string join(const std::vector<int>& v, const char* last_sep) {
   std::string out;
@@ -28,7 +28,7 @@ VideoFormat videoFormatForPath(const std::string& path) {
   if (ext == ".mp4") return VideoFormat::kMp4;
   if (ext == ".webm") return VideoFormat::kWebm;
   if (ext == ".gif") return VideoFormat::kGif;
-  refuse("--video = '" + path + "' must end in .mp4 (H.264), .webm (VP9) or .gif");
+  refuseVideo("--video = '" + path + "' must end in .mp4 (H.264), .webm (VP9) or .gif");
 }
 
 void parseVideoSize(const std::string& text, int* width, int* height) {
@@ -41,7 +41,7 @@ void parseVideoSize(const std::string& text, int* width, int* height) {
           << " (e.g. 1280x720, 640x360)";
   if (!parsed || w < kMinVideoWidth || w > kMaxVideoWidth || h < kMinVideoHeight ||
       h > kMaxVideoHeight || w % 2 != 0 || h % 2 != 0)
-    refuse("--size = '" + text + "' must be " + allowed.str());
+    refuseVideo("--size = '" + text + "' must be " + allowed.str());
   *width = w;
   *height = h;
 }
@@ -49,7 +49,7 @@ void parseVideoSize(const std::string& text, int* width, int* height) {
 VideoLayout parseVideoLayout(const std::string& text) {
   if (text == "scene") return VideoLayout::kScene;
   if (text == "scene+plots") return VideoLayout::kScenePlots;
-  refuse("--layout = '" + text + "' must be scene or scene+plots");
+  refuseVideo("--layout = '" + text + "' must be scene or scene+plots");
 }
 
 const char* videoLayoutName(VideoLayout layout) {
@@ -67,8 +67,8 @@ const char* videoFormatName(VideoFormat format) {
 
 long frameStride(int fps, double step) {
   if (fps < kMinVideoFps || fps > kMaxVideoFps)
-    refuse("--fps = " + std::to_string(fps) + " is out of range: allowed " +
-           std::to_string(kMinVideoFps) + " to " + std::to_string(kMaxVideoFps) + " frames/s");
+    refuseVideo("--fps = " + std::to_string(fps) + " is out of range: allowed " +
+                std::to_string(kMinVideoFps) + " to " + std::to_string(kMaxVideoFps) + " frames/s");
   const double ratio = 1.0 / (fps * step);
   const double stride = std::round(ratio);
   if (stride >= 1.0 && std::abs(ratio - stride) <= 1e-6 * stride) return long(stride);
@@ -84,7 +84,7 @@ long frameStride(int fps, double step) {
      << " steps/s (sim.step = " << step << " s): a frame must be a whole number of steps, not "
      << ratio << "; frame rates that fit: ";
   os << (fit.empty() ? std::string("none from 10 to 120 (change sim.step)") : join(fit, " or "));
-  refuse(os.str());
+  refuseVideo(os.str());
 }
 
 FrameRange frameRange(double t0, double t1, int fps, double step) {
@@ -99,15 +99,16 @@ FrameRange frameRange(double t0, double t1, int fps, double step) {
 
 void validate(const VideoSettings& v, double step, long frames) {
   if (v.format != videoFormatForPath(v.path))
-    refuse("--video = '" + v.path + "': its ending does not match the format");
+    refuseVideo("--video = '" + v.path + "': its ending does not match the format");
   int w = 0, h = 0;
   parseVideoSize(std::to_string(v.width) + "x" + std::to_string(v.height), &w, &h);
   frameStride(v.fps, step);
   if (v.format != VideoFormat::kGif) return;
   if (100 % v.fps != 0)
-    refuse("--fps = " + std::to_string(v.fps) +
-           " cannot be kept by a GIF, whose frame delays are hundredths of a second: use 10, 20, "
-           "25 or 50 (or an MP4 or WebM)");
+    refuseVideo(
+        "--fps = " + std::to_string(v.fps) +
+        " cannot be kept by a GIF, whose frame delays are hundredths of a second: use 10, 20, "
+        "25 or 50 (or an MP4 or WebM)");
   const double bytes = double(frames) * v.width * v.height * 4.0;
   if (bytes > kMaxGifFrameBytes) {
     std::ostringstream os;
@@ -117,7 +118,7 @@ void validate(const VideoSettings& v, double step, long frames) {
        << " GB, more than the " << kMaxGifFrameBytes / 1e9
        << " GB allowed; use a smaller --size (e.g. 640x360), a lower --fps, a shorter run, or an "
           "MP4";
-    refuse(os.str());
+    refuseVideo(os.str());
   }
 }
 
