@@ -36,6 +36,19 @@ function(implab_fat_lto_objects target)
   endif()
 endfunction()
 
+# Unity builds: a target's sources compiled in batches of 8, each batch one compilation, so the
+# headers every file includes (Qt, Eigen, GoogleTest, the core's) are parsed and their inline code
+# instantiated and optimised once per batch instead of once per file. CI compiles everything four
+# times (release, ASan, TSan, fuzz): this is most of its time. Files that cannot share a
+# compilation (Highway's per-target re-inclusion) opt out. The debug preset turns it off, so that
+# a file missing an include of its own still fails there.
+option(IMPLAB_UNITY_BUILD "Compile each target's sources in batches (unity build)" ON)
+function(implab_unity_build target)
+  if(IMPLAB_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
+endfunction()
+
 include(GNUInstallDirs)
 
 # ccache, when installed, in front of the compiler: rebuilds, and CI's core-only build after the

@@ -11,6 +11,7 @@ add_custom_target(implab_version
 
 add_executable(impedance-lab-cli cli_main.cpp cli.cpp cli_sweep.cpp)
 target_link_libraries(impedance-lab-cli PRIVATE implab_core CLI11::CLI11 implab_warnings)
+implab_unity_build(impedance-lab-cli)
 target_include_directories(impedance-lab-cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(impedance-lab-cli implab_version)
 install(TARGETS impedance-lab-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

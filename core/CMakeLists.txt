@@ -72,6 +72,10 @@ if(IMPLAB_FUZZ)
 endif()
 add_library(implab_core STATIC ${implab_core_run_sources} ${implab_core_tool_sources})
 target_include_directories(implab_core PUBLIC include PRIVATE src)
+implab_unity_build(implab_core)
+# Highway's foreach_target compiles these files once per SIMD target by including them again.
+set_source_files_properties(src/batch/lane_kernel.cpp src/batch/lane_metrics.cpp
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # The batch engine's SIMD kernel (src/batch/lane_kernel.cpp): Highway compiles it once per x86
 # target and dispatches at run time (no -march in the shipped binary). It gives the Simulator's
 # bits on every target, so no compiler may contract a*b+c into an FMA on its own, in the kernel

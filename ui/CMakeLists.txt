@@ -39,6 +39,7 @@ target_include_directories(implab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(implab_ui PUBLIC implab_core Qt6::Widgets Qt6::Charts Qt6::Svg
   PRIVATE implab_warnings)
 set_target_properties(implab_ui PROPERTIES AUTOMOC ON)
+implab_unity_build(implab_ui)
 # No LTO for the widgets: they call the core for what takes time (the simulation runs in core's
 # SimRunner), so link-time inlining across them buys nothing, while their LTO form made the
 # programs' LTO links longer. Measured from a cold cache: the GUI's link 37.5 s -> 21.7 s, the

@@ -29,6 +29,7 @@ pybind11_add_module(_impedance_lab NO_EXTRAS
   scenario_binding.cpp
   sweep_binding.cpp)
 target_link_libraries(_impedance_lab PRIVATE implab_core implab_warnings)
+implab_unity_build(_impedance_lab)
 target_compile_definitions(_impedance_lab PRIVATE IMPLAB_VERSION="${PROJECT_VERSION}")
 set_target_properties(_impedance_lab PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${IMPLAB_PYTHON_PACKAGE_DIR}
