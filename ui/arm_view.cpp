@@ -6,6 +6,8 @@
 #include <QWheelEvent>
 #include <cmath>
 
+#include "chart_style.h"
+
 namespace implab::ui {
 
 namespace {

@@ -58,16 +58,16 @@ void applyChartTheme(QChart* chart, bool dark) {
   }
 }
 
+double niceStep(double raw) {
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0})
+    if (m * p >= raw) return m * p;
+  return 10 * p;
+}
+
 void setNiceRange(QValueAxis* axis, double lo, double hi) {
   if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo)) return;
-  const double raw = (hi - lo) / 5.0;
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = 10 * p;
-  for (double m : {1.0, 2.0, 5.0})
-    if (m * p >= raw) {
-      step = m * p;
-      break;
-    }
+  const double step = niceStep((hi - lo) / 5.0);
   // Fixed decimals from the step: Qt accumulates dynamic ticks, so %g would print the zero tick
   // as -1.4e-17.
   const int decimals = std::max(0, int(-std::floor(std::log10(step) + 1e-9)));

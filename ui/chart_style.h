@@ -16,6 +16,8 @@ QValueAxis* makeAxis(const QString& title);
 QLineSeries* makeSeries(const QString& name, QColor colour, Qt::PenStyle style = Qt::SolidLine,
                         double width = 1.8);
 void applyChartTheme(QChart* chart, bool dark);
+// A round step for ticks and grids: 1, 2 or 5 × 10^k, the smallest at or above raw (raw > 0).
+double niceStep(double raw);
 // The axis over [lo, hi] with ticks at round values (1, 2, 5 × 10^k) anchored at 0, about five;
 // nothing happens for a range that is empty or not finite.
 void setNiceRange(QValueAxis* axis, double lo, double hi);

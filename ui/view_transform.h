@@ -4,17 +4,8 @@
 #include <QPointF>
 #include <QSizeF>
 #include <algorithm>
-#include <cmath>
 
 namespace implab::ui {
-
-// A grid step for the view: 1, 2 or 5 × 10^k, the smallest at or above raw [m].
-inline double niceStep(double raw) {
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0})
-    if (m * p >= raw) return m * p;
-  return 10 * p;
-}
 
 struct ViewTransform {
   QPointF center{0.04, -0.02};  // world point at the widget's centre [m]

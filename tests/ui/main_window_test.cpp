@@ -133,9 +133,7 @@ TEST(MainWindow, ExportWritesValidPngSvgAndTheCliCsv) {
   EXPECT_FALSE(QImage(dir.path() + "/run-xy.png").isNull());
   // The same run from the command line gives the same bytes.
   const QString cli_csv = dir.path() + "/cli.csv";
-  const std::string cmd = std::string(IMPLAB_CLI) + " run --scenario paper --duration 1 -q --csv " +
-                          cli_csv.toStdString();
-  ASSERT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0);
+  ASSERT_EQ(test::runCli("run --scenario paper --duration 1 -q --csv " + cli_csv.toStdString()), 0);
   QFile a(dir.path() + "/run.csv"), b(cli_csv);
   ASSERT_TRUE(a.open(QIODevice::ReadOnly) && b.open(QIODevice::ReadOnly));
   const QByteArray gui = a.readAll(), cli = b.readAll();

@@ -59,9 +59,9 @@ void expectSameAsCli(MainWindow& w, MeasureDialog* dlg, const std::string& cli_a
   QDir().mkpath(dir.path() + "/cli");
   QDir().mkpath(dir.path() + "/gui");
   const QString cli_csv = dir.path() + "/cli/bode.csv", gui_csv = dir.path() + "/gui/bode.csv";
-  const std::string cmd = std::string(IMPLAB_CLI) + " measure -q --scenario paper " + cli_args +
-                          " --out " + cli_csv.toStdString();
-  ASSERT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0) << cmd;
+  const std::string args =
+      "measure -q --scenario paper " + cli_args + " --out " + cli_csv.toStdString();
+  ASSERT_EQ(test::runCli(args), 0) << args;
   const nlohmann::json cli = nlohmann::json::parse(readAll(dir.path() + "/cli/bode.json").data());
   const ImpedanceFit& fit = dlg->result()->fit;
   EXPECT_EQ(fit.m, cli["fit"]["m"].get<double>());

@@ -29,10 +29,11 @@
 namespace implab::ui {
 namespace {
 
-// A sweep may take a while under the sanitizers.
-bool waitLong(const std::function<bool()>& pred, int timeout_ms = 60000) {
-  return test::waitUntil(pred, timeout_ms);
-}
+using test::readAll;
+using test::runCli;
+using test::waitUntil;
+
+constexpr int kSweepWaitMs = 60000;  // a sweep may take a while under the sanitizers
 
 void setAxis(const SweepPanel::AxisControls& a, const QString& key, const QString& from,
              const QString& to, bool log, int count) {
@@ -53,15 +54,10 @@ void smallSweep(SweepPanel& p) {
 // Starts the panel's sweep and waits until every row has arrived.
 testing::AssertionResult runToEnd(SweepPanel& p) {
   if (!p.startSweep()) return testing::AssertionFailure() << "the sweep did not start";
-  if (!waitLong([&] { return !p.running(); })) return testing::AssertionFailure() << "timed out";
+  if (!waitUntil([&] { return !p.running(); }, kSweepWaitMs))
+    return testing::AssertionFailure() << "timed out";
   p.poll();
   return testing::AssertionSuccess();
-}
-
-std::string readFile(const QString& path) {
-  QFile f(path);
-  if (!f.open(QIODevice::ReadOnly)) return {};
-  return f.readAll().toStdString();
 }
 
 TEST(SweepPanel, MapFillsWithTheSingleRunPathsNumbers) {
@@ -100,13 +96,12 @@ TEST(SweepPanel, CsvExportIsTheClisSweepByteForByte) {
   const QString gui = dir.filePath("gui.csv"), cli = dir.filePath("cli.csv");
   p.exportCsv(gui);
   // The map's Y axis is the first grid (slowest), X the last (fastest).
-  const std::string cmd = std::string(IMPLAB_CLI) +
-                          " sweep -q --scenario paper --duration 0.3 --grid wall.ke=1000:5000:2"
-                          " --grid impedance.kt=log:30:300:3 --out " +
-                          cli.toStdString();
-  const int rc = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << cmd;
-  const std::string a = readFile(gui), b = readFile(cli);
+  const std::string args =
+      "sweep -q --scenario paper --duration 0.3 --grid wall.ke=1000:5000:2"
+      " --grid impedance.kt=log:30:300:3 --out " +
+      cli.toStdString();
+  ASSERT_EQ(runCli(args), 0) << args;
+  const std::string a = readAll(gui).toStdString(), b = readAll(cli).toStdString();
   ASSERT_FALSE(a.empty());
   EXPECT_EQ(a, b);
 }
@@ -151,7 +146,7 @@ TEST(SweepPanel, CancelStopsALongSweepSoon) {
   ASSERT_TRUE(p.running());
   p.cancelSweep();
   // A liveness bound, not a speed figure: one chunk in flight per worker at most.
-  ASSERT_TRUE(waitLong([&] { return !p.running(); }, 60000));
+  ASSERT_TRUE(waitUntil([&] { return !p.running(); }, kSweepWaitMs));
   p.poll();
   long done = 0;
   for (const auto& r : p.rows()) done += r.has_value();
@@ -185,14 +180,13 @@ TEST(SweepPlot, HeatmapAndLineAreDrawnAtTheirSize) {
   QTemporaryDir dir;
   const std::string d = dir.path().toStdString();
   ASSERT_EQ(
-      test::runCli(
-          "sweep -q --duration 0.2 --grid impedance.kt=log:30:300:3 --grid wall.ke=1000:5000:2"
-          " --out " +
-          d + "/two.csv --plot " + d + "/two.png --map peak_force_n"),
+      runCli("sweep -q --duration 0.2 --grid impedance.kt=log:30:300:3 --grid wall.ke=1000:5000:2"
+             " --out " +
+             d + "/two.csv --plot " + d + "/two.png --map peak_force_n"),
       0);
   EXPECT_EQ(QImage(dir.filePath("two.png")).size(), QSize(1100, 900));
-  ASSERT_EQ(test::runCli("sweep -q --duration 0.2 --grid impedance.kt=30:300:4 --out " + d +
-                         "/one.csv --plot " + d + "/one.svg --map final_force_n"),
+  ASSERT_EQ(runCli("sweep -q --duration 0.2 --grid impedance.kt=30:300:4 --out " + d +
+                   "/one.csv --plot " + d + "/one.svg --map final_force_n"),
             0);
   EXPECT_TRUE(QSvgRenderer(dir.filePath("one.svg")).isValid());
 }
@@ -202,17 +196,17 @@ TEST(SweepPlot, MapsItCannotDrawAreRefusedBeforeAnythingRuns) {
   const std::string d = dir.path().toStdString();
   const std::string three =
       " --grid impedance.kt=30:300:2 --grid wall.ke=1000:5000:2 --grid impedance.dt=1:5:2";
-  EXPECT_EQ(test::runCli("sweep -q --duration 0.2" + three + " --out " + d + "/a.csv --plot " + d +
-                         "/a.png --map peak_force_n 2>/dev/null"),
+  EXPECT_EQ(runCli("sweep -q --duration 0.2" + three + " --out " + d + "/a.csv --plot " + d +
+                   "/a.png --map peak_force_n 2>/dev/null"),
             2);
-  EXPECT_EQ(test::runCli("sweep -q --duration 0.2 --grid impedance.kt=30:300:2 --random 5 --out " +
-                         d + "/b.csv --plot " + d + "/b.png --map peak_force_n 2>/dev/null"),
+  EXPECT_EQ(runCli("sweep -q --duration 0.2 --grid impedance.kt=30:300:2 --random 5 --out " + d +
+                   "/b.csv --plot " + d + "/b.png --map peak_force_n 2>/dev/null"),
             2);
-  EXPECT_EQ(test::runCli("sweep -q --duration 0.2 --grid impedance.kt=30:300:2 --out " + d +
-                         "/c.csv --plot " + d + "/c.png --map no_such_metric 2>/dev/null"),
+  EXPECT_EQ(runCli("sweep -q --duration 0.2 --grid impedance.kt=30:300:2 --out " + d +
+                   "/c.csv --plot " + d + "/c.png --map no_such_metric 2>/dev/null"),
             2);
-  EXPECT_EQ(test::runCli("sweep -q --duration 0.2 --grid impedance.kt=30:300:2 --out " + d +
-                         "/e.csv --plot " + d + "/e.jpg --map peak_force_n 2>/dev/null"),
+  EXPECT_EQ(runCli("sweep -q --duration 0.2 --grid impedance.kt=30:300:2 --out " + d +
+                   "/e.csv --plot " + d + "/e.jpg --map peak_force_n 2>/dev/null"),
             2);
   EXPECT_TRUE(QDir(dir.path()).entryList(QDir::Files).isEmpty()) << "nothing may be written";
 }
