@@ -7,11 +7,28 @@
 #include <QSignalBlocker>
 #include <QSlider>
 #include <cmath>
+#include <utility>
 
 namespace implab::ui {
 
 namespace {
 constexpr int kSteps = 1000;
+
+// QDoubleSpinBox's validator drops the keystroke that takes the number out of range: typing 50000
+// into a field whose maximum is 10000 leaves 5000 in it, which Enter then applies. This field keeps
+// an out-of-range number as it was typed (Intermediate), so that Enter applies nothing (the spin box
+// goes back to its value) and the row can say why.
+class RangeField : public QDoubleSpinBox {
+ public:
+  using QDoubleSpinBox::QDoubleSpinBox;
+  QValidator::State validate(QString& input, int& pos) const override {
+    const QValidator::State state = QDoubleSpinBox::validate(input, pos);
+    if (state != QValidator::Invalid) return state;
+    bool ok = false;
+    const double v = locale().toDouble(input.trimmed(), &ok);
+    return ok && (v < minimum() || v > maximum()) ? QValidator::Intermediate : state;
+  }
+};
 }
 
 LabeledSlider::LabeledSlider(const QString& name, const QString& unit, double min, double max,
@@ -19,7 +36,7 @@ LabeledSlider::LabeledSlider(const QString& name, const QString& unit, double mi
     : QWidget(parent),
       name_(new QLabel(name, this)),
       slider_(new QSlider(Qt::Horizontal, this)),
-      field_(new QDoubleSpinBox(this)),
+      field_(new RangeField(this)),
       unit_(new QLabel(unit, this)),
       min_(min),
       max_(max),
@@ -44,15 +61,22 @@ LabeledSlider::LabeledSlider(const QString& name, const QString& unit, double mi
     emit valueChanged(field_->value());
   });
   connect(slider_, &QSlider::sliderReleased, this, &LabeledSlider::released);
-  // QDoubleSpinBox silently refuses out-of-range input; say so, naming the range.
+  // A typed number outside the range is refused when it is committed (Enter or focus out): the
+  // value stays, and the row says why, naming the range.
   connect(field_->findChild<QLineEdit*>(), &QLineEdit::textEdited, this, [this](const QString& t) {
     bool ok = false;
     const double v = QLocale().toDouble(t.trimmed(), &ok);
-    if (ok && (v < min_ || v > max_))
-      emit refused(QStringLiteral("%1 = %2 %3 is refused: allowed %4 to %5 %3")
-                       .arg(name_->text(), t.trimmed(), unit_->text())
-                       .arg(min_)
-                       .arg(max_));
+    pending_refusal_ = ok && (v < min_ || v > max_)
+                           ? QStringLiteral("%1 = %2 %3 is refused: allowed %4 to %5 %3")
+                                 .arg(name_->text(), t.trimmed(), unit_->text())
+                                 .arg(min_)
+                                 .arg(max_)
+                           : QString();
+  });
+  connect(field_, &QDoubleSpinBox::editingFinished, this, [this] {
+    if (pending_refusal_.isEmpty()) return;
+    const QString reason = std::exchange(pending_refusal_, QString());
+    emit refused(reason);
   });
   connect(field_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
     const QSignalBlocker block(slider_);

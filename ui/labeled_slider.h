@@ -42,6 +42,7 @@ class LabeledSlider : public QWidget {
   QLabel* unit_;
   double min_, max_;
   bool log_;
+  QString pending_refusal_;  // an out-of-range number typed and not yet committed
 };
 
 }  // namespace implab::ui

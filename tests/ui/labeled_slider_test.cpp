@@ -1,0 +1,82 @@
+// A parameter row's typed input: a number outside the row's range is kept as typed and refused on
+// Enter, naming the value and the range, and the value stays what it was (Qt's own spin box drops
+// the keystroke instead, so 50000 typed into a field whose maximum is 10000 applied 5000). A number
+// inside the range applies on Enter, with no refusal.
+#include <gtest/gtest.h>
+
+#include <QDoubleSpinBox>
+#include <QLineEdit>
+#include <QSignalSpy>
+#include <QTest>
+
+#include "labeled_slider.h"
+
+namespace implab::ui {
+namespace {
+
+struct Typed {
+  QString text_after;      // the field's text after the keystrokes, before Enter
+  QList<QString> refused;  // the reasons given
+  QList<double> applied;   // the values emitted
+  double value = 0.0;      // the row's value after Enter
+};
+
+Typed typeInto(LabeledSlider& row, const QString& text) {
+  QSignalSpy refused(&row, &LabeledSlider::refused);
+  QSignalSpy changed(&row, &LabeledSlider::valueChanged);
+  QLineEdit* edit = row.field()->findChild<QLineEdit*>();
+  row.field()->setFocus();
+  edit->selectAll();
+  QTest::keyClicks(edit, text);
+  Typed t;
+  t.text_after = edit->text();
+  QTest::keyClick(row.field(), Qt::Key_Return);
+  for (const QList<QVariant>& args : refused) t.refused << args.at(0).toString();
+  for (const QList<QVariant>& args : changed) t.applied << args.at(0).toDouble();
+  t.value = row.value();
+  return t;
+}
+
+TEST(LabeledSlider, ATypedNumberAboveTheRangeIsRefusedAndChangesNothing) {
+  LabeledSlider row("Kv", "1/s", 1.0, 1e4, /*log_scale=*/true, 1);
+  row.setValue(2000.0);
+  row.show();
+  const Typed t = typeInto(row, "50000");
+  EXPECT_EQ(t.text_after, "50000");  // kept as typed, not cut to 5000
+  ASSERT_EQ(t.refused.size(), 1);
+  EXPECT_EQ(t.refused.front(), "Kv = 50000 1/s is refused: allowed 1 to 10000 1/s");
+  EXPECT_TRUE(t.applied.isEmpty());
+  EXPECT_EQ(t.value, 2000.0);
+}
+
+TEST(LabeledSlider, ATypedNumberBelowTheRangeIsRefusedAndChangesNothing) {
+  LabeledSlider row("Mt", "kg", 0.1, 100.0, /*log_scale=*/true, 3);
+  row.setValue(1.0);
+  row.show();
+  const Typed t = typeInto(row, "0.01");
+  ASSERT_EQ(t.refused.size(), 1);
+  EXPECT_EQ(t.refused.front(), "Mt = 0.01 kg is refused: allowed 0.1 to 100 kg");
+  EXPECT_TRUE(t.applied.isEmpty());
+  EXPECT_EQ(t.value, 1.0);
+}
+
+TEST(LabeledSlider, ATypedNumberInsideTheRangeAppliesWithoutRefusal) {
+  LabeledSlider row("Kv", "1/s", 1.0, 1e4, /*log_scale=*/true, 1);
+  row.setValue(2000.0);
+  row.show();
+  const Typed t = typeInto(row, "3000");
+  EXPECT_TRUE(t.refused.isEmpty());
+  ASSERT_EQ(t.applied.size(), 1);
+  EXPECT_EQ(t.applied.front(), 3000.0);
+  EXPECT_EQ(t.value, 3000.0);
+  // A refusal, then a good number: the good one applies and nothing more is refused.
+  const Typed bad = typeInto(row, "20000");
+  EXPECT_EQ(bad.refused.size(), 1);
+  EXPECT_EQ(bad.value, 3000.0);
+  const Typed good = typeInto(row, "4000");
+  EXPECT_TRUE(good.refused.isEmpty());
+  EXPECT_EQ(good.value, 4000.0);
+}
+
+}  // namespace
+}  // namespace implab::ui
