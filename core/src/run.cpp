@@ -42,10 +42,20 @@ RunResult runToEnd(Simulator& sim, const RunOptions& opts) {
   static const std::vector<Event> kNone;
   const std::vector<Event>& events = opts.events ? *opts.events : kNone;
   size_t next = 0;
+  // The metrics follow the values in force (a live change of Kt, Ke or the wall moves the
+  // predicted force from its step on, ramps included), and a reset starts them over: they describe
+  // the run since the last reset, as the plots and the export do.
+  bool params_changed = false;
   auto applyEventsAt = [&](long k) {  // after row k, before step k + 1
     for (; next < events.size() && events[next].step <= k; ++next) {
       applyEvent(sim, events[next]);
-      if (events[next].kind == Event::Kind::kReset) emit(sim.snapshot());
+      if (events[next].kind == Event::Kind::kReset) {
+        acc = MetricsAccumulator(sim.applied());
+        acc.add(metricSample(sim.snapshot()));
+        emit(sim.snapshot());
+      } else {
+        params_changed = true;
+      }
     }
   };
   acc.add(metricSample(sim.snapshot()));
@@ -60,6 +70,10 @@ RunResult runToEnd(Simulator& sim, const RunOptions& opts) {
       r.diverged = true;
       r.message = sim.statusMessage();
       break;
+    }
+    if (params_changed || sim.ramping()) {
+      acc.setParameters(sim.applied());
+      params_changed = sim.ramping();  // once more when the ramp arrives
     }
     acc.add(metricSample(s));
     if (stop(s)) break;

@@ -14,8 +14,11 @@
 #include <vector>
 
 #include "implab/arm_model.h"
+#include "implab/event.h"
 #include "implab/inverse_kinematics.h"
+#include "implab/run.h"
 #include "implab/run_log.h"
+#include "implab/scenario_io.h"
 #include "implab/wall.h"
 #include "test_support.h"
 
@@ -433,6 +436,65 @@ TEST(Metrics, BruteForceOutOfReach) {
   test::runRows(sc, 0.1, &r);
   EXPECT_GT(r.metrics.out_of_reach_s, 0.5);  // the case is exercised
   bruteForce(sc);
+}
+
+}  // namespace
+}  // namespace implab
+
+namespace implab {
+namespace {
+
+// Pd held 1 cm inside the paper's wall (Ke = 2000 N/m along −x), as in the test above: f_pred =
+// Kt·Ke/(Kt+Ke)·δref in closed form.
+Scenario heldPush(double duration) {
+  Scenario sc = builtinScenario("paper");
+  sc.trajectory.kind = TrajectoryKind::kHold;
+  sc.trajectory.x0 = 0.21;
+  sc.trajectory.y0 = 0.0;
+  sc.sim.duration = duration;
+  return sc;
+}
+
+RunResult replay(const Scenario& sc, const std::vector<Event>& events) {
+  Simulator sim(sc);
+  RunOptions opts;
+  opts.events = &events;
+  return runToEnd(sim, opts);
+}
+
+TEST(Metrics, ALiveChangeOfKtMovesThePredictedForceFromItsStepOn) {
+  const double ke = 2000.0, dref = 0.01;
+  const double before = 90.0 * ke / (90.0 + ke) * dref, after = 45.0 * ke / (45.0 + ke) * dref;
+  for (const char* policy : {"instant", "slew"}) {
+    SCOPED_TRACE(policy);
+    Scenario sc = heldPush(10.0);
+    setParameter(sc, "live.policy", policy);
+    setParameter(sc, "live.rate", 10.0);  // slew: 90 → 45 in 4.5 s, arrived at 6.5 s of 10
+    Event e = Event::assign({{"impedance.kt", 45.0}});
+    e.step = 20000;  // t = 2 s
+    const RunResult r = replay(sc, {e});
+    ASSERT_FALSE(r.diverged) << r.message;
+    EXPECT_NEAR(r.metrics.predicted_force_n, after, 1e-12);
+    EXPECT_GT(std::abs(before - after), 0.4);  // the old Kt's estimate would be far off
+  }
+}
+
+TEST(Metrics, AResetStartsTheMetricsOver) {
+  // Kt jumps to 2000 N/m at 3 s while pressing (a transient the fresh run never sees), then a
+  // reset at 4 s: what follows is a fresh run of the scenario then in force, 6 s long, and the
+  // metrics must be that run's, bit for bit (the same steps from the same start).
+  Scenario sc = heldPush(10.0);
+  Event stiff = Event::assign({{"impedance.kt", 2000.0}});
+  stiff.step = 30000;
+  Event reset = Event::reset();
+  reset.step = 40000;
+  const RunResult r = replay(sc, {stiff, reset});
+  ASSERT_FALSE(r.diverged) << r.message;
+  Scenario fresh = heldPush(6.0);
+  fresh.impedance.kt = Eigen::Vector2d(2000.0, 2000.0);
+  const RunResult f = replay(fresh, {});
+  EXPECT_EQ(metricsJson(r.metrics).dump(), metricsJson(f.metrics).dump());
+  EXPECT_NEAR(f.metrics.predicted_force_n, 2000.0 * 2000.0 / 4000.0 * 0.01, 1e-12);
 }
 
 }  // namespace

@@ -113,6 +113,9 @@ class MetricsAccumulator {
   static constexpr double kBandFloor = 0.05;  // [N]
 
   explicit MetricsAccumulator(const Scenario& sc);  // reads h, the wall and Kt along its normal
+  // The parameters in force from the next sample on (a live change of Kt, Ke or the wall moves
+  // f_pred from there); the figures so far are kept.
+  void setParameters(const Scenario& sc);
   void add(const MetricSample& s);
   RunMetrics finish(RunStatus status = RunStatus::kOk, std::string message = {}) const;
 

@@ -71,8 +71,12 @@ std::optional<double> metricValue(const RunMetrics& m, const std::string& name) 
   return std::nullopt;
 }
 
-MetricsAccumulator::MetricsAccumulator(const Scenario& sc) : h_(sc.sim.step) {
+MetricsAccumulator::MetricsAccumulator(const Scenario& sc) { setParameters(sc); }
+
+void MetricsAccumulator::setParameters(const Scenario& sc) {
+  h_ = sc.sim.step;
   wall_ = sc.wall.enabled;
+  k_series_ = 0.0;
   if (!wall_) return;
   n_ = wallNormal(sc.wall.normal_deg);
   pw_ = Eigen::Vector2d(sc.wall.x, sc.wall.y);
