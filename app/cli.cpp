@@ -186,6 +186,13 @@ int runCommand(const RunArgs& a) {
     return kExitBadInput;
   }
 
+  if (!a.csv.empty() && a.csv != "-" && a.csv == a.json) {
+    std::fprintf(stderr,
+                 "impedance-lab-cli: --csv and --json are both '%s': the record would replace the "
+                 "rows; give the record another file\n",
+                 a.csv.c_str());
+    return kExitBadInput;
+  }
   if (a.csv == "-" && a.json == "-") {
     std::fprintf(stderr,
                  "impedance-lab-cli: --csv and --json cannot both be - (standard output): give "
@@ -289,7 +296,10 @@ int runCommand(const RunArgs& a) {
 #ifdef IMPLAB_WITH_UI
     if (!a.plot.empty()) ui::writeRunFigure(QString::fromStdString(a.plot), sc, plot_rows);
 #endif
-    if (!a.quiet || r.diverged) printSummary(sc, r, wall_s);
+    if (!a.quiet)
+      printSummary(sc, r, wall_s);
+    else if (r.diverged)  // -q: the error alone
+      std::fprintf(stderr, "impedance-lab-cli: %s\n", r.message.c_str());
 #ifdef IMPLAB_WITH_UI
     if (recorder && !a.quiet)
       std::fprintf(stderr,
@@ -321,6 +331,14 @@ int measureCommand(MeasureArgs a) {
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
     return kExitBadInput;
+  }
+  try {  // every output's place before the measurement, as run does: a failure writes nothing
+    resolveOutputTarget(a.out);
+    resolveOutputTarget(recordPathFor(a.out));
+    if (!a.plot.empty()) resolveOutputTarget(a.plot);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
+    return kExitWriteFailed;
   }
   if (!a.quiet && ::isatty(STDERR_FILENO))
     a.opts.on_progress = [](double f) { std::fprintf(stderr, "\r  measuring %3.0f%%", 100.0 * f); };

@@ -427,6 +427,36 @@ TEST_F(Cli, DivergenceExitsThreeAndKeepsTheCsv) {
   EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 4000);  // rows up to contact at ~5 s
   EXPECT_EQ(csv.find("nan"), std::string::npos);
   EXPECT_EQ(csv.find("inf"), std::string::npos);
+  // -q: the error alone, no summary.
+  const Result q = run("run -q --set impedance.mt=0.001 --set wall.ke=1e8 --csv " + path("q.csv"));
+  EXPECT_EQ(q.code, 3);
+  EXPECT_NE(q.err.find("simulation diverged at t = "), std::string::npos) << q.err;
+  EXPECT_EQ(q.err.find("peak_force_n"), std::string::npos) << q.err;
+  EXPECT_EQ(std::count(q.err.begin(), q.err.end(), '\n'), 1) << q.err;
+}
+
+TEST_F(Cli, TheRowsAndTheRecordInOneFileAreRefused) {
+  std::ofstream(path("x.csv")) << "mine\n";
+  const Result r = run("run --duration 0.1 --csv " + path("x.csv") + " --json " + path("x.csv"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--csv and --json are both"), std::string::npos) << r.err;
+  EXPECT_EQ(read(path("x.csv")), "mine\n");
+}
+
+TEST_F(Cli, SweepAndMeasureRefuseAnUnwritablePlotBeforeWritingAnything) {
+  std::ofstream(path("keep.csv")) << "mine\n";
+  std::ofstream(path("keep.json")) << "{}\n";
+  const std::string plot = path("nofolder") + "/m.png";
+  const Result s = run("sweep -q --grid impedance.kt=1:2:3 --duration 0.1 --out " +
+                       path("keep.csv") + " --plot " + plot + " --map peak_force_n");
+  EXPECT_EQ(s.code, 4) << s.err;
+  EXPECT_NE(s.err.find("nofolder"), std::string::npos) << s.err;
+  const Result m = run("measure -q --out " + path("keep.csv") + " --plot " + plot);
+  EXPECT_EQ(m.code, 4) << m.err;
+  EXPECT_EQ(read(path("keep.csv")), "mine\n");
+  EXPECT_EQ(read(path("keep.json")), "{}\n");
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
 }
 
 TEST_F(Cli, SidecarReproducesTheRun) {
@@ -735,6 +765,14 @@ TEST_F(Cli, MergeRefusesMissingDuplicateAndForeignShards) {
   const std::string cut = read(s2);
   std::ofstream(s2, std::ios::trunc) << cut.substr(0, cut.find('\n') + 1);
   refused(s1 + " " + s2 + " " + s3, "row 1 of 6 is missing");
+  // Cut inside its last row (run 5 of 6): the row lacks fields and its line end.
+  const std::string last = read(s3);
+  std::ofstream(s3, std::ios::trunc) << last.substr(0, last.size() - 20);
+  std::ofstream(s2, std::ios::trunc) << cut;
+  refused(s1 + " " + s2 + " " + s3, "row 5 is cut short");
+  // Cut just before its final line end: every field there, the line end missing.
+  std::ofstream(s3, std::ios::trunc) << last.substr(0, last.size() - 1);
+  refused(s1 + " " + s2 + " " + s3, "no line end");
 }
 
 TEST_F(Cli, SweepBadSpecsAreExitTwoAndWriteNothing) {

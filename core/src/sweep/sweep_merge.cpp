@@ -37,6 +37,17 @@ bool readRecord(std::istream& in, std::string* rec) {
   return true;
 }
 
+// Fields of a CSV record: commas outside quotes, plus one.
+size_t fieldCount(const std::string& rec) {
+  size_t n = 1;
+  bool quoted = false;
+  for (char c : rec) {
+    if (c == '"') quoted = !quoted;
+    if (c == ',' && !quoted) ++n;
+  }
+  return n;
+}
+
 long runOf(const std::string& rec, const std::string& file) {
   long r = -1;
   const auto comma = rec.find(',');
@@ -52,7 +63,20 @@ struct Shard {
   std::unique_ptr<std::ifstream> in;
   std::string head;  // the current record
   long run = -1;     // its run index; -1 at the end
-  void advance() { run = readRecord(*in, &head) ? runOf(head, path) : -1; }
+  size_t fields = 0;  // the header's
+  // A record cut short (a shard still being written, a copy that stopped) is refused: it lacks
+  // fields, or the line end every row of a sweep's CSV has.
+  void advance() {
+    if (!readRecord(*in, &head)) {
+      run = -1;
+      return;
+    }
+    run = runOf(head, path);
+    if (in->eof() || fieldCount(head) != fields)
+      refuseMerge("'" + path + "': row " + std::to_string(run) + " is cut short (" +
+                  std::to_string(fieldCount(head)) + " of " + std::to_string(fields) +
+                  " fields" + (in->eof() ? ", no line end" : "") + ")");
+  }
 };
 
 std::vector<Shard> openShards(const std::vector<std::string>& paths, std::string* header) {
@@ -67,6 +91,7 @@ std::vector<Shard> openShards(const std::vector<std::string>& paths, std::string
     if (header->empty()) *header = h;
     if (h != *header)
       refuseMerge("'" + p + "' has other columns than '" + paths.front() + "': not the same sweep");
+    s.fields = fieldCount(h);
     s.advance();
     shards.push_back(std::move(s));
   }
