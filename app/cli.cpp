@@ -1,5 +1,6 @@
 #include "cli.h"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -431,6 +432,25 @@ int listCommand() {
   return kExitOk;
 }
 
+// Ctrl+C, a kill or a closed terminal during a long run: the outputs' temporaries go, the user's
+// files stay as they were, and the process then ends by the same signal (its exit status says so).
+extern "C" void onTerminatingSignal(int sig) {
+  removePendingTemporaries();
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
+void removeTemporariesOnSignals() {
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction old {};
+    if (::sigaction(sig, nullptr, &old) != 0 || old.sa_handler == SIG_IGN) continue;  // nohup
+    struct sigaction sa {};
+    sa.sa_handler = onTerminatingSignal;
+    sigemptyset(&sa.sa_mask);
+    ::sigaction(sig, &sa, nullptr);
+  }
+}
+
 }  // namespace
 
 Scenario commandLineScenario(const ScenarioArgs& a, Scenario sc) {
@@ -443,6 +463,7 @@ Scenario commandLineScenario(const ScenarioArgs& a, Scenario sc) {
 }
 
 int main(int argc, char** argv) {
+  removeTemporariesOnSignals();
   CLI::App app{
       "Impedance Lab, headless: runs the paper's impedance-control experiment and others."};
   app.require_subcommand(1);

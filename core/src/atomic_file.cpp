@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cstdio>
@@ -112,6 +113,40 @@ OutputTarget resolveOutputTarget(const std::string& path) {
   }
 }
 
+namespace {
+// The temporaries in flight, for removePendingTemporaries(). A slot is claimed (free → busy),
+// filled, then published (→ ready); a signal handler reads only ready slots. Files beyond the
+// table's size are still removed by their destructors, just not by a signal handler.
+constexpr int kPendingSlots = 32;
+struct PendingSlot {
+  std::atomic<int> state{0};  // 0 free, 1 being filled, 2 ready
+  char path[4096];
+};
+PendingSlot g_pending[kPendingSlots];
+
+int registerPending(const std::string& tmp) {
+  if (tmp.size() >= sizeof(PendingSlot::path)) return -1;
+  for (int i = 0; i < kPendingSlots; ++i) {
+    int expected = 0;
+    if (!g_pending[i].state.compare_exchange_strong(expected, 1, std::memory_order_acquire))
+      continue;
+    std::memcpy(g_pending[i].path, tmp.c_str(), tmp.size() + 1);
+    g_pending[i].state.store(2, std::memory_order_release);
+    return i;
+  }
+  return -1;
+}
+
+void unregisterPending(int slot) {
+  if (slot >= 0) g_pending[slot].state.store(0, std::memory_order_release);
+}
+}  // namespace
+
+void removePendingTemporaries() noexcept {
+  for (PendingSlot& slot : g_pending)
+    if (slot.state.load(std::memory_order_acquire) == 2) ::unlink(slot.path);
+}
+
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   target_ = resolveOutputTarget(path_);
   if (target_.kind == TargetKind::kSpecial) {
@@ -143,6 +178,7 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
       tmp_.clear();
       fail("write", path_, errno);
     }
+    pending_slot_ = registerPending(tmp_);
   }
   buffer_.reserve(kFlushBytes * 2);
 }
@@ -150,6 +186,7 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
 AtomicFile::~AtomicFile() {
   if (fd_ >= 0) ::close(fd_);
   if (!committed_ && !tmp_.empty()) ::unlink(tmp_.c_str());
+  unregisterPending(pending_slot_);
 }
 
 void AtomicFile::flushBuffer() {
@@ -197,6 +234,8 @@ void AtomicFile::commit() {
   }
   fd_ = -1;
   if (std::rename(tmp_.c_str(), target_.resolved.c_str()) != 0) fail("replace", path_, errno);
+  unregisterPending(pending_slot_);
+  pending_slot_ = -1;
   committed_ = true;
   syncFolder(target_.resolved);
 }

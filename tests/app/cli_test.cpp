@@ -8,6 +8,7 @@
 
 #include <cerrno>
 #include <charconv>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -433,6 +434,31 @@ TEST_F(Cli, DivergenceExitsThreeAndKeepsTheCsv) {
   EXPECT_NE(q.err.find("simulation diverged at t = "), std::string::npos) << q.err;
   EXPECT_EQ(q.err.find("peak_force_n"), std::string::npos) << q.err;
   EXPECT_EQ(std::count(q.err.begin(), q.err.end(), '\n'), 1) << q.err;
+}
+
+// Ctrl+C (SIGINT) or a kill (SIGTERM) in the middle of a run or a sweep: the process ends by that
+// signal, the user's file is as it was, and no temporary is left beside it.
+TEST_F(Cli, AnInterruptedRunOrSweepLeavesTheUsersFilesAndNoTemporary) {
+  std::ofstream(path("r.csv")) << "mine\n";
+  std::ofstream(path("r.json")) << "{}\n";
+  const std::string commands[] = {
+      "run --duration 100000 --csv " + path("r.csv"),
+      "sweep -q --grid impedance.kt=log:10:1000:60 --grid wall.ke=log:100:1e5:60 --out " +
+          path("r.csv")};
+  for (const char* sig : {"INT", "TERM"}) {
+    for (const std::string& args : commands) {
+      SCOPED_TRACE(std::string(sig) + ": " + args);
+      const std::string cmd = std::string("timeout --preserve-status -s ") + sig + " 1 " +
+                              IMPLAB_CLI + " " + args + " 2> " + path("err");
+      const int status = std::system(cmd.c_str());
+      ASSERT_TRUE(WIFEXITED(status));
+      EXPECT_EQ(WEXITSTATUS(status), 128 + (std::string(sig) == "INT" ? SIGINT : SIGTERM));
+      EXPECT_EQ(read(path("r.csv")), "mine\n");
+      EXPECT_EQ(read(path("r.json")), "{}\n");
+      for (const auto& e : fs::directory_iterator(dir_))
+        EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+    }
+  }
 }
 
 TEST_F(Cli, TheRowsAndTheRecordInOneFileAreRefused) {

@@ -58,6 +58,7 @@ class AtomicFile {
   int fd_ = -1;
   unsigned mode_ = 0;  // permissions of the file being replaced, or 0 for a new file
   bool committed_ = false;
+  int pending_slot_ = -1;  // in removePendingTemporaries()'s table while the temporary exists
 };
 
 // A streamed output named on a command line: a file (AtomicFile's rules) or "-" for standard
@@ -78,5 +79,11 @@ class OutputStream {
 
 // One whole output: AtomicFile, write, commit.
 void writeFileAtomically(const std::string& path, std::string_view contents);
+
+// Removes the temporary file of every AtomicFile not yet committed or destroyed. Async-signal-safe
+// (unlink(2) only, over a fixed table): for a front end's SIGINT / SIGTERM handler, so that an
+// interrupted run leaves the user's files as they were and no partial temporary beside them.
+// (Destructors do the same on every other way out.)
+void removePendingTemporaries() noexcept;
 
 }  // namespace implab
