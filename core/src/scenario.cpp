@@ -150,11 +150,29 @@ size_t editDistance(std::string_view a, std::string_view b) {
   throw ScenarioError(std::string(key), msg);
 }
 
-[[noreturn]] void badValue(const ParamKey& k, const nlohmann::json& v, const std::string& why) {
+// A value as the user would write it: numbers in their shortest form (-1, 1e+09, not -1.0 and
+// 1000000000.0), and nan or inf as such (JSON has no word for them and would say null).
+std::string shownValue(const nlohmann::json& v) {
+  if (v.is_number_float()) {
+    const double x = v.get<double>();
+    if (std::isnan(x)) return "nan";
+    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, x);
+    return std::string(buf, r.ptr);
+  }
+  if (v.is_array()) {
+    std::string out = "[";
+    for (size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + shownValue(v[i]);
+    return out + "]";
+  }
   // Replace, not throw, on invalid UTF-8: the value may be any bytes a user typed (found by
   // fuzzing: dump() threw type_error.316 from inside this error path).
-  const std::string shown = v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  throw ScenarioError(k.key, std::string(k.key) + " = " + shown + " " + why);
+  return v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+[[noreturn]] void badValue(const ParamKey& k, const nlohmann::json& v, const std::string& why) {
+  throw ScenarioError(k.key, std::string(k.key) + " = " + shownValue(v) + " " + why);
 }
 
 double checkedNumber(const ParamKey& k, const nlohmann::json& whole, const nlohmann::json& v) {

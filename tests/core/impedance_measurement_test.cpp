@@ -139,9 +139,27 @@ TEST(ImpedanceMeasurement, BadOptionsNameTheField) {
     EXPECT_EQ(e.field(), "amplitude");
     EXPECT_NE(std::string(e.what()).find("amplitude = -1"), std::string::npos) << e.what();
   }
+  auto message = [&](const MeasureOptions& bad) {
+    try {
+      measureImpedance(sc, bad);
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
   o = MeasureOptions{};
-  o.f1 = 1000.0;  // above a tenth of Nyquist at h = 1e-4
-  EXPECT_THROW(measureImpedance(sc, o), ScenarioError);
+  o.f1 = 1000.0;  // above a tenth of Nyquist at h = 1e-4: 0.05 / 1e-4 = 500 Hz
+  EXPECT_NE(message(o).find("f1 = 1000 is out of range (above f0 = "), std::string::npos)
+      << message(o);
+  EXPECT_NE(message(o).find("up to 500 Hz"), std::string::npos) << message(o);
+  o = MeasureOptions{};
+  o.f0 = 2.0 * o.f1;  // f0 above f1: the range names f0's value
+  EXPECT_NE(message(o).find("above f0 = " + std::to_string(int(o.f0)) + " Hz"), std::string::npos)
+      << message(o);
+  o = MeasureOptions{};
+  o.duration = 0.0;
+  EXPECT_NE(message(o).find("sweep duration = 0 is out of range (1 to 600 s)"), std::string::npos)
+      << message(o);
 }
 
 TEST(ImpedanceMeasurement, CancelStopsItAndProgressIsReported) {

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "implab/scenario_io.h"
 
 namespace implab {
@@ -203,6 +205,37 @@ TEST(Scenario, LivePolicyKeysDefaultRoundTripAndRefusals) {
   msg = errorOf([&] { parseScenario(R"({"live": {"tau": -1}})", "f.json"); });
   EXPECT_TRUE(contains(msg, "f.json: live.tau = -1")) << msg;
   EXPECT_EQ(sc.live, before.live);  // nothing changed
+}
+
+}  // namespace
+}  // namespace implab
+
+namespace implab {
+namespace {
+
+// A refused value is shown as the user would write it: nan and inf by name (JSON would say null),
+// decimals in their shortest form.
+TEST(ScenarioErrors, ShowTheValueAsTyped) {
+  Scenario sc = builtinScenario("paper");
+  const Scenario before = sc;
+  auto message = [&](const nlohmann::json& v) {
+    try {
+      setParameter(sc, "sim.duration", v);
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(message(std::nan("")).find("sim.duration = nan is out of range"), std::string::npos)
+      << message(std::nan(""));
+  EXPECT_NE(message(HUGE_VAL).find("sim.duration = inf is out of range"), std::string::npos);
+  EXPECT_NE(message(-HUGE_VAL).find("sim.duration = -inf is out of range"), std::string::npos);
+  EXPECT_NE(message(-1.5).find("sim.duration = -1.5 is out of range"), std::string::npos);
+  EXPECT_NE(message(-1.0).find("sim.duration = -1 is out of range"), std::string::npos)
+      << message(-1.0);  // not -1.0
+  EXPECT_NE(message(1e9).find("sim.duration = 1e+09 is out of range"), std::string::npos)
+      << message(1e9);
+  EXPECT_EQ(scenarioToText(sc), scenarioToText(before));  // nothing changed
 }
 
 }  // namespace

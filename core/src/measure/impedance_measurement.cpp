@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string>
 
 #include "implab/run.h"
 #include "implab/simulator.h"
@@ -10,7 +11,7 @@
 namespace implab {
 
 namespace {
-void require(bool ok, const char* field, double value, const char* allowed) {
+void require(bool ok, const char* field, double value, const std::string& allowed) {
   if (ok) return;
   std::ostringstream os;
   os << "measure: " << field << " = " << value << " is out of range (" << allowed << ")";
@@ -23,12 +24,14 @@ void checkOptions(const MeasureOptions& o, double h) {
           o.amplitude, "above 0 up to 1000 N");
   require(std::isfinite(o.start) && o.start >= 0.0 && o.start <= 100.0, "start", o.start,
           "0 to 100 s");
-  require(std::isfinite(o.duration) && o.duration >= 1.0 && o.duration <= 600.0, "duration",
+  require(std::isfinite(o.duration) && o.duration >= 1.0 && o.duration <= 600.0, "sweep duration",
           o.duration, "1 to 600 s");
   require(std::isfinite(o.f0) && o.f0 >= 0.001, "f0", o.f0, "at least 0.001 Hz");
   const double nyquist_tenth = 0.05 / h;
-  require(std::isfinite(o.f1) && o.f1 > o.f0 && o.f1 <= nyquist_tenth, "f1", o.f1,
-          "above f0 up to a tenth of the Nyquist frequency 1/(2 sim.step)");
+  std::ostringstream f1_range;
+  f1_range << "above f0 = " << o.f0 << " Hz, up to " << nyquist_tenth
+           << " Hz: a tenth of the Nyquist frequency 1/(2 sim.step)";
+  require(std::isfinite(o.f1) && o.f1 > o.f0 && o.f1 <= nyquist_tenth, "f1", o.f1, f1_range.str());
   require(std::isfinite(o.tail) && o.tail <= 600.0, "tail", o.tail, "up to 600 s; < 0: automatic");
   require(o.points >= 2 && o.points <= 10000, "points", o.points, "2 to 10000");
 }
