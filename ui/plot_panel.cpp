@@ -103,7 +103,10 @@ QChartView* PlotPanel::addChart(const QString& title, const QString& y_title,
 void PlotPanel::setScenario(const Scenario& sc) { sc_ = sc; }
 
 void PlotPanel::append(const std::vector<RunnerSample>& samples) {
+  // The series-spring estimate with the Kt, Ke and wall of this moment: a later change moves the
+  // line from there on, and the past keeps the line it had.
   const Eigen::Vector2d n = wallNormal(sc_.wall.normal_deg);
+  const double k_series = seriesStiffness(sc_);
   for (const RunnerSample& r : samples) {
     const Snapshot& s = r.main;
     if (!buffers_.recent.empty() && s.t < buffers_.recent.back().t) clear();  // a reset
@@ -119,7 +122,7 @@ void PlotPanel::append(const std::vector<RunnerSample>& samples) {
             float(s.f(1)),
             float(r.has_ghost ? r.ghost.f(0) : 0.0),
             float(r.has_ghost ? r.ghost.f(1) : 0.0),
-            float(delta_ref),
+            float(k_series * std::max(0.0, delta_ref)),
             r.has_ghost};
     buffers_.push(p);
   }
@@ -275,7 +278,6 @@ void PlotPanel::fill(const std::deque<Point>& pts, double t0, double t1, int onl
   const int kind_only = only < 0 ? -1 : chart_kind_[only];
   // From the first point at or after t0 to the last, min/max per bucket (plot_buffers.h).
   const auto first = firstAtOrAfter(pts, t0);
-  const double k_series = seriesStiffness(sc_);
   const bool predict = sc_.wall.enabled && sc_.impedance.enabled;
 
   struct Track {
@@ -295,7 +297,7 @@ void PlotPanel::fill(const std::deque<Point>& pts, double t0, double t1, int onl
                     appendMinMax(
                         begin, end, pointTime, [&](const Point& p) { return p.*tr.field; }, &tr.out,
                         &tr.ymin, &tr.ymax);
-                  if (predict) pred.append({begin->t, k_series * std::max(0.0f, begin->delta_ref)});
+                  if (predict) pred.append({begin->t, begin->f_pred});
                   any_ghost = any_ghost || begin->ghost;
                   return true;
                 });

@@ -99,7 +99,8 @@ class PlotPanel : public QWidget {
  private:
   struct Point {
     double t;
-    float x, y, xd, yd, xr, yr, fx, fy, gfx, gfy, delta_ref;
+    float x, y, xd, yd, xr, yr, fx, fy, gfx, gfy;
+    float f_pred;  // Kt·Ke/(Kt+Ke)·δref with the values in force when it was recorded [N]
     bool ghost;
   };
   QChartView* addChart(const QString& title, const QString& y_title,

@@ -1,0 +1,56 @@
+// The force chart's series-spring line Kt·Ke/(Kt+Ke)·δref: each point keeps the gains and the wall
+// in force when it was recorded, so a live change of Kt (or a branch with a new Kt) moves the line
+// from then on and leaves the past's line as it was.
+#include <gtest/gtest.h>
+
+#include <QChart>
+#include <QChartView>
+#include <QLineSeries>
+
+#include "implab/scenario_io.h"
+#include "plot_panel.h"
+
+namespace implab::ui {
+namespace {
+
+RunnerSample heldInside(double t) {  // Pd 1 cm inside the paper's wall (X = 0.2 m, normal −X)
+  RunnerSample r;
+  r.main.t = t;
+  r.main.step = long(std::lround(t * 1e4));
+  r.k = r.main.step;
+  r.main.pd = Eigen::Vector2d(0.21, 0.0);
+  r.main.x = r.main.pd;
+  return r;
+}
+
+TEST(PlotPanel, ThePredictedForceKeepsThePastsGains) {
+  PlotPanel plots;
+  Scenario sc = builtinScenario("paper");  // Kt = 90 N/m, Ke = 2000 N/m
+  plots.setScenario(sc);
+  std::vector<RunnerSample> before, after;
+  for (int i = 0; i <= 100; ++i) before.push_back(heldInside(i * 0.01));
+  plots.append(before);
+  sc.impedance.kt = Eigen::Vector2d(45.0, 45.0);  // the live change at t = 1 s
+  plots.setScenario(sc);
+  for (int i = 101; i <= 200; ++i) after.push_back(heldInside(i * 0.01));
+  plots.append(after);
+  plots.refresh();
+
+  QLineSeries* line = nullptr;
+  for (QChartView* v : plots.views())
+    for (QAbstractSeries* s : v->chart()->series())
+      if (s->name() == QString::fromUtf8("Kt·Ke/(Kt+Ke)·δref")) line = static_cast<QLineSeries*>(s);
+  ASSERT_NE(line, nullptr);
+  const double old_f = 90.0 * 2000.0 / 2090.0 * 0.01, new_f = 45.0 * 2000.0 / 2045.0 * 0.01;
+  int old_points = 0, new_points = 0;
+  for (const QPointF& p : line->points()) {
+    const bool past = p.x() <= 1.0 + 1e-9;
+    EXPECT_NEAR(p.y(), past ? old_f : new_f, 1e-6) << "t = " << p.x();
+    (past ? old_points : new_points)++;
+  }
+  EXPECT_GT(old_points, 10);
+  EXPECT_GT(new_points, 10);
+}
+
+}  // namespace
+}  // namespace implab::ui
