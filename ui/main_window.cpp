@@ -677,8 +677,7 @@ QStringList MainWindow::exportRun(const ExportRequest& req) {
     const char* names[] = {"x", "y", "force"};
     const auto views = plots_->views();
     for (int i = 0; i < views.size() && i < 3; ++i) {
-      QChartView* v = views[i];
-      auto paint = [v](QPainter* p, const QRectF& r) { v->render(p, r, v->viewport()->rect()); };
+      auto paint = [this, i](QPainter* p, const QRectF& r) { plots_->renderChartTo(i, p, r); };
       const QString stem = base + "-" + names[i];
       savePng(stem + ".png", QSize(w, w / 3), paint);
       saveSvg(stem + ".svg", QSize(1200, 400), req.name, paint);

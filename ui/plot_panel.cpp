@@ -2,6 +2,7 @@
 
 #include <QCheckBox>
 #include <QDoubleSpinBox>
+#include <QCoreApplication>
 #include <QLabel>
 #include <QPainter>
 #include <QPixmap>
@@ -407,10 +408,38 @@ void PlotPanel::fillReference(double t0, double t1, int only) {
 void PlotPanel::renderTo(QPainter* painter, const QRectF& target) {
   const int n = views_.size();
   const double h = target.height() / std::max(1, n);
+  showKeptMarkers();
   for (int i = 0; i < n; ++i) {
     const QRectF r(target.x(), target.y() + i * h, target.width(), h);
     views_[i]->render(painter, r, views_[i]->viewport()->rect());
   }
+  hideMarkers();
+  QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+}
+
+void PlotPanel::renderChartTo(int chart, QPainter* painter, const QRectF& target) {
+  if (chart < 0 || chart >= views_.size()) return;
+  showKeptMarkers();
+  views_[chart]->render(painter, target, views_[chart]->viewport()->rect());
+  hideMarkers();
+  QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+}
+
+void PlotPanel::showKeptMarkers() {
+  // A legend is one row, and Qt drops every name in it when the markers do not fit: beyond a few
+  // kept runs the export names only the live curves, as the window does.
+  const auto shown = std::count_if(kept_.begin(), kept_.end(), [](const Kept& k) {
+    return !k.series.isEmpty() && k.series.front()->isVisible();
+  });
+  if (shown == 0 || shown > kMaxKeptInExportLegend) return;
+  for (QChart* c : charts_) {
+    for (const Kept& k : kept_)
+      for (QLineSeries* s : k.series)
+        if (s->chart() == c && s->isVisible())
+          for (QLegendMarker* m : c->legend()->markers(s)) m->setVisible(true);
+  }
+  // Lay the legends and the plot areas out now, for this drawing (Qt would at the next event).
+  QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -45,6 +45,7 @@ class PlotPanel : public QWidget {
     QString title_suffix;  // e.g. " (with impedance filter)"
   };
   static constexpr double kRecentSeconds = 120.0;
+  static constexpr int kMaxKeptInExportLegend = 4;  // more and a legend's row drops every name
   static constexpr size_t kMaxWholeRunPoints = 200000;
 
   explicit PlotPanel(QWidget* parent = nullptr) : PlotPanel(Options{}, parent) {}
@@ -73,8 +74,10 @@ class PlotPanel : public QWidget {
   void setTimeRange(double t0, double t1);
   double windowSeconds() const { return window_s_; }
   void setDark(bool dark);
-  // The charts drawn into a painter over a rectangle, stacked (PNG or SVG export).
+  // The charts drawn into a painter over a rectangle, stacked (PNG or SVG export), or one chart.
+  // An export has no kept runs' strip: while it draws, the legends name the kept runs.
   void renderTo(QPainter* painter, const QRectF& target);
+  void renderChartTo(int chart, QPainter* painter, const QRectF& target);
   QList<QChartView*> views() const { return views_; }
   size_t bufferedPoints() const { return buffers_.recent.size() + buffers_.whole.size(); }
 
@@ -117,6 +120,7 @@ class PlotPanel : public QWidget {
   void fillKept(double t0, double t1, int only);
   void raiseLiveSeries();  // the live run drawn over everything added after it
   void hideMarkers();      // the cursor's, and the kept runs' in the window (their strip)
+  void showKeptMarkers();  // for an export, until hideMarkers()
   void fillReference(double t0, double t1, int only);
 
   Options opts_;

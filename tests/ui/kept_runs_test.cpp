@@ -9,6 +9,8 @@
 #include <QCheckBox>
 #include <QCoreApplication>
 #include <QFile>
+#include <QImage>
+#include <QPainter>
 #include <QSlider>
 #include <QSortFilterProxyModel>
 #include <QTableView>
@@ -151,6 +153,34 @@ TEST(KeptRunsStrip, ManyRunsWrapWithinThePanelsWidth) {
   QLineSeries* s = panel.keptSeries(runs.front().id, 0);
   ASSERT_TRUE(s->isVisible());
   for (QLegendMarker* m : s->chart()->legend()->markers(s)) EXPECT_FALSE(m->isVisible());
+  // The window's export draws this panel: while it draws, the legends name the kept runs when
+  // they fit in a legend's row (fourteen do not: the names stay out, as in the window), and
+  // afterwards the strip is their legend again. The export differs from the window's charts by
+  // the names' and swatches' pixels.
+  auto exportDiffers = [&] {
+    QImage with(1200, 900, QImage::Format_ARGB32), plain(1200, 900, QImage::Format_ARGB32);
+    with.fill(Qt::white);
+    plain.fill(Qt::white);
+    {
+      QPainter p(&with);
+      panel.renderTo(&p, QRectF(0, 0, 1200, 900));
+    }
+    for (QLegendMarker* m : s->chart()->legend()->markers(s)) EXPECT_FALSE(m->isVisible());
+    {
+      QPainter p(&plain);
+      for (int i = 0; i < panel.views().size(); ++i) {
+        QChartView* v = panel.views()[i];
+        v->render(&p, QRectF(0, i * 300.0, 1200, 300), v->viewport()->rect());
+      }
+    }
+    int differ = 0;
+    for (int y = 0; y < 900; ++y)
+      for (int x = 0; x < 1200; ++x) differ += with.pixel(x, y) != plain.pixel(x, y);
+    return differ;
+  };
+  EXPECT_EQ(exportDiffers(), 0);
+  for (int i = 2; i < int(boxes.size()); ++i) boxes[i]->setChecked(false);  // two runs shown
+  EXPECT_GT(exportDiffers(), 1000);  // two names with their swatches, in three legends
 }
 
 TEST(KeptRunsWindow, DefaultNameListsTheParametersThatDifferFromThePaper) {
