@@ -23,7 +23,7 @@ qt_add_library(implab_ui STATIC
   run_recorder.cpp run_recorder.h
   runs_table.cpp runs_table.h
   stability_panel.cpp stability_panel.h
-  sweep_map_view.cpp sweep_map_view.h
+  display_unit.h sweep_map_view.cpp sweep_map_view.h
   sweep_panel.cpp sweep_panel.h
   video_export_dialog.cpp video_export_dialog.h
   video_recorder.cpp video_recorder.h

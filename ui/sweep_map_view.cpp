@@ -3,13 +3,65 @@
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
+#include <QPolygonF>
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
+#include <map>
+#include <vector>
+
+#include "display_unit.h"
 
 namespace implab::ui {
 
 namespace {
+// Theory's lines: the first dashed (8 px dashes, 5 px gaps), the second dotted (3 px, 4 px apart),
+// at any pen width (Qt counts a dash pattern in pen widths), so the halo under a line and the
+// legend's swatch have the line's own dashes.
+QPen boundaryPen(size_t b, const QColor& colour, double width) {
+  QPen pen(colour, width, Qt::CustomDashLine, Qt::FlatCap, Qt::RoundJoin);
+  const double dash = b % 2 == 0 ? 8.0 : 3.0, gap = b % 2 == 0 ? 5.0 : 4.0;
+  pen.setDashPattern({dash / width, gap / width});
+  return pen;
+}
+
+// A contour comes as one piece per grid cell; joined into polylines (ends meeting within 0.01 px),
+// its dash pattern runs along the whole line instead of starting again in every cell, where
+// pieces shorter than a dash drew it solid.
+std::vector<QPolygonF> joinPieces(const std::vector<QLineF>& pieces) {
+  using Key = std::pair<long long, long long>;
+  auto key = [](const QPointF& q) {
+    return Key(std::llround(q.x() * 100), std::llround(q.y() * 100));
+  };
+  std::map<Key, std::vector<size_t>> at_end;
+  for (size_t i = 0; i < pieces.size(); ++i) {
+    at_end[key(pieces[i].p1())].push_back(i);
+    at_end[key(pieces[i].p2())].push_back(i);
+  }
+  std::vector<bool> used(pieces.size(), false);
+  // The next unused piece touching q, and its far end; false when none.
+  auto next = [&](const QPointF& q, QPointF* far) {
+    for (size_t j : at_end[key(q)]) {
+      if (used[j]) continue;
+      used[j] = true;
+      *far = key(pieces[j].p1()) == key(q) ? pieces[j].p2() : pieces[j].p1();
+      return true;
+    }
+    return false;
+  };
+  std::vector<QPolygonF> lines;
+  for (size_t i = 0; i < pieces.size(); ++i) {
+    if (used[i]) continue;
+    used[i] = true;
+    std::deque<QPointF> line{pieces[i].p1(), pieces[i].p2()};
+    QPointF far;
+    while (next(line.back(), &far)) line.push_back(far);
+    while (next(line.front(), &far)) line.push_front(far);
+    lines.emplace_back(QList<QPointF>(line.begin(), line.end()));
+  }
+  return lines;
+}
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Viridis at eleven stops (matplotlib's table, sampled): sequential and colour-blind safe.
@@ -270,14 +322,15 @@ void SweepMapView::paintHeatmap(QPainter& p, const Layout& l, double lo, double 
   };
   p.save();
   p.setClipRect(plot);
-  const Qt::PenStyle styles[] = {Qt::DashLine, Qt::DotLine};
   for (size_t b = 0; b < boundaries_.size(); ++b) {
+    std::vector<QLineF> pieces;
+    for (const ContourSegment& s : boundaries_[b].segments)
+      pieces.emplace_back(toScreen(s.x0, s.y0), toScreen(s.x1, s.y1));
+    const std::vector<QPolygonF> lines = joinPieces(pieces);
     for (int pass = 0; pass < 2; ++pass) {  // a dark halo under a white line reads on any colour
-      QPen pen(pass == 0 ? QColor(0, 0, 0, 170) : Qt::white, pass == 0 ? 4.0 : 2.0);
-      if (pass == 1) pen.setStyle(styles[b % 2]);
-      p.setPen(pen);
-      for (const ContourSegment& s : boundaries_[b].segments)
-        p.drawLine(toScreen(s.x0, s.y0), toScreen(s.x1, s.y1));
+      p.setPen(boundaryPen(b, pass == 0 ? QColor(0, 0, 0, 170) : QColor(Qt::white),
+                           pass == 0 ? 4.0 : 2.0));
+      for (const QPolygonF& line : lines) p.drawPolyline(line);
     }
   }
   auto marker = [&](const std::optional<QPointF>& pt, bool ring) {
@@ -435,9 +488,12 @@ void SweepMapView::paintColourBar(QPainter& p, const QRectF& bar, double lo, dou
 }
 
 void SweepMapView::paintLegend(QPainter& p, const QRectF& box) const {
-  int diverged = 0, refused = 0, empty = 0;
+  int diverged = 0, refused = 0, empty = 0, not_run = 0;
   for (const Cell& c : cells_) {
-    if (!c.done) continue;
+    if (!c.done) {
+      ++not_run;
+      continue;
+    }
     if (c.status == RunStatus::kDiverged)
       ++diverged;
     else if (c.status == RunStatus::kRefused)
@@ -445,9 +501,14 @@ void SweepMapView::paintLegend(QPainter& p, const QRectF& box) const {
     else if (!std::isfinite(c.value))
       ++empty;
   }
-  double x = box.left();
-  const double y = box.top() + 12, s = 12;
+  double x = box.left(), y = box.top() + 12;
+  const double s = 12;
   auto item = [&](const QString& text, auto draw) {
+    const double needed = s + 4 + p.fontMetrics().horizontalAdvance(text) + 6;
+    if (x > box.left() && x + needed > box.right()) {  // onto the next row: nothing cut off
+      x = box.left();
+      y += 18;
+    }
     const QRectF sw(x, y - s / 2, s, s);
     draw(sw);
     p.setPen(kText);
@@ -462,6 +523,12 @@ void SweepMapView::paintLegend(QPainter& p, const QRectF& box) const {
     p.drawLine(r.topRight() + QPointF(-3, 3), r.bottomLeft() + QPointF(3, -3));
   });
   item(tr("refused (%1)").arg(refused), [&](const QRectF& r) { hatch(p, r); });
+  if (not_run > 0)  // cancelled, or still running
+    item(tr("not run (%1)").arg(not_run), [&](const QRectF& r) {
+      p.setPen(QColor(170, 170, 170));
+      p.setBrush(kPending);
+      p.drawRect(r);
+    });
   item(tr("no value (%1)").arg(empty), [&](const QRectF& r) {
     p.setPen(QColor(120, 120, 120));
     p.setBrush(kNoValue);
@@ -481,12 +548,11 @@ void SweepMapView::paintLegend(QPainter& p, const QRectF& box) const {
       p.drawLine(QPointF(r.left(), r.center().y()), QPointF(r.right(), r.center().y()));
       p.drawLine(QPointF(r.center().x(), r.top()), QPointF(r.center().x(), r.bottom()));
     });
-  const Qt::PenStyle styles[] = {Qt::DashLine, Qt::DotLine};
   for (size_t b = 0; b < boundaries_.size() && !oneKey(); ++b) {
     if (boundaries_[b].segments.empty()) continue;
     item(QString::fromStdString(boundaries_[b].name), [&](const QRectF& r) {
-      p.setPen(QPen(Qt::black, 1.8, styles[b % 2]));
-      p.drawLine(QPointF(r.left() - 4, r.center().y()), QPointF(r.right() + 4, r.center().y()));
+      p.setPen(boundaryPen(b, Qt::black, 1.8));
+      p.drawLine(QPointF(r.left() - 3, r.center().y()), QPointF(r.right() + 1, r.center().y()));
     });
   }
 }
@@ -531,7 +597,7 @@ void SweepMapView::leaveEvent(QEvent*) {
 MapAxis mapAxisOf(const SweepAxis& a) {
   MapAxis m;
   m.key = QString::fromStdString(a.key);
-  if (const ParamKey* k = findParameterKey(a.key)) m.unit = QString::fromUtf8(k->unit);
+  if (const ParamKey* k = findParameterKey(a.key)) m.unit = displayUnit(k->unit);
   m.log = a.kind == AxisKind::kLog;
   for (long i = 0; i < a.size(); ++i) {
     const nlohmann::json v = a.value(i);

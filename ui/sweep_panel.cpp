@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "app_settings.h"
+#include "display_unit.h"
 #include "export.h"
 #include "implab/atomic_file.h"
 #include "implab/batch_engine.h"
@@ -176,7 +177,7 @@ void SweepPanel::keyChosen(AxisControls& a) {
   const bool on = k != nullptr;
   for (QWidget* w : std::initializer_list<QWidget*>{a.start, a.stop, a.scale, a.count})
     w->setEnabled(on);
-  a.unit->setText(on ? QString::fromUtf8(k->unit) : QString());
+  a.unit->setText(on ? displayUnit(k->unit) : QString());
   if (!on) return;
   // A range around the live value: a decade each way for gains, ±50% otherwise.
   const double v = axisNumber(live_, key);
@@ -332,7 +333,8 @@ void SweepPanel::hover(int ix, int iy) {
     const QString v = values[a].is_number() ? fmt(values[a].get<double>())
                                             : QString::fromStdString(sweepValueText(values[a]));
     text += QString("%1 = %2 %3\n")
-                .arg(QString::fromStdString(spec_->axes[a].key), v, k ? k->unit : "");
+                .arg(QString::fromStdString(spec_->axes[a].key), v,
+                     k ? displayUnit(k->unit) : QString());
   }
   const auto& r = size_t(run) < rows_.size() ? rows_[size_t(run)] : std::nullopt;
   if (!r) {
