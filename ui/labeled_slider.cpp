@@ -16,8 +16,8 @@ constexpr int kSteps = 1000;
 
 // QDoubleSpinBox's validator drops the keystroke that takes the number out of range: typing 50000
 // into a field whose maximum is 10000 leaves 5000 in it, which Enter then applies. This field keeps
-// an out-of-range number as it was typed (Intermediate), so that Enter applies nothing (the spin box
-// goes back to its value) and the row can say why.
+// an out-of-range number as it was typed (Intermediate), so that Enter applies nothing (the spin
+// box goes back to its value) and the row can say why.
 class RangeField : public QDoubleSpinBox {
  public:
   using QDoubleSpinBox::QDoubleSpinBox;
@@ -29,7 +29,7 @@ class RangeField : public QDoubleSpinBox {
     return ok && (v < minimum() || v > maximum()) ? QValidator::Intermediate : state;
   }
 };
-}
+}  // namespace
 
 LabeledSlider::LabeledSlider(const QString& name, const QString& unit, double min, double max,
                              bool log_scale, int decimals, QWidget* parent)

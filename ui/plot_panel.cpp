@@ -1,8 +1,8 @@
 #include "plot_panel.h"
 
 #include <QCheckBox>
-#include <QDoubleSpinBox>
 #include <QCoreApplication>
+#include <QDoubleSpinBox>
 #include <QLabel>
 #include <QPainter>
 #include <QPixmap>

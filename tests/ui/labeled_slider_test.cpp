@@ -2,14 +2,14 @@
 // Enter, naming the value and the range, and the value stays what it was (Qt's own spin box drops
 // the keystroke instead, so 50000 typed into a field whose maximum is 10000 applied 5000). A number
 // inside the range applies on Enter, with no refusal.
+#include "labeled_slider.h"
+
 #include <gtest/gtest.h>
 
 #include <QDoubleSpinBox>
 #include <QLineEdit>
 #include <QSignalSpy>
 #include <QTest>
-
-#include "labeled_slider.h"
 
 namespace implab::ui {
 namespace {

@@ -1,6 +1,8 @@
 // The force chart's series-spring line Kt·Ke/(Kt+Ke)·δref: each point keeps the gains and the wall
 // in force when it was recorded, so a live change of Kt (or a branch with a new Kt) moves the line
 // from then on and leaves the past's line as it was.
+#include "plot_panel.h"
+
 #include <gtest/gtest.h>
 
 #include <QChart>
@@ -8,7 +10,6 @@
 #include <QLineSeries>
 
 #include "implab/scenario_io.h"
-#include "plot_panel.h"
 
 namespace implab::ui {
 namespace {

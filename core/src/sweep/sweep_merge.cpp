@@ -61,8 +61,8 @@ long runOf(const std::string& rec, const std::string& file) {
 struct Shard {
   std::string path;
   std::unique_ptr<std::ifstream> in;
-  std::string head;  // the current record
-  long run = -1;     // its run index; -1 at the end
+  std::string head;   // the current record
+  long run = -1;      // its run index; -1 at the end
   size_t fields = 0;  // the header's
   // A record cut short (a shard still being written, a copy that stopped) is refused: it lacks
   // fields, or the line end every row of a sweep's CSV has.
@@ -74,8 +74,8 @@ struct Shard {
     run = runOf(head, path);
     if (in->eof() || fieldCount(head) != fields)
       refuseMerge("'" + path + "': row " + std::to_string(run) + " is cut short (" +
-                  std::to_string(fieldCount(head)) + " of " + std::to_string(fields) +
-                  " fields" + (in->eof() ? ", no line end" : "") + ")");
+                  std::to_string(fieldCount(head)) + " of " + std::to_string(fields) + " fields" +
+                  (in->eof() ? ", no line end" : "") + ")");
   }
 };
 
