@@ -1,7 +1,6 @@
 #include "implab/scenario.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -157,9 +156,9 @@ std::string shownValue(const nlohmann::json& v) {
     const double x = v.get<double>();
     if (std::isnan(x)) return "nan";
     if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-    char buf[32];
-    const auto r = std::to_chars(buf, buf + sizeof buf, x);
-    return std::string(buf, r.ptr);
+    std::string out;
+    appendNumber(&out, x);  // as the CSV writes numbers
+    return out;
   }
   if (v.is_array()) {
     std::string out = "[";
