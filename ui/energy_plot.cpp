@@ -250,6 +250,7 @@ void EnergyPlot::updateFlag() {
 
 void EnergyPlot::setPaused(bool paused) {
   paused_ = paused;
+  if (window_bar_) window_bar_->setPaused(paused);
   for (QChartView* v : views_) static_cast<ZoomChartView*>(v)->setInteractive(paused);
 }
 

@@ -172,6 +172,7 @@ void PlotPanel::clearPreviousBranch() {
 
 void PlotPanel::setPaused(bool paused) {
   paused_ = paused;
+  if (window_bar_) window_bar_->setPaused(paused);
   for (QChartView* v : views_) static_cast<ZoomChartView*>(v)->setInteractive(paused);
 }
 

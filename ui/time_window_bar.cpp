@@ -24,15 +24,22 @@ TimeWindowBar::TimeWindowBar(double window_s, double max_s, QWidget* parent) : Q
   bar->addWidget(window_box_);
   whole_box_ = new QCheckBox(tr("whole run"), this);
   bar->addWidget(whole_box_);
-  auto* hint =
-      new QLabel(tr("paused: drag to zoom, Shift+drag to pan, wheel, right-click resets"), this);
-  hint->setEnabled(false);
-  hint->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);  // never widens the tab
-  bar->addWidget(hint, 1);
+  // Beside the controls, how to zoom (while paused) or that pausing allows it; under them, the
+  // timeline cursor's read-out when scrubbed. Neither line ever widens the tab, and the read-out's
+  // line keeps its height when empty, so the plots keep their size as the cursor comes and goes.
+  info_ = new QLabel(this);
+  info_->setEnabled(false);  // a hint: the palette's grey
+  info_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  info_->setToolTip(
+      tr("While paused: drag to zoom, Shift+drag to pan, the wheel zooms, a "
+         "right-click resets the view"));
+  bar->addWidget(info_, 1);
   cursor_label_ = new QLabel(this);
   cursor_label_->setStyleSheet("color: #b9770e;");
-  cursor_label_->hide();
+  cursor_label_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+  cursor_label_->setFixedHeight(cursor_label_->fontMetrics().height() + 2);
   root->addWidget(cursor_label_);
+  showInfo();
   connect(window_box_, &QDoubleSpinBox::valueChanged, this, &TimeWindowBar::windowEdited);
   connect(whole_box_, &QCheckBox::toggled, this, &TimeWindowBar::wholeRunToggled);
 }
@@ -47,13 +54,25 @@ void TimeWindowBar::showWholeRun(bool whole) {
   whole_box_->setChecked(whole);
 }
 
-void TimeWindowBar::showCursor(const QString& text) {
-  cursor_label_->setText(text);
-  cursor_label_->setVisible(!text.isEmpty());
+void TimeWindowBar::setPaused(bool paused) {
+  if (paused == paused_) return;
+  paused_ = paused;
+  showInfo();
 }
 
-QString TimeWindowBar::cursorText() const {
-  return cursor_label_->isHidden() ? QString() : cursor_label_->text();
+void TimeWindowBar::showCursor(const QString& text) {
+  if (text == cursor_) return;
+  cursor_ = text;
+  showInfo();
 }
+
+void TimeWindowBar::showInfo() {
+  info_->setText(paused_ ? tr("drag: zoom · Shift+drag: pan · wheel · right-click: reset")
+                         : tr("pause to zoom and pan"));
+  cursor_label_->setText(cursor_);
+  cursor_label_->setToolTip(cursor_);  // the whole read-out, where the line is too narrow
+}
+
+QString TimeWindowBar::cursorText() const { return cursor_; }
 
 }  // namespace implab::ui

@@ -1,6 +1,6 @@
 // The bar above the time plots (the plots and the energy plot): the window's length in seconds,
-// "whole run", the hint for zooming while paused, and under it the timeline cursor's read-out.
-// Both plots show the same window.
+// "whole run", how to zoom (paused) or that pausing allows it, and under them the timeline
+// cursor's read-out when scrubbed. Both plots show the same window.
 #pragma once
 
 #include <QWidget>
@@ -18,9 +18,10 @@ class TimeWindowBar : public QWidget {
   // Show a value set elsewhere, without emitting.
   void showWindow(double seconds);
   void showWholeRun(bool whole);
-  // The values at the timeline's cursor, in a line under the bar; empty hides it.
+  void setPaused(bool paused);  // the hint follows
+  // The values at the timeline's cursor, in the line under the bar; empty when not scrubbed.
   void showCursor(const QString& text);
-  QString cursorText() const;  // empty when hidden
+  QString cursorText() const;  // empty when none
 
  signals:
   void windowEdited(double seconds);
@@ -29,7 +30,11 @@ class TimeWindowBar : public QWidget {
  private:
   QDoubleSpinBox* window_box_;
   QCheckBox* whole_box_;
+  void showInfo();
+  QLabel* info_;
   QLabel* cursor_label_;
+  QString cursor_;
+  bool paused_ = false;
 };
 
 }  // namespace implab::ui
