@@ -473,12 +473,19 @@ TEST_F(Cli, SweepAndMeasureRefuseAnUnwritablePlotBeforeWritingAnything) {
   std::ofstream(path("keep.csv")) << "mine\n";
   std::ofstream(path("keep.json")) << "{}\n";
   const std::string plot = path("nofolder") + "/m.png";
+#ifdef IMPLAB_CLI_DRAWS
+  const int refused = 4;  // the plot's place cannot be written
+#else
+  const int refused = 2;  // a build without Qt refuses --plot itself, before anything runs
+#endif
   const Result s = run("sweep -q --grid impedance.kt=1:2:3 --duration 0.1 --out " +
                        path("keep.csv") + " --plot " + plot + " --map peak_force_n");
-  EXPECT_EQ(s.code, 4) << s.err;
-  EXPECT_NE(s.err.find("nofolder"), std::string::npos) << s.err;
+  EXPECT_EQ(s.code, refused) << s.err;
+  if (refused == 4) {
+    EXPECT_NE(s.err.find("nofolder"), std::string::npos) << s.err;
+  }
   const Result m = run("measure -q --out " + path("keep.csv") + " --plot " + plot);
-  EXPECT_EQ(m.code, 4) << m.err;
+  EXPECT_EQ(m.code, refused) << m.err;
   EXPECT_EQ(read(path("keep.csv")), "mine\n");
   EXPECT_EQ(read(path("keep.json")), "{}\n");
   for (const auto& e : fs::directory_iterator(dir_))
