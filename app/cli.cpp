@@ -384,6 +384,9 @@ int measureCommand(MeasureArgs a) {
     line("stiffness", m.fit.k, m.target_k, "N/m");
     std::printf("  r2 = %.6f\n", m.fit.r2);
   }
+  // Even with -q, as an error would be: the fit above does not describe the impedance.
+  if (const std::string w = measurementWarning(m); !w.empty())
+    std::fprintf(stderr, "impedance-lab-cli: warning: %s\n", w.c_str());
   return kExitOk;
 }
 

@@ -292,12 +292,17 @@ void MeasureDialog::showResult() {
     fit_cells_[3 * r + 2]->setText(QStringLiteral("%1 %").arg(dev, 0, 'f', 2));
     fit_cells_[3 * r + 2]->setStyleSheet(std::abs(dev) > 5.0 ? "color: #c0392b;" : "");
   }
-  r2_->setText(tr("r² = %1 over %2 samples (%3 probe, %4 N, along %5)")
-                   .arg(m.fit.r2, 0, 'f', 6)
-                   .arg(m.fit.samples)
-                   .arg(m.probe.kind == ProbeKind::kStep ? tr("step") : tr("chirp"))
-                   .arg(m.probe.amplitude)
-                   .arg(m.probe.direction(0) != 0.0 ? "X" : "Y"));
+  QString fit_text = tr("r² = %1 over %2 samples (%3 probe, %4 N, along %5)")
+                         .arg(m.fit.r2, 0, 'f', 6)
+                         .arg(m.fit.samples)
+                         .arg(m.probe.kind == ProbeKind::kStep ? tr("step") : tr("chirp"))
+                         .arg(m.probe.amplitude)
+                         .arg(m.probe.direction(0) != 0.0 ? "X" : "Y");
+  const std::string warning = measurementWarning(m);
+  if (!warning.empty())
+    fit_text += QStringLiteral("<br><span style=\"color: #c0392b;\"><b>%1</b>: %2</span>")
+                    .arg(tr("Not the impedance"), QString::fromStdString(warning).toHtmlEscaped());
+  r2_->setText(fit_text);
   plot_box_->removeWidget(plot_);
   plot_->deleteLater();
   plot_ = new BodePlot(m, this);

@@ -126,6 +126,15 @@ TEST(ImpedanceMeasurement, StepProbeFitsTheTargetAndALargeStepDoesNot) {
   o.amplitude = 20.0;
   const ImpedanceMeasurement large = measureImpedance(sc, o);
   EXPECT_GT(std::abs(large.fit.m / 2.0 - 1.0), 0.5) << large.fit.m;
+  // And the measurement says why: the reference was clamped onto the reach limit for part of the
+  // record (Pd held at X = 0.1 m, plus 0.22 m, is beyond l1 + l2 − 1e-4 = 0.3199 m), never in the
+  // small step's.
+  EXPECT_EQ(small.out_of_reach_s, 0.0);
+  EXPECT_TRUE(measurementWarning(small).empty());
+  EXPECT_GT(large.out_of_reach_s, 0.0);
+  EXPECT_LE(large.out_of_reach_s, large.record + 1e-9);
+  EXPECT_NE(measurementWarning(large).find("beyond the arm's reach"), std::string::npos)
+      << measurementWarning(large);
 }
 
 TEST(ImpedanceMeasurement, BadOptionsNameTheField) {

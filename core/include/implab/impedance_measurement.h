@@ -100,7 +100,13 @@ struct ImpedanceMeasurement {
   double target_m = 0.0, target_d = 0.0, target_k = 0.0;  // Mt, Dt, Kt of the axis
   ImpedanceFit fit;
   std::vector<BodePoint> bode;
+  double out_of_reach_s = 0.0;  // how long the record's Pr lay beyond the arm's reach [s]
 };
+
+// What the user must be told about a measurement that ran: empty when nothing, else a sentence
+// (the probe pushed the reference beyond the reach: the fit describes the clamp, not the target
+// impedance). The CLI and the dialog print this one text.
+std::string measurementWarning(const ImpedanceMeasurement& m);
 
 // Throws ScenarioError for bad options (naming the option) or an invalid scenario.
 ImpedanceMeasurement measureImpedance(const Scenario& sc, const MeasureOptions& opts);

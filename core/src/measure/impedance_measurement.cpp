@@ -88,6 +88,7 @@ ImpedanceMeasurement measureImpedance(const Scenario& sc, const MeasureOptions& 
   double x0 = 0.0;
   double prev_v = 0.0, cur_v = 0.0, cur_x = 0.0, cur_f = 0.0;
   const long progress_every = std::max(1L, n / 100);
+  long reach_steps = 0;  // of the record, with Pr clamped onto the reach limits
   auto sample = [&](const Snapshot& snap, double* x, double* v, double* f) {
     *x = d.dot(snap.x) - x0;
     *v = d.dot(snap.xd);
@@ -105,6 +106,7 @@ ImpedanceMeasurement measureImpedance(const Scenario& sc, const MeasureOptions& 
       break;
     }
     if (k >= k_start) {
+      reach_steps += sim.snapshot().out_of_reach;
       double nx, nv, nf;
       sample(sim.snapshot(), &nx, &nv, &nf);
       fitter.add(cur_f, cur_x, cur_v, (nv - prev_v) / (2.0 * h));
@@ -122,6 +124,7 @@ ImpedanceMeasurement measureImpedance(const Scenario& sc, const MeasureOptions& 
       }
     }
   }
+  m.out_of_reach_s = static_cast<double>(reach_steps) * h;  // as the run metrics count it
   if (m.diverged) return m;
   m.fit = fitter.fit();
   const std::vector<std::complex<double>> achieved = response.response();
@@ -135,6 +138,17 @@ ImpedanceMeasurement measureImpedance(const Scenario& sc, const MeasureOptions& 
   }
   if (opts.on_progress) opts.on_progress(1.0);
   return m;
+}
+
+std::string measurementWarning(const ImpedanceMeasurement& m) {
+  if (!(m.out_of_reach_s > 0.0)) return {};
+  std::ostringstream os;
+  os.precision(4);
+  os << "the probe pushed the reference beyond the arm's reach for " << m.out_of_reach_s
+     << " s of the " << m.record
+     << " s record: the fit describes the reach limit, not the target impedance (lower the "
+        "amplitude)";
+  return os.str();
 }
 
 }  // namespace implab

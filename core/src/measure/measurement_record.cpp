@@ -86,7 +86,9 @@ nlohmann::ordered_json measurementRecord(const ImpedanceMeasurement& m,
   fit["k"] = m.fit.k;
   fit["r2"] = m.fit.r2;
   fit["samples"] = m.fit.samples;
+  fit["out_of_reach_s"] = m.out_of_reach_s;  // > 0: see "warning"
   j["fit"] = fit;
+  if (const std::string w = measurementWarning(m); !w.empty()) j["warning"] = w;
   j["bode"] = {{"csv", csv_name}, {"achieved", "DFT of the simulated record"}};
   return j;
 }
