@@ -39,7 +39,7 @@ TimeWindowBar::TimeWindowBar(double window_s, double max_s, QWidget* parent) : Q
   cursor_label_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
   cursor_label_->setFixedHeight(cursor_label_->fontMetrics().height() + 2);
   root->addWidget(cursor_label_);
-  showInfo();
+  setPaused(false);
   connect(window_box_, &QDoubleSpinBox::valueChanged, this, &TimeWindowBar::windowEdited);
   connect(whole_box_, &QCheckBox::toggled, this, &TimeWindowBar::wholeRunToggled);
 }
@@ -55,24 +55,15 @@ void TimeWindowBar::showWholeRun(bool whole) {
 }
 
 void TimeWindowBar::setPaused(bool paused) {
-  if (paused == paused_) return;
-  paused_ = paused;
-  showInfo();
+  info_->setText(paused ? tr("drag: zoom · Shift+drag: pan · wheel · right-click: reset")
+                        : tr("pause to zoom and pan"));
 }
 
 void TimeWindowBar::showCursor(const QString& text) {
-  if (text == cursor_) return;
-  cursor_ = text;
-  showInfo();
+  cursor_label_->setText(text);
+  cursor_label_->setToolTip(text);  // the whole read-out, where the line is too narrow
 }
 
-void TimeWindowBar::showInfo() {
-  info_->setText(paused_ ? tr("drag: zoom · Shift+drag: pan · wheel · right-click: reset")
-                         : tr("pause to zoom and pan"));
-  cursor_label_->setText(cursor_);
-  cursor_label_->setToolTip(cursor_);  // the whole read-out, where the line is too narrow
-}
-
-QString TimeWindowBar::cursorText() const { return cursor_; }
+QString TimeWindowBar::cursorText() const { return cursor_label_->text(); }
 
 }  // namespace implab::ui

@@ -30,11 +30,8 @@ class TimeWindowBar : public QWidget {
  private:
   QDoubleSpinBox* window_box_;
   QCheckBox* whole_box_;
-  void showInfo();
   QLabel* info_;
   QLabel* cursor_label_;
-  QString cursor_;
-  bool paused_ = false;
 };
 
 }  // namespace implab::ui
