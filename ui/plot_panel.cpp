@@ -409,21 +409,24 @@ void PlotPanel::fillReference(double t0, double t1, int only) {
 void PlotPanel::renderTo(QPainter* painter, const QRectF& target) {
   const int n = views_.size();
   const double h = target.height() / std::max(1, n);
-  showKeptMarkers();
-  for (int i = 0; i < n; ++i) {
-    const QRectF r(target.x(), target.y() + i * h, target.width(), h);
-    views_[i]->render(painter, r, views_[i]->viewport()->rect());
-  }
-  hideMarkers();
-  QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+  drawForExport([&] {
+    for (int i = 0; i < n; ++i) {
+      const QRectF r(target.x(), target.y() + i * h, target.width(), h);
+      views_[i]->render(painter, r, views_[i]->viewport()->rect());
+    }
+  });
 }
 
 void PlotPanel::renderChartTo(int chart, QPainter* painter, const QRectF& target) {
   if (chart < 0 || chart >= views_.size()) return;
+  drawForExport([&] { views_[chart]->render(painter, target, views_[chart]->viewport()->rect()); });
+}
+
+void PlotPanel::drawForExport(const std::function<void()>& draw) {
   showKeptMarkers();
-  views_[chart]->render(painter, target, views_[chart]->viewport()->rect());
+  draw();
   hideMarkers();
-  QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+  QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);  // the window's layout back
 }
 
 void PlotPanel::showKeptMarkers() {

@@ -15,6 +15,7 @@
 
 #include <QWidget>
 #include <deque>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -121,6 +122,8 @@ class PlotPanel : public QWidget {
   void raiseLiveSeries();  // the live run drawn over everything added after it
   void hideMarkers();      // the cursor's, and the kept runs' in the window (their strip)
   void showKeptMarkers();  // for an export, until hideMarkers()
+  // An export's drawing, with the kept runs named in the legends while it draws.
+  void drawForExport(const std::function<void()>& draw);
   void fillReference(double t0, double t1, int only);
 
   Options opts_;
