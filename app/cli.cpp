@@ -212,12 +212,11 @@ int runCommand(const RunArgs& a) {
       // A record beside the CSV only when the CSV is a file: never beside a device or a FIFO.
       if (record_path.empty() && csv_out->isFile()) record_path = recordPathFor(a.csv);
     }
-    if (!record_path.empty() && record_path != "-") resolveOutputTarget(record_path);
-    if (!a.plot.empty()) resolveOutputTarget(a.plot);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
     return kExitWriteFailed;
   }
+  if (!outputPlacesWritable({record_path, a.plot})) return kExitWriteFailed;
 
 #ifdef IMPLAB_WITH_UI
   // The QApplication before the recorder's widgets, and gone after them.
@@ -333,14 +332,7 @@ int measureCommand(MeasureArgs a) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
     return kExitBadInput;
   }
-  try {  // every output's place before the measurement, as run does: a failure writes nothing
-    resolveOutputTarget(a.out);
-    resolveOutputTarget(recordPathFor(a.out));
-    if (!a.plot.empty()) resolveOutputTarget(a.plot);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
-    return kExitWriteFailed;
-  }
+  if (!outputPlacesWritable({a.out, recordPathFor(a.out), a.plot})) return kExitWriteFailed;
   if (!a.quiet && ::isatty(STDERR_FILENO))
     a.opts.on_progress = [](double f) { std::fprintf(stderr, "\r  measuring %3.0f%%", 100.0 * f); };
   ImpedanceMeasurement m;
@@ -455,6 +447,17 @@ void removeTemporariesOnSignals() {
 }
 
 }  // namespace
+
+bool outputPlacesWritable(std::initializer_list<std::string> paths) {
+  try {
+    for (const std::string& p : paths)
+      if (!p.empty() && p != "-") resolveOutputTarget(p);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
+    return false;
+  }
+  return true;
+}
 
 Scenario commandLineScenario(const ScenarioArgs& a, Scenario sc) {
   for (const auto& s : a.sets) applyOverride(sc, s);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +30,10 @@ struct ScenarioArgs {
 // `loaded` (the scenario the name or file gave) with those options applied in that order, and
 // validated; throws ScenarioError naming the option.
 Scenario commandLineScenario(const ScenarioArgs& a, Scenario loaded);
+// Whether every output's place can be written (resolveOutputTarget), checked before any run so
+// that a failure writes nothing: false after printing why. Empty paths and "-" (standard output)
+// are skipped.
+bool outputPlacesWritable(std::initializer_list<std::string> paths);
 
 int main(int argc, char** argv);
 

@@ -174,13 +174,9 @@ int sweepCommand(const SweepArgs& a) {
     std::fprintf(stderr, "impedance-lab-cli: --out: %s\n", e.what());
     return kExitWriteFailed;
   }
-  try {  // the record's and the map's places too, before any run: a failure replaces nothing
-    if (!out->toStdout()) resolveOutputTarget(recordPathFor(a.out));
-    if (!a.plot.empty()) resolveOutputTarget(a.plot);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
+  // The record's and the map's places too, before any run: a failure replaces nothing.
+  if (!outputPlacesWritable({out->toStdout() ? std::string() : recordPathFor(a.out), a.plot}))
     return kExitWriteFailed;
-  }
 
   std::string buf;  // one row at a time; the stream buffers
   SweepOptions opts;

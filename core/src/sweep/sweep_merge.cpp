@@ -72,9 +72,10 @@ struct Shard {
       return;
     }
     run = runOf(head, path);
-    if (in->eof() || fieldCount(head) != fields)
+    const size_t got = fieldCount(head);
+    if (in->eof() || got != fields)
       refuseMerge("'" + path + "': row " + std::to_string(run) + " is cut short (" +
-                  std::to_string(fieldCount(head)) + " of " + std::to_string(fields) + " fields" +
+                  std::to_string(got) + " of " + std::to_string(fields) + " fields" +
                   (in->eof() ? ", no line end" : "") + ")");
   }
 };
