@@ -129,7 +129,10 @@ void expectMatchesSimulatorAll(const std::vector<Scenario>& runs, const std::str
     EXPECT_EQ(m.contact_losses, e.contact_losses);
     EXPECT_NEAR(m.max_penetration_m, e.max_penetration_m, kTolM);
     EXPECT_NEAR(m.out_of_reach_s, e.out_of_reach_s, 1e-12);
-    EXPECT_NEAR(m.max_tracking_error_m, e.max_tracking_error_m, kTolM);
+    EXPECT_EQ(m.max_tracking_error_m.has_value(), e.max_tracking_error_m.has_value());
+    if (m.max_tracking_error_m && e.max_tracking_error_m) {
+      EXPECT_NEAR(*m.max_tracking_error_m, *e.max_tracking_error_m, kTolM);
+    }
     // Stronger again: the lanes accumulate the metrics with add()'s own operations, in SIMD
     // (lane_metrics.cpp), so every figure has the accumulator's bits.
     for (const MetricColumn& c : metricColumns()) {
@@ -402,6 +405,9 @@ TEST(BatchEngine, EmptyAndShortRuns) {
   ASSERT_EQ(m.size(), 1u);
   EXPECT_EQ(m[0].status, RunStatus::kOk);
   EXPECT_EQ(samples, 4);
+  // No sample reaches t = 0.5 s: the tracking error is empty in the lanes as in the accumulator.
+  EXPECT_FALSE(m[0].max_tracking_error_m.has_value());
+  expectSameBits(m[0], simulate(sc).metrics);
 }
 
 // Runs that differ only in Mt, Dt, Kt, Ke and Be: one group, enough runs to share its start

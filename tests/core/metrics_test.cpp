@@ -158,7 +158,28 @@ TEST(Metrics, TrackingErrorCountsFromHalfASecond) {
   acc.add(tracking(0.4, 1.0));
   acc.add(tracking(5000 * 1e-4, 0.3));  // t = 0.5 s as the simulator computes it
   acc.add(tracking(0.6, 0.2));
-  EXPECT_NEAR(acc.finish().max_tracking_error_m, 0.3, 1e-12);
+  ASSERT_TRUE(acc.finish().max_tracking_error_m.has_value());
+  EXPECT_NEAR(*acc.finish().max_tracking_error_m, 0.3, 1e-12);
+}
+
+TEST(Metrics, TrackingErrorIsEmptyForARunShorterThanHalfASecond) {
+  // Samples before t = 0.5 s are outside the definition's window: a 0.4 s run has no value, not 0.
+  MetricsAccumulator acc(handScenario(0.1));
+  for (int k = 0; k <= 4; ++k) {
+    MetricSample s = sample(k * 0.1, 0.0, false);
+    s.pr = s.x + Eigen::Vector2d(0.0, 0.25);  // |X − Pr| = 0.25 m at every sample
+    acc.add(s);
+  }
+  const RunMetrics m = acc.finish();
+  EXPECT_FALSE(m.max_tracking_error_m.has_value());
+  EXPECT_TRUE(std::isnan(*metricValue(m, "max_tracking_error_m")));
+  // A Simulator run of 0.3 s: empty too, while the other figures have values.
+  Scenario sc = builtinScenario("paper");
+  sc.sim.duration = 0.3;
+  Simulator sim(sc);
+  const RunResult r = runToEnd(sim, RunOptions{});
+  EXPECT_FALSE(r.metrics.max_tracking_error_m.has_value());
+  EXPECT_FALSE(std::isnan(*metricValue(r.metrics, "peak_force_n")));
 }
 
 TEST(Metrics, StatusAndRefusedRunsHaveNoValues) {
@@ -343,12 +364,14 @@ void bruteForce(const Scenario& sc, RunMetrics* out = nullptr) {
       break;
     }
   double peak = 0, impact = 0, overshoot = 0, pen = 0, track = 0;
+  bool tracked = false;  // a sample at t ≥ 0.5 s exists
   long losses = 0, reach = 0;
   for (size_t i = 0; i < rows.size(); ++i) {
     const Row& w = rows[i];
     peak = std::max(peak, fabs(w));
     pen = std::max(pen, w.penetration);
     if (w.out_of_reach) ++reach;
+    if (w.t >= 0.5 - 1e-9) tracked = true;
     if (w.t >= 0.5 - 1e-9)
       track = std::max(track, std::sqrt((w.x - w.xr) * (w.x - w.xr) + (w.y - w.yr) * (w.y - w.yr)));
     if (first >= 0 && long(i) >= first) {
@@ -393,7 +416,10 @@ void bruteForce(const Scenario& sc, RunMetrics* out = nullptr) {
   EXPECT_EQ(m.contact_losses, losses);
   EXPECT_EQ(m.max_penetration_m, pen);
   EXPECT_NEAR(m.out_of_reach_s, double(reach) * h, 1e-12);
-  EXPECT_EQ(m.max_tracking_error_m, track);
+  EXPECT_EQ(m.max_tracking_error_m.has_value(), tracked);
+  if (tracked && m.max_tracking_error_m) {
+    EXPECT_EQ(*m.max_tracking_error_m, track);
+  }
 }
 
 TEST(Metrics, BruteForceOverThePaperRun) {
@@ -436,6 +462,14 @@ TEST(Metrics, BruteForceOutOfReach) {
   test::runRows(sc, 0.1, &r);
   EXPECT_GT(r.metrics.out_of_reach_s, 0.5);  // the case is exercised
   bruteForce(sc);
+}
+
+TEST(Metrics, BruteForceOverARunShorterThanTheTrackingWindow) {
+  Scenario sc = builtinScenario("paper");
+  sc.sim.duration = 0.3;
+  RunMetrics m;
+  bruteForce(sc, &m);
+  EXPECT_FALSE(m.max_tracking_error_m.has_value());
 }
 
 }  // namespace

@@ -19,7 +19,8 @@
 //   contact_losses      contact-to-free transitions after first contact (bounces)
 //   max_penetration_m   max δ over the run, floored at 0
 //   out_of_reach_s      samples whose reference the reach clamp moved, times h
-//   max_tracking_error_m  max |X − Pr| over samples with t ≥ 0.5 s (Pr before the clamp)
+//   max_tracking_error_m  max |X − Pr| over samples with t ≥ 0.5 s (Pr before the clamp); empty
+//                       when the run has no such sample (it is shorter than 0.5 s)
 // Where the words leave a choice, this is what the code does:
 //   - "in contact" is the sample's contact flag (δ > 0 for the spring wall); contact_losses counts
 //     samples in contact followed by one that is not, from first contact on.
@@ -78,7 +79,7 @@ struct RunMetrics {
   long contact_losses = 0;
   double max_penetration_m = 0.0;
   double out_of_reach_s = 0.0;
-  double max_tracking_error_m = 0.0;
+  std::optional<double> max_tracking_error_m;
 };
 
 // The metric columns in the sweep CSV's order (after `status`, before `message`), with units.
@@ -101,6 +102,10 @@ struct MetricsState {
   bool settle_started = false;  // a sample after first contact was inside the band
   double settle_start_t = 0.0;  // first sample of the last unbroken in-band stretch [s]
   bool last_outside = false;    // the latest sample after first contact was outside the band
+  // max |X − Pr| over the samples from kTrackingStart on; kNoTracking (below any norm) before the
+  // first of them, so that a plain max accumulates it, here and in the lanes.
+  static constexpr double kNoTracking = -1.0;
+  double max_tracking = kNoTracking;
 };
 
 class MetricsAccumulator {

@@ -111,6 +111,7 @@ void loadLaneMetrics(LaneArrays& a, std::size_t lane, const MetricsAccumulator& 
        {kMHasContact, kMFirstContact, kMPeak, kMImpact, kMFinal, kMPredicted, kMOvershoot, kMLosses,
         kMMaxPen, kMReach, kMMaxTrack, kMInContact, kMSettleStarted, kMSettleStartT, kMLastOutside})
     a.at(f, lane) = 0.0;
+  a.at(kMMaxTrack, lane) = MetricsState::kNoTracking;
   a.at(kMWall, lane) = acc.hasWall() ? 1.0 : 0.0;
   a.at(kMN1, lane) = acc.normal()(0), a.at(kMN2, lane) = acc.normal()(1);
   a.at(kMPw1, lane) = acc.wallPoint()(0), a.at(kMPw2, lane) = acc.wallPoint()(1);
@@ -127,7 +128,7 @@ MetricsState laneMetricsState(const LaneArrays& a, std::size_t lane) {
   s.m.overshoot_n = a.at(kMOvershoot, lane);
   s.m.contact_losses = static_cast<long>(a.at(kMLosses, lane));
   s.m.max_penetration_m = a.at(kMMaxPen, lane);
-  s.m.max_tracking_error_m = a.at(kMMaxTrack, lane);
+  s.max_tracking = a.at(kMMaxTrack, lane);
   s.reach_samples = static_cast<long>(a.at(kMReach, lane));
   s.in_contact = a.at(kMInContact, lane) != 0.0;
   s.settle_started = a.at(kMSettleStarted, lane) != 0.0;

@@ -46,7 +46,7 @@ const std::vector<MetricColumn>& metricColumns() {
       {"contact_losses", "", "contact-to-free transitions after first contact"},
       {"max_penetration_m", "m", "max penetration δ, floored at 0"},
       {"out_of_reach_s", "s", "time the reach clamp moved the reference"},
-      {"max_tracking_error_m", "m", "max |X − Pr| from t = 0.5 s on"},
+      {"max_tracking_error_m", "m", "max |X − Pr| from t = 0.5 s on (empty: shorter run)"},
   };
   return columns;
 }
@@ -67,7 +67,7 @@ std::optional<double> metricValue(const RunMetrics& m, const std::string& name) 
   if (name == "contact_losses") return v(static_cast<double>(m.contact_losses));
   if (name == "max_penetration_m") return v(m.max_penetration_m);
   if (name == "out_of_reach_s") return v(m.out_of_reach_s);
-  if (name == "max_tracking_error_m") return v(m.max_tracking_error_m);
+  if (name == "max_tracking_error_m") return opt(m.max_tracking_error_m);
   return std::nullopt;
 }
 
@@ -106,7 +106,7 @@ void MetricsAccumulator::add(const MetricSample& s) {
   m.max_penetration_m = std::max(m.max_penetration_m, s.penetration);
   if (s.out_of_reach) ++st_.reach_samples;
   if (s.t >= kTrackingStart - kTimeSlack)
-    m.max_tracking_error_m = std::max(m.max_tracking_error_m, (s.x - s.pr).norm());
+    st_.max_tracking = std::max(st_.max_tracking, (s.x - s.pr).norm());
 
   if (!m.first_contact_s && s.contact) m.first_contact_s = s.t;
   if (m.first_contact_s) {
@@ -134,6 +134,8 @@ RunMetrics MetricsAccumulator::finish(RunStatus status, std::string message) con
   r.final_error_n = r.final_force_n - r.predicted_force_n;
   r.out_of_reach_s = static_cast<double>(st_.reach_samples) * h_;
   r.settling_time_s.reset();
+  r.max_tracking_error_m.reset();
+  if (st_.max_tracking != MetricsState::kNoTracking) r.max_tracking_error_m = st_.max_tracking;
   if (r.first_contact_s && st_.settle_started && !st_.last_outside)
     r.settling_time_s = st_.settle_start_t - *r.first_contact_s;
   return r;
