@@ -5,7 +5,7 @@ if(IMPLAB_TESTS_WITHOUT_LTO)
   set_property(DIRECTORY PROPERTY LINK_OPTIONS "")  # not the tests' -fno-lto
 endif()
 find_package(benchmark REQUIRED)
-add_executable(implab_bench step_bench.cpp)
+add_executable(implab_bench step_bench.cpp step_floor_bench.cpp)
 target_link_libraries(implab_bench PRIVATE implab_core benchmark::benchmark implab_warnings)
 add_executable(implab_batch_bench batch_bench.cpp)
 target_link_libraries(implab_batch_bench PRIVATE implab_core benchmark::benchmark implab_warnings)

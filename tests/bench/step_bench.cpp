@@ -91,6 +91,8 @@ void paperRun(benchmark::State& state, const char* plant) {
     const RunResult r = runToEnd(sim, opts);
     benchmark::DoNotOptimize(r.metrics.peak_force_n);
   }
+  state.counters["ns_per_step"] = benchmark::Counter(
+      150000 * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 void BM_PaperRun15s(benchmark::State& state) { paperRun(state, "analytic"); }
 BENCHMARK(BM_PaperRun15s)->Unit(benchmark::kMillisecond);
