@@ -60,23 +60,23 @@ StabilityReport analyzeStability(const Scenario& sc) {
   if (r.inner_radius >= 1.0) {
     r.verdict = Verdict::kRed;
     r.reason = "sampled inner loop unstable (spectral radius " + fmt(r.inner_radius, 4) +
-               " >= 1): lower Kv, Kp or the step";
+               " ≥ 1): lower Kv, Kp or the step";
   } else if (sc.impedance.enabled && r.contact_wn_h >= 2.0) {
     r.verdict = Verdict::kRed;
-    r.reason = "in-contact mode too fast for the step (wn*h = " + fmt(r.contact_wn_h) +
-               " >= 2): the filter will diverge on contact";
+    r.reason = "in-contact mode too fast for the step (ωn·h = " + fmt(r.contact_wn_h) +
+               " ≥ 2): the filter will diverge on contact";
   } else if (sc.impedance.enabled && sc.wall.enabled && r.contact.zeta < kLightDamping) {
     r.verdict = Verdict::kAmber;
-    r.reason = "in-contact mode very lightly damped (zeta = " + fmt(r.contact.zeta, 2) +
+    r.reason = "in-contact mode very lightly damped (ζ = " + fmt(r.contact.zeta, 2) +
                "): the force rings after impact; raise Dt";
   } else if (sc.impedance.enabled && r.free_space.zeta < kLightDamping) {
     r.verdict = Verdict::kAmber;
-    r.reason = "free-space mode very lightly damped (zeta = " + fmt(r.free_space.zeta, 2) +
+    r.reason = "free-space mode very lightly damped (ζ = " + fmt(r.free_space.zeta, 2) +
                "): the reference oscillates after release; raise Dt";
   } else if (r.kv_h > 1.0 || (sc.impedance.enabled && r.contact_wn_h > 0.5)) {
     r.verdict = Verdict::kAmber;
-    r.reason = "close to the discrete limits (Kv*h = " + fmt(r.kv_h) +
-               ", wn*h = " + fmt(r.contact_wn_h) + "): a smaller step is safer";
+    r.reason = "close to the discrete limits (Kv·h = " + fmt(r.kv_h) +
+               ", ωn·h = " + fmt(r.contact_wn_h) + "): a smaller step is safer";
   } else {
     r.verdict = Verdict::kGreen;
     r.reason = "all modes damped and well inside the discrete limits";
