@@ -1,5 +1,8 @@
 #include "implab/scenario_io.h"
 
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -84,12 +87,24 @@ nlohmann::json scenarioToJson(const Scenario& sc) {
 
 std::string scenarioToText(const Scenario& sc) { return orderedScenarioJson(sc).dump(2) + "\n"; }
 
-Scenario loadScenarioFile(const std::string& path) {
+std::string readInputFile(const std::string& path, const std::string& what,
+                          const std::string& field) {
+  auto refuse = [&](const std::string& why) {
+    throw ScenarioError(field, "cannot read " + what + " '" + path + "': " + why);
+  };
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) refuse("it is a directory");
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError("", "cannot read scenario file '" + path + "'");
+  if (!in) refuse(errno ? std::strerror(errno) : "it cannot be opened");
   std::ostringstream text;
   text << in.rdbuf();
-  return parseScenario(text.str(), path);
+  if (in.bad()) refuse("a read failed");
+  return text.str();
+}
+
+Scenario loadScenarioFile(const std::string& path) {
+  return parseScenario(readInputFile(path, "scenario file"), path);
 }
 
 bool isBuiltinScenario(const std::string& name) {

@@ -175,13 +175,22 @@ TEST_F(Cli, SampleMustBeAMultipleOfTheStep) {
 TEST_F(Cli, BadFlagValuesAndUnknownScenarios) {
   EXPECT_EQ(run("run --impedance maybe").code, 2);
   EXPECT_EQ(run("run --duration abc").code, 2);
-  EXPECT_EQ(run("fly").code, 2);
+  const Result fly = run("fly");
+  EXPECT_EQ(fly.code, 2);
+  EXPECT_NE(fly.err.find("unknown subcommand 'fly'"), std::string::npos) << fly.err;
+  EXPECT_NE(fly.err.find("run, measure"), std::string::npos) << fly.err;
   const Result r = run("run --scenario nosuch");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("unknown scenario 'nosuch'"), std::string::npos) << r.err;
   const Result f = run("run --scenario " + path("missing.json"));
   EXPECT_EQ(f.code, 2);
-  EXPECT_NE(f.err.find("cannot read scenario file"), std::string::npos) << f.err;
+  EXPECT_NE(f.err.find("cannot read scenario file '" + path("missing.json") +
+                       "': No such file or directory"),
+            std::string::npos)
+      << f.err;
+  const Result d = run("run --scenario " + dir_.string() + "/");
+  EXPECT_EQ(d.code, 2);
+  EXPECT_NE(d.err.find("it is a directory"), std::string::npos) << d.err;
 }
 
 TEST_F(Cli, ScenarioFileWithUnknownKeyIsRefused) {
@@ -795,6 +804,9 @@ TEST_F(Cli, MergeRefusesMissingDuplicateAndForeignShards) {
   // A shard without its record, and one cut short.
   fs::copy_file(s2, path("bare.csv"));
   refused(s1 + " " + path("bare.csv") + " " + s3, "has no record");
+  // A shard that is not there is named as itself, with the system's reason, not by its record.
+  refused(s1 + " " + path("gone.csv") + " " + s3,
+          "cannot read '" + path("gone.csv") + "': No such file or directory");
   const std::string cut = read(s2);
   std::ofstream(s2, std::ios::trunc) << cut.substr(0, cut.find('\n') + 1);
   refused(s1 + " " + s2 + " " + s3, "row 1 of 6 is missing");

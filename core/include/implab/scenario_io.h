@@ -20,6 +20,11 @@ nlohmann::json scenarioToJson(const Scenario& sc);
 nlohmann::ordered_json orderedScenarioJson(const Scenario& sc);  // keys in table order
 std::string scenarioToText(const Scenario& sc);                  // pretty JSON, newline-terminated
 
+// The whole of an input file as text; throws ScenarioError(field, "cannot read <what> '<path>':
+// <the system's reason>") when it cannot be opened or read (what: "scenario file", "reference").
+std::string readInputFile(const std::string& path, const std::string& what,
+                          const std::string& field = "");
+
 // Reads a file; throws ScenarioError with the path on I/O or parse failure.
 Scenario loadScenarioFile(const std::string& path);
 

@@ -4,10 +4,10 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include "implab/scenario.h"
+#include "implab/scenario_io.h"
 
 namespace implab {
 
@@ -152,11 +152,7 @@ ReferenceCurve parseReferenceCsv(std::string_view text, const ReferenceColumnMap
 }
 
 ReferenceCurve loadReferenceCsv(const std::string& path, const ReferenceColumnMap& map) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError("compare", "reference '" + path + "' cannot be read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parseReferenceCsv(s.str(), map, path);
+  return parseReferenceCsv(readInputFile(path, "reference", "compare"), map, path);
 }
 
 void checkOverlap(const ReferenceCurve& ref, double t0, double t1) {

@@ -1,9 +1,6 @@
 // Kept runs in a scenario file: parsing, validation and writing.
 #include "implab/kept_runs.h"
 
-#include <fstream>
-#include <sstream>
-
 #include "implab/scenario_io.h"
 
 namespace implab {
@@ -79,11 +76,8 @@ nlohmann::ordered_json keptRunToJson(const KeptRunSpec& run, const Scenario& bas
 std::vector<KeptRunSpec> loadKeptRuns(const std::string& name_or_path) {
   if (isBuiltinScenario(name_or_path)) return {};
   const ExperimentSource src = loadExperimentSource(name_or_path);  // validates the file
-  std::ifstream in(name_or_path, std::ios::binary);
-  if (!in) throw ScenarioError("", "cannot read scenario file '" + name_or_path + "'");
-  std::ostringstream text;
-  text << in.rdbuf();
-  const nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, false);
+  const std::string text = readInputFile(name_or_path, "scenario file");
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   if (!j.is_object() || !j.contains("kept_runs")) return {};
   try {
     return keptRunsFromJson(j["kept_runs"], src.scenario);

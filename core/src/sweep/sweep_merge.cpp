@@ -1,6 +1,8 @@
 // `merge`: shard CSVs back into one, in run order, streaming (two passes: check, then write).
+#include <cerrno>
 #include <charconv>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -15,6 +17,16 @@ namespace {
 
 [[noreturn]] void refuseMerge(const std::string& msg) {
   throw ScenarioError("merge", "merge: " + msg);
+}
+
+// A shard or its record, opened for reading; refused with the system's reason otherwise.
+std::unique_ptr<std::ifstream> openInput(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) refuseMerge("'" + path + "' is a directory");
+  errno = 0;
+  auto in = std::make_unique<std::ifstream>(path, std::ios::binary);
+  if (!*in) refuseMerge("cannot read '" + path + "': " + (errno ? std::strerror(errno) : "?"));
+  return in;
 }
 
 // One CSV record per call (RFC 4180: a quoted field may hold line breaks), without its newline.
@@ -85,8 +97,7 @@ std::vector<Shard> openShards(const std::vector<std::string>& paths, std::string
   for (const auto& p : paths) {
     Shard s;
     s.path = p;
-    s.in = std::make_unique<std::ifstream>(p, std::ios::binary);
-    if (!*s.in) refuseMerge("cannot read '" + p + "'");
+    s.in = openInput(p);
     std::string h;
     if (!readRecord(*s.in, &h)) refuseMerge("'" + p + "' is empty");
     if (header->empty()) *header = h;
@@ -139,6 +150,7 @@ MergeSummary mergeSweepShards(const std::vector<std::string>& paths, const std::
   std::vector<long> seen;
   nlohmann::ordered_json sources = nlohmann::ordered_json::array();
   for (const auto& p : paths) {
+    openInput(p);  // the shard itself first: a missing CSV is named as such, not by its record
     const std::string rp = recordPathFor(p);
     std::ifstream in(rp, std::ios::binary);
     if (!in)

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include "implab/run.h"
@@ -238,13 +237,10 @@ ExperimentSource loadExperimentSource(const std::string& name_or_path) {
   if (name_or_path.find('/') == std::string::npos &&
       name_or_path.find(".json") == std::string::npos)
     return {builtinScenario(name_or_path), nullptr};  // reported as an unknown name
-  std::ifstream in(name_or_path, std::ios::binary);
-  if (!in) throw ScenarioError("", "cannot read scenario file '" + name_or_path + "'");
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::string text = readInputFile(name_or_path, "scenario file");
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(text.str());
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throw ScenarioError("", name_or_path + ": not valid JSON: " + e.what());
   }
