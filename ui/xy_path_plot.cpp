@@ -142,8 +142,34 @@ QList<double> XyPathPlot::reachRadii() const {
   return r;
 }
 
+QFont XyPathPlot::labelFont() const {
+  QFont small = font();
+  small.setPointSizeF(std::max(7.0, small.pointSizeF() * 0.9));
+  return small;
+}
+
+std::vector<XyPathPlot::LegendEntry> XyPathPlot::legend(const QRectF& target) const {
+  std::vector<LegendEntry> entries = {
+      {tr("X (end effector)"), QPen(dark_ ? QColor("#d5d8dc") : colours::kActual, 2.0), {}},
+      {tr("Pd"), QPen(colours::kDesired, 1.5), {}},
+      {tr("Pr"), QPen(colours::kModified, 1.5), {}},
+      {tr("wall face"), QPen(dark_ ? QColor("#d7bfa6") : kWall(), 2.5), {}},
+      {reachLabel(reachRadii()), QPen(kReach(), 1.4, Qt::DashLine), {}}};
+  const QFontMetricsF fm(labelFont());
+  const double row = fm.height() + 4, right = target.width() - kRight;
+  double x = kLeft, y = kTop / 2;
+  for (LegendEntry& e : entries) {
+    const double w = 27 + fm.horizontalAdvance(e.name);
+    if (x > kLeft && x + w > right) x = kLeft, y += row;  // the next row
+    e.at = QPointF(x, y);
+    x += w + 16;
+  }
+  return entries;
+}
+
 QRectF XyPathPlot::plotArea(const QRectF& target) const {
-  return target.adjusted(kLeft, kTop, -kRight, -kBottom);
+  const double legend_bottom = legend(target).back().at.y();  // the last row's line
+  return target.adjusted(kLeft, legend_bottom + kTop / 2, -kRight, -kBottom);
 }
 
 QRectF XyPathPlot::worldBounds() const {
@@ -323,8 +349,7 @@ void XyPathPlot::paint(QPainter& p, const QRectF& target, bool layer) const {
   // Grid and tick labels: one round step for both axes, as the scales are equal.
   const double step = niceStep(kTickPixels / v.scale);
   const int decimals = std::max(0, int(-std::floor(std::log10(step) + 1e-9)));
-  QFont small = p.font();
-  small.setPointSizeF(std::max(7.0, small.pointSizeF() * 0.9));
+  const QFont small = labelFont();
   p.setFont(small);
   const QFontMetricsF fm(small);
   for (double x = std::ceil(world.left() / step) * step; x <= world.right(); x += step) {
@@ -395,24 +420,12 @@ void XyPathPlot::paint(QPainter& p, const QRectF& target, bool layer) const {
   p.drawRect(area);
 
   // Legend, above the plot area.
-  struct Entry {
-    QString name;
-    QPen pen;
-  };
-  const Entry entries[] = {
-      {tr("X (end effector)"), QPen(dark_ ? QColor("#d5d8dc") : colours::kActual, 2.0)},
-      {tr("Pd"), QPen(colours::kDesired, 1.5)},
-      {tr("Pr"), QPen(colours::kModified, 1.5)},
-      {tr("wall face"), QPen(dark_ ? QColor("#d7bfa6") : kWall(), 2.5)},
-      {reachLabel(reachRadii()), QPen(kReach(), 1.4, Qt::DashLine)}};
-  double lx = area.left();
-  const double ly = target.top() + kTop / 2;
-  for (const Entry& e : entries) {
+  for (const LegendEntry& e : legend(target)) {
+    const QPointF at = target.topLeft() + e.at;
     p.setPen(e.pen);
-    p.drawLine(QPointF(lx, ly), QPointF(lx + 22, ly));
+    p.drawLine(at, at + QPointF(22, 0));
     p.setPen(fg);
-    p.drawText(QPointF(lx + 27, ly + fm.ascent() / 2 - 1), e.name);
-    lx += 27 + fm.horizontalAdvance(e.name) + 16;
+    p.drawText(at + QPointF(27, fm.ascent() / 2 - 1), e.name);
   }
   p.restore();
 }

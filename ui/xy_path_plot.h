@@ -60,6 +60,15 @@ class XyPathPlot : public QWidget {
   // World ↔ pixels of the widget's plot area, one scale for both axes.
   ViewTransform transform() const { return viewFor(plotArea(QRectF(rect()))); }
   double spacing() const { return spacing_; }
+  // The legend's entries, each at its place: in rows above the plot area, wrapped where the next
+  // one would pass the target's right edge (a narrow pane gets two rows, not a cut-off label).
+  struct LegendEntry {
+    QString name;
+    QPen pen;
+    QPointF at;  // the left end of its line sample, relative to the target's top left
+  };
+  std::vector<LegendEntry> legend(const QRectF& target) const;
+  QFont labelFont() const;  // the tick labels' and the legend's
 
  protected:
   void paintEvent(QPaintEvent*) override;
@@ -69,7 +78,7 @@ class XyPathPlot : public QWidget {
     double t;
     QPointF x, pd, pr;
   };
-  QRectF plotArea(const QRectF& target) const;  // inside the axes' labels
+  QRectF plotArea(const QRectF& target) const;  // inside the axes' labels and the legend
   ViewTransform viewFor(const QRectF& area) const;
   QRectF worldBounds() const;  // what the view must show [m]
   QLineF faceWithin(const QRectF& world) const;

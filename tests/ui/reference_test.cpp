@@ -299,6 +299,35 @@ TEST(XyPath, HoldsTheRecordedPathWallFaceAndReachCircleWithEqualScales) {
   }
 }
 
+TEST(XyPath, LegendWrapsInsteadOfRunningOffANarrowPane) {
+  auto w = test::makeWindow(/*paused=*/true);
+  w->showXyPath();
+  XyPathPlot* xy = w->xyPath();
+  const QFontMetricsF fm(xy->labelFont());
+  for (int width : {1200, 560, 330}) {
+    SCOPED_TRACE(width);
+    const QRectF target(0, 0, width, 700);
+    const std::vector<XyPathPlot::LegendEntry> legend = xy->legend(target);
+    ASSERT_EQ(legend.size(), 5u);
+    double last_row = 0;
+    for (const XyPathPlot::LegendEntry& e : legend) {
+      // Each label ends inside the pane (its line sample and gap are 27 px before the text).
+      EXPECT_LE(e.at.x() + 27 + fm.horizontalAdvance(e.name), width) << e.name.toStdString();
+      last_row = std::max(last_row, e.at.y());
+    }
+    if (width == 1200) {
+      EXPECT_EQ(last_row, legend.front().at.y());  // wide: one row
+    } else {
+      EXPECT_GT(last_row, legend.front().at.y());  // narrow: wrapped
+    }
+    // The plot area starts below the last row, so no label is drawn over the plot.
+    xy->resize(width, 700);
+    const ViewTransform v = xy->transform();
+    EXPECT_GT(v.size.height(), 0);
+    EXPECT_LT(v.size.height(), 700 - last_row - fm.height() / 2);
+  }
+}
+
 TEST(XyPath, IsInTheFigureExport) {
   QTemporaryDir dir;
   auto w = test::makeWindow(/*paused=*/true);
