@@ -11,6 +11,7 @@
 #include <QPushButton>
 #include <QShortcut>
 #include <QSortFilterProxyModel>
+#include <QStyle>
 #include <QTableView>
 #include <QToolButton>
 #include <QVBoxLayout>
@@ -31,15 +32,22 @@ const MetricColumn* metricInfo(const std::string& name) {
   return nullptr;
 }
 
-// "settling_time_s" → "settling time [s]"
+// "settling_time_s" → "settling" over "time [s]": the words on two lines (three for a long second
+// word), so that the default pane shows every column without scrolling (on one line the headers
+// made the table about twice as wide as its values).
 QString metricHeader(const std::string& name) {
   QString label = QString::fromStdString(name);
   for (const char* suffix : {"_n", "_s", "_m"})
     if (label.endsWith(suffix)) label.chop(2);
-  label.replace('_', ' ');
   const MetricColumn* info = metricInfo(name);
-  if (info && *info->unit) label += QStringLiteral(" [%1]").arg(QString::fromUtf8(info->unit));
-  return label;
+  const QString unit =
+      info && *info->unit ? QStringLiteral("[%1]").arg(QString::fromUtf8(info->unit)) : QString();
+  const qsizetype split = label.indexOf('_');
+  if (split < 0) return unit.isEmpty() ? label : label + '\n' + unit;
+  QString rest = label.mid(split + 1).replace('_', ' ');
+  // The unit beside a short second line, else on a third ("max", "penetration", "[m]").
+  if (!unit.isEmpty()) rest += (rest.size() + unit.size() > 12 ? '\n' : ' ') + unit;
+  return label.left(split) + '\n' + rest;
 }
 
 double sortNumber(const nlohmann::json& v) {
@@ -67,6 +75,21 @@ class NumericSortProxy : public QSortFilterProxyModel {
     return QString::localeAwareCompare(va.toString(), vb.toString()) < 0;
   }
 };
+// QHeaderView widens every section by an arrow's room (its height and a margin) while sorting is
+// enabled, though only the sorted section draws one: that room is kept for the sorted section
+// alone, so that the seven metrics fit the pane at the default window size.
+class CompactHeader : public QHeaderView {
+ public:
+  using QHeaderView::QHeaderView;
+
+ protected:
+  QSize sectionSizeFromContents(int logical) const override {
+    QSize size = QHeaderView::sectionSizeFromContents(logical);
+    if (isSortIndicatorShown() && logical != sortIndicatorSection())
+      size.rwidth() -= size.height() + style()->pixelMetric(QStyle::PM_HeaderMargin, nullptr, this);
+    return size;
+  }
+};
 }  // namespace
 
 // The kept runs as a table model; rebuilt whenever the list changes (its columns may too).
@@ -87,23 +110,22 @@ class KeptRunsModel : public QAbstractTableModel {
   }
   int columnOf(const std::string& key) const {
     for (size_t i = 0; i < params_.size(); ++i)
-      if (params_[i] == key) return 2 + int(i);
+      if (params_[i] == key) return 1 + int(i);
     const auto& m = KeptRuns::metricColumns();
     for (size_t i = 0; i < m.size(); ++i)
-      if (m[i] == key) return 2 + int(params_.size() + i);
+      if (m[i] == key) return 1 + int(params_.size() + i);
     return -1;
   }
   int rowCount(const QModelIndex& parent) const override {
     return parent.isValid() ? 0 : int(runs_->runs().size());
   }
   int columnCount(const QModelIndex& parent) const override {
-    return parent.isValid() ? 0 : 2 + int(params_.size() + KeptRuns::metricColumns().size());
+    return parent.isValid() ? 0 : 1 + int(params_.size() + KeptRuns::metricColumns().size());
   }
   QVariant headerData(int section, Qt::Orientation o, int role) const override {
     if (o != Qt::Horizontal) return {};
     if (role == Qt::DisplayRole) {
-      if (section == RunsTable::kVisibleColumn) return tr("show");
-      if (section == RunsTable::kNameColumn) return tr("name");
+      if (section == RunsTable::kRunColumn) return tr("run");
       if (const std::string* p = param(section)) {
         const ParamKey* k = findParameterKey(*p);
         QString h = KeptRuns::shortLabel(*p);
@@ -113,6 +135,8 @@ class KeptRunsModel : public QAbstractTableModel {
       if (const std::string* m = metric(section)) return metricHeader(*m);
     }
     if (role == Qt::ToolTipRole) {
+      if (section == RunsTable::kRunColumn)
+        return tr("the check box shows or hides the run's traces; double-click the name to rename");
       if (const std::string* p = param(section)) {
         const ParamKey* k = findParameterKey(*p);
         return QString::fromStdString(*p + (k ? std::string(": ") + k->help : ""));
@@ -128,15 +152,11 @@ class KeptRunsModel : public QAbstractTableModel {
     if (!i.isValid() || i.row() >= rowCount({})) return {};
     const KeptRun& r = runs_->runs()[i.row()];
     const int c = i.column();
-    if (c == RunsTable::kVisibleColumn) {
+    if (c == RunsTable::kRunColumn) {  // shown or not, its colour and its name, in one cell
       if (role == Qt::CheckStateRole) return r.visible ? Qt::Checked : Qt::Unchecked;
-      if (role == kSortRole) return double(r.visible);
-      return {};
-    }
-    if (c == RunsTable::kNameColumn) {
       if (role == Qt::DisplayRole || role == Qt::EditRole || role == kSortRole) return r.name;
       if (role == Qt::DecorationRole) return r.colour;
-      if (role == Qt::ToolTipRole) return tr("double-click to rename");
+      if (role == Qt::ToolTipRole) return tr("check to show its traces; double-click to rename");
       return {};
     }
     if (const std::string* p = param(c)) {
@@ -152,7 +172,7 @@ class KeptRunsModel : public QAbstractTableModel {
     if (const std::string* m = metric(c)) {
       const double v = metricValue(r.metrics, *m).value_or(NAN);
       if (role == Qt::DisplayRole)
-        return std::isnan(v) ? QStringLiteral("—") : QString::number(v, 'g', 5);
+        return std::isnan(v) ? QStringLiteral("—") : QString::number(v, 'g', 4);
       if (role == kSortRole) return v;
       if (role == Qt::TextAlignmentRole) return int(Qt::AlignRight | Qt::AlignVCenter);
       if (role == Qt::ToolTipRole && r.metrics.status != RunStatus::kOk)
@@ -163,18 +183,17 @@ class KeptRunsModel : public QAbstractTableModel {
   }
   Qt::ItemFlags flags(const QModelIndex& i) const override {
     Qt::ItemFlags f = QAbstractTableModel::flags(i);
-    if (i.column() == RunsTable::kVisibleColumn) f |= Qt::ItemIsUserCheckable;
-    if (i.column() == RunsTable::kNameColumn) f |= Qt::ItemIsEditable;
+    if (i.column() == RunsTable::kRunColumn) f |= Qt::ItemIsUserCheckable | Qt::ItemIsEditable;
     return f;
   }
   bool setData(const QModelIndex& i, const QVariant& v, int role) override {
     if (!i.isValid() || i.row() >= rowCount({})) return false;
     const int id = runs_->runs()[i.row()].id;
-    if (i.column() == RunsTable::kVisibleColumn && role == Qt::CheckStateRole) {
+    if (i.column() == RunsTable::kRunColumn && role == Qt::CheckStateRole) {
       runs_->setVisible(id, v.toInt() == Qt::Checked);
       return true;
     }
-    if (i.column() == RunsTable::kNameColumn && role == Qt::EditRole) {
+    if (i.column() == RunsTable::kRunColumn && role == Qt::EditRole) {
       runs_->rename(id, v.toString());
       return true;
     }
@@ -184,11 +203,11 @@ class KeptRunsModel : public QAbstractTableModel {
  private:
   void rebuild() { params_ = runs_->parameterColumns(); }
   const std::string* param(int c) const {
-    const int k = c - 2;
+    const int k = c - 1;
     return k >= 0 && k < int(params_.size()) ? &params_[k] : nullptr;
   }
   const std::string* metric(int c) const {
-    const int k = c - 2 - int(params_.size());
+    const int k = c - 1 - int(params_.size());
     const auto& m = KeptRuns::metricColumns();
     return k >= 0 && k < int(m.size()) ? &m[k] : nullptr;
   }
@@ -230,6 +249,10 @@ RunsTable::RunsTable(KeptRuns* runs, QAction* keep, QAction* auto_keep, QWidget*
   proxy_->setSourceModel(model_);
   proxy_->setSortRole(kSortRole);
   view_ = new QTableView(this);
+  view_->setHorizontalHeader(new CompactHeader(Qt::Horizontal, view_));
+  QFont header_font = view_->horizontalHeader()->font();  // a header of two or three lines
+  header_font.setPointSizeF(header_font.pointSizeF() * 0.9);
+  view_->horizontalHeader()->setFont(header_font);
   view_->setModel(proxy_);
   view_->setSortingEnabled(true);
   view_->sortByColumn(-1, Qt::AscendingOrder);  // kept order until a header is clicked
@@ -238,7 +261,9 @@ RunsTable::RunsTable(KeptRuns* runs, QAction* keep, QAction* auto_keep, QWidget*
   view_->verticalHeader()->hide();
   view_->verticalHeader()->setDefaultSectionSize(view_->fontMetrics().height() + 6);
   view_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-  view_->horizontalHeader()->setStretchLastSection(true);
+  // No stretched last section: Qt sizes it from a viewport measured before the table's frame and
+  // scroll bars settle, which pushed it past the edge and brought up a scroll bar by itself.
+  view_->horizontalHeader()->setStretchLastSection(false);
   view_->setAlternatingRowColors(true);
   root->addWidget(view_, 1);
 

@@ -21,7 +21,7 @@ class RunsTable : public QWidget {
   Q_OBJECT
  public:
   // Column indices: 0 visible, 1 name, then the parameters, then the metrics.
-  static constexpr int kVisibleColumn = 0, kNameColumn = 1;
+  static constexpr int kRunColumn = 0;  // the check box (traces shown), the colour, the name
 
   RunsTable(KeptRuns* runs, QAction* keep, QAction* auto_keep, QWidget* parent = nullptr);
   QTableView* view() const { return view_; }

@@ -9,8 +9,10 @@
 #include <QCheckBox>
 #include <QCoreApplication>
 #include <QFile>
+#include <QHeaderView>
 #include <QImage>
 #include <QPainter>
+#include <QScrollBar>
 #include <QSlider>
 #include <QSortFilterProxyModel>
 #include <QTableView>
@@ -249,6 +251,24 @@ TEST(KeptRunsWindow, KeepAtEachSliderReleaseIsAnOptionOffByDefault) {
   EXPECT_EQ(w->keptRuns()->pending(), 0);
 }
 
+TEST(KeptRunsTableLayout, EveryColumnFitsThePaneAtTheDefaultWindowSize) {
+  // The window at 1600 × 1000, as the fixture opens it, with the run kept as it is: the name and
+  // all seven metrics are in view, with no horizontal scrolling.
+  auto w = test::makeWindow(/*paused=*/true);
+  Experiment e{builtinScenario("paper"), {}};
+  e.scenario.sim.duration = 0.5;
+  w->keptRuns()->keep(e);
+  ASSERT_TRUE(waitUntil([&] { return w->keptRuns()->runs().size() == 1; }));
+  QApplication::processEvents();
+  RunsTable* t = w->runsTable();
+  QHeaderView* h = t->view()->horizontalHeader();
+  ASSERT_EQ(h->count(), 1 + int(KeptRuns::metricColumns().size()));
+  int total = 0;
+  for (int c = 0; c < h->count(); ++c) total += h->sectionSize(c);
+  EXPECT_EQ(t->view()->horizontalScrollBar()->maximum(), 0)
+      << "columns " << total << " px in a viewport of " << t->view()->viewport()->width() << " px";
+}
+
 class KeptRunsTable : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -352,8 +372,7 @@ TEST_F(KeptRunsTable, HidingAKeptRunHidesItsSeries) {
   }
   // Untick its box in the table.
   QSortFilterProxyModel* m = t->proxy();
-  ASSERT_TRUE(
-      m->setData(m->index(2, RunsTable::kVisibleColumn), Qt::Unchecked, Qt::CheckStateRole));
+  ASSERT_TRUE(m->setData(m->index(2, RunsTable::kRunColumn), Qt::Unchecked, Qt::CheckStateRole));
   for (int c = 0; c < charts; ++c) {
     EXPECT_FALSE(w_->plots()->keptSeries(id, c)->isVisible()) << c;
     EXPECT_TRUE(w_->plots()->keptSeries(other, c)->isVisible()) << c;
