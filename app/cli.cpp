@@ -98,9 +98,12 @@ VideoSettings videoSettings(const RunArgs& a, const Scenario& sc, std::string* f
 }
 
 void printSummary(const Scenario& sc, const RunResult& r, double wall_s) {
-  std::fprintf(stderr, "%s on the %s plant: %ld steps of %g s, t = 0 to %.6g s%s\n",
+  // After a reset the run's clock starts over: the steps are all of them, t is since the reset.
+  const std::string since =
+      r.resets == 0 ? "" : " since the last of " + std::to_string(r.resets) + " reset(s)";
+  std::fprintf(stderr, "%s on the %s plant: %ld steps of %g s, t = 0 to %.6g s%s%s\n",
                sc.name.c_str(), plantDescription(sc).c_str(), r.steps, sc.sim.step, r.t_end,
-               r.diverged ? " (DIVERGED)" : "");
+               since.c_str(), r.diverged ? " (DIVERGED)" : "");
   for (const auto& c : metricColumns()) {
     const double v = *metricValue(r.metrics, c.name);
     if (std::isnan(v))
@@ -109,7 +112,7 @@ void printSummary(const Scenario& sc, const RunResult& r, double wall_s) {
       std::fprintf(stderr, "  %-22s %.6g %s\n", c.name, v, c.unit);
   }
   std::fprintf(stderr, "  wall clock             %.3f s (real-time factor %.1fx)\n", wall_s,
-               wall_s > 0 ? r.t_end / wall_s : 0.0);
+               wall_s > 0 ? double(r.steps) * sc.sim.step / wall_s : 0.0);
   if (r.diverged) std::fprintf(stderr, "%s\n", r.message.c_str());
 }
 
@@ -279,10 +282,10 @@ int runCommand(const RunArgs& a) {
       const std::string csv_name = a.csv.empty() ? ""
                                    : to_stdout   ? "-"
                                                  : std::filesystem::path(a.csv).filename().string();
-      nlohmann::ordered_json record =
-          runRecord(sc, r.diverged, r.message, r.steps, r.t_end, a.sample, csv_name, r.metrics);
+      nlohmann::ordered_json record = runRecord(sc, r.diverged, r.message, r.steps, r.resets,
+                                                r.t_end, a.sample, csv_name, r.metrics);
       record["run"]["wall_clock_s"] = wall_s;
-      record["run"]["real_time_factor"] = wall_s > 0 ? r.t_end / wall_s : 0.0;
+      record["run"]["real_time_factor"] = wall_s > 0 ? double(r.steps) * sc.sim.step / wall_s : 0.0;
       record["events"] = eventsToJson(exp.events);  // with the scenario at t = 0: the experiment
       if (comparison) record["compare"] = comparisonJson(*comparison, a);
       const std::string text = record.dump(2) + "\n";
@@ -323,8 +326,14 @@ int runCommand(const RunArgs& a) {
 int measureCommand(MeasureArgs a) {
   Scenario sc;
   try {
-    // A measurement takes a file's scenario, not its events.
-    sc = commandLineScenario(a, loadExperimentSource(a.scenario).scenario);
+    // A measurement takes a file's scenario, not its events; it says so (even with -q).
+    const ExperimentSource src = loadExperimentSource(a.scenario);
+    if (src.events.is_array() && !src.events.empty())
+      std::fprintf(stderr,
+                   "impedance-lab-cli: warning: measure probes the scenario of '%s' as it "
+                   "starts; its %zu event(s) are not replayed\n",
+                   a.scenario.c_str(), src.events.size());
+    sc = commandLineScenario(a, src.scenario);
     a.opts.axis = a.axis == "y" ? 1 : 0;
     a.opts.probe = a.probe == "step" ? ProbeKind::kStep : ProbeKind::kChirp;
     if (!a.plot.empty()) checkPlotPath(a.plot);

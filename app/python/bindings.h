@@ -4,6 +4,7 @@
 
 #include <pybind11/pybind11.h>
 
+#include "implab/event.h"
 #include "implab/scenario.h"
 
 namespace implab::python {
@@ -15,5 +16,8 @@ void bindSweep(pybind11::module_& m);     // sweep(), sweep_size()
 // What every function taking a scenario accepts: a Scenario, a built-in name, a JSON file path
 // (str or os.PathLike), or a dict in the scenario file's structure. Raises ScenarioError.
 Scenario scenarioFrom(pybind11::handle source);
+// What run() accepts: the same, and a file or dict may hold an experiment's events too (a
+// scenario with "events", or a run's record), which run() replays as the CLI's `run` does.
+Experiment experimentFrom(pybind11::handle source);
 
 }  // namespace implab::python

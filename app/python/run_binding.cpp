@@ -20,7 +20,9 @@ constexpr const char* kRunDoc =
 
 run(sc, sample=0.001) -> dict
 
-sc is a Scenario, a built-in name, a JSON file path or a dict. sample is the row interval in
+sc is a Scenario, a built-in name, a JSON file path or a dict. A file or dict may hold an
+experiment's events (a scenario with "events", or a run's JSON record, the CLI's or the desktop
+program's export): they are replayed, as by the CLI's `run`. sample is the row interval in
 seconds, a positive multiple of sim.step (the CLI's --sample); rows at t = 0 and at the final
 time are always included.
 
@@ -41,11 +43,16 @@ simulation runs without the GIL; Ctrl+C interrupts it.
     >>> r = run(Scenario({"impedance.kt": 30}), sample=0.01))doc";
 
 py::dict runScenario(py::handle source, double sample) {
-  const Scenario sc = scenarioFrom(source);
+  const Experiment exp = experimentFrom(source);
+  const Scenario& sc = exp.scenario;
   validate(sc);
   const long stride = sampleStride(sample, sc.sim.step);
   const long n = stepCount(sc.sim.duration, sc.sim.step);
-  const long rows = 1 + n / stride + (n % stride != 0 ? 1 : 0);  // k = 0, every stride, k = n
+  // k = 0, every stride, k = n; a reset restarts the step grid (at most one row cut short before
+  // it) and emits its own row, and it can come at a row: at most three more rows each.
+  long resets = 0;
+  for (const Event& e : exp.events) resets += e.kind == Event::Kind::kReset;
+  const long rows = 1 + n / stride + (n % stride != 0 ? 1 : 0) + 3 * resets;
 
   const std::vector<CsvColumn>& columns = csvColumns();
   std::vector<py::array> arrays;
@@ -65,6 +72,7 @@ py::dict runScenario(py::handle source, double sample) {
 
   RunResult result;
   long filled = 0;
+  bool overflow = false;
   std::atomic<bool> cancel{false};
   InterruptPoll interrupt;
   {
@@ -72,7 +80,12 @@ py::dict runScenario(py::handle source, double sample) {
     Simulator sim(sc);
     RunOptions opts;
     opts.sample = sample;
+    opts.events = &exp.events;
     opts.on_row = [&](const Snapshot& s) {
+      if (filled == rows) {  // cannot happen (the bound above); never write past the end
+        overflow = true;
+        return;
+      }
       for (std::size_t c = 0; c < columns.size(); ++c) {
         const double v = columns[c].value(s);
         if (flags[c])
@@ -89,6 +102,7 @@ py::dict runScenario(py::handle source, double sample) {
     result = runToEnd(sim, opts);
   }
   if (interrupt.raised()) throw py::error_already_set();
+  if (overflow) throw std::logic_error("run(): more rows than the run's step count allows");
 
   py::dict out;
   for (std::size_t c = 0; c < columns.size(); ++c) {

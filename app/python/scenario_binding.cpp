@@ -50,6 +50,21 @@ Scenario scenarioFrom(py::handle source) {
       std::string(Py_TYPE(source.ptr())->tp_name));
 }
 
+Experiment experimentFrom(py::handle source) {
+  if (py::isinstance<Scenario>(source)) return {py::cast<Scenario>(source), {}};
+  if (py::isinstance<py::str>(source)) return loadExperiment(py::cast<std::string>(source));
+  if (py::hasattr(source, "__fspath__")) {
+    const std::string path = py::cast<std::string>(py::str(source.attr("__fspath__")()));
+    // A path without '/' or ".json" would be taken for a built-in name.
+    return loadExperiment(path.find('/') == std::string::npos ? "./" + path : path);
+  }
+  if (PyMapping_Check(source.ptr()) && py::hasattr(source, "keys")) {
+    const ExperimentSource src = experimentSourceFromJson(toJson(source));
+    return {src.scenario, eventsFromJson(src.events, src.scenario)};
+  }
+  return {scenarioFrom(source), {}};  // raises the type error
+}
+
 void bindScenario(py::module_& m) {
   py::class_<Scenario> cls(m, "Scenario", kScenarioDoc);
   cls.def(py::init([](py::object source) { return scenarioFrom(source); }),

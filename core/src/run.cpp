@@ -50,6 +50,7 @@ RunResult runToEnd(Simulator& sim, const RunOptions& opts) {
     for (; next < events.size() && events[next].step <= k; ++next) {
       applyEvent(sim, events[next]);
       if (events[next].kind == Event::Kind::kReset) {
+        ++r.resets;
         acc = MetricsAccumulator(sim.applied());
         acc.add(metricSample(sim.snapshot()));
         emit(sim.snapshot());
@@ -66,6 +67,7 @@ RunResult runToEnd(Simulator& sim, const RunOptions& opts) {
   for (long k = 1; k <= n && !r.stopped; ++k) {
     const bool ok = sim.step();
     const Snapshot& s = sim.snapshot();
+    r.steps = k;
     if (!ok) {  // the diverged state is not written: the data stays finite up to there
       r.diverged = true;
       r.message = sim.statusMessage();
@@ -85,7 +87,6 @@ RunResult runToEnd(Simulator& sim, const RunOptions& opts) {
     }
     if (opts.on_progress && k % progress_every == 0) opts.on_progress(double(k) / double(n));
   }
-  r.steps = sim.snapshot().step;
   r.t_end = sim.snapshot().t;
   r.metrics = r.diverged ? acc.finish(RunStatus::kDiverged, r.message) : acc.finish();
   return r;

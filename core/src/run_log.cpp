@@ -104,7 +104,7 @@ std::string recordPathFor(const std::string& csv_path) {
 }
 
 nlohmann::ordered_json runRecord(const Scenario& sc, bool diverged, const std::string& message,
-                                 long steps, double t_end, double sample,
+                                 long steps, long resets, double t_end, double sample,
                                  const std::string& csv_name, const RunMetrics& metrics) {
   nlohmann::ordered_json side;
   side["scenario"] = orderedScenarioJson(sc);
@@ -113,6 +113,7 @@ nlohmann::ordered_json runRecord(const Scenario& sc, bool diverged, const std::s
   if (diverged) run["message"] = message;
   run["plant"] = plantDescription(sc);
   run["steps"] = steps;
+  if (resets > 0) run["resets"] = resets;
   run["t_end_s"] = t_end;
   run["sample_s"] = sample;
   run["csv"] =

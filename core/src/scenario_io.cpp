@@ -31,8 +31,14 @@ std::string sectionOf(const std::string& key) { return key.substr(0, key.find('.
 
 Scenario scenarioFromJson(const nlohmann::json& in) {
   if (!in.is_object()) throw ScenarioError("", "a scenario must be a JSON object");
-  // A run's sidecar holds the scenario under "scenario".
-  const nlohmann::json& j = in.contains("scenario") && in.contains("run") ? in["scenario"] : in;
+  // A run's sidecar holds the scenario under "scenario". Its events are an experiment's, which a
+  // scenario alone cannot hold: refused rather than dropped (loadExperimentSource reads both).
+  const bool record = in.contains("scenario") && in.contains("run");
+  if (record && in.contains("events") && in["events"].is_array() && !in["events"].empty())
+    throw ScenarioError("events", "this run record replays " + std::to_string(in["events"].size()) +
+                                      " event(s), which a scenario's parameters alone leave "
+                                      "out: replay it with `run`, or delete its \"events\"");
+  const nlohmann::json& j = record ? in["scenario"] : in;
   Scenario sc;
   std::vector<std::pair<std::string, nlohmann::json>> values;
   for (auto it = j.begin(); it != j.end(); ++it) {

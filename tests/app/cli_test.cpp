@@ -820,6 +820,42 @@ TEST_F(Cli, MergeRefusesMissingDuplicateAndForeignShards) {
   refused(s1 + " " + s2 + " " + s3, "no line end");
 }
 
+TEST_F(Cli, AResetCountsEveryStepAndSaysTheClockStartedOver) {
+  std::ofstream(path("reset.json")) << R"({"sim": {"duration": 2},
+                                           "events": [{"t": 1.5, "reset": true}]})";
+  const Result r = run("run --scenario " + path("reset.json") + " --csv " + path("r.csv"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("20000 steps of 0.0001 s, t = 0 to 0.5 s since the last of 1 reset(s)"),
+            std::string::npos)
+      << r.err;
+  const auto rec = nlohmann::json::parse(read(path("r.json")));
+  EXPECT_EQ(rec["run"]["steps"], 20000);
+  EXPECT_EQ(rec["run"]["resets"], 1);
+  EXPECT_EQ(rec["run"]["t_end_s"], 0.5);
+  // 2 s of simulation in the wall-clock time: the real-time factor counts all of it.
+  EXPECT_NEAR(
+      rec["run"]["real_time_factor"].get<double>() * rec["run"]["wall_clock_s"].get<double>(), 2.0,
+      1e-9);
+}
+
+TEST_F(Cli, ARecordsEventsAreNeverDroppedInSilence) {
+  // A run's record with a Kt change: `run` replays it; `sweep` cannot and refuses it (exit 2,
+  // nothing written), rather than sweeping the scenario without its event; `measure` probes the
+  // scenario as it starts and says that the event is not replayed.
+  std::ofstream(path("exp.json")) << R"({"sim": {"duration": 1},
+                                         "events": [{"t": 0.5, "set": {"impedance.kt": 45}}]})";
+  ASSERT_EQ(run("run -q --scenario " + path("exp.json") + " --csv " + path("r.csv")).code, 0);
+  const Result s = run("sweep -q --scenario " + path("r.json") +
+                       " --grid wall.ke=[1000,2000] --out " + path("s.csv"));
+  EXPECT_EQ(s.code, 2);
+  EXPECT_NE(s.err.find("replays 1 event(s)"), std::string::npos) << s.err;
+  EXPECT_FALSE(fs::exists(path("s.csv")));
+  const Result m = run("measure -q --scenario " + path("r.json") + " --sweep 1 --tail 0.5 --out " +
+                       path("m.csv"));
+  EXPECT_EQ(m.code, 0) << m.err;
+  EXPECT_NE(m.err.find("its 1 event(s) are not replayed"), std::string::npos) << m.err;
+}
+
 TEST_F(Cli, SweepBadSpecsAreExitTwoAndWriteNothing) {
   const std::string base = "sweep --duration 0.2 --out " + path("x.csv") + " ";
   const std::pair<const char*, const char*> cases[] = {

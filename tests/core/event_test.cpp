@@ -158,7 +158,11 @@ TEST(Events, ReplayEqualsTheSameChangesAppliedByHand) {
     RunOptions opts;
     opts.events = &events;
     opts.on_row = [&](const Snapshot& s) { appendCsvRow(&replay, s); };
-    runToEnd(sim, opts);
+    const RunResult r = runToEnd(sim, opts);
+    // Every one of the 70000 steps counts, across the reset; the clock is since the reset.
+    EXPECT_EQ(r.steps, 70000);
+    EXPECT_EQ(r.resets, 1);
+    EXPECT_EQ(r.t_end, 0.5);
   }
   std::string by_hand(csvHeader());
   {

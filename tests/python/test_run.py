@@ -102,3 +102,25 @@ def test_run_accepts_names_dicts_and_scenarios_alike():
     for name in ("t", "x", "y", "fx", "q1"):
         assert bits(a[name]).tolist() == bits(b[name]).tolist() == bits(c[name]).tolist()
     assert not a["contact"].any()
+
+
+def test_an_experiments_events_are_replayed_as_by_the_cli(cli, tmp_path):
+    # A Kt change in contact and a reset, in a scenario file and then in the CLI's record of it:
+    # run() replays both, row for row and metric for metric as the CLI's `run`.
+    exp = tmp_path / "exp.json"
+    exp.write_text(json.dumps({"sim": {"duration": 7},
+                               "events": [{"t": 6, "set": {"impedance.kt": 45}},
+                                          {"t": 6.5, "reset": True}]}))
+    path = tmp_path / "exp.csv"
+    cli("run", "--scenario", exp, "--csv", path, "-q")
+    r = il.run(str(exp))
+    assert_equals_cli_csv(r, path)
+    assert_metrics_equal_cli_record(r, path)
+    assert r["t"].size == 7002  # 0 to 6.5 s, the reset state, then 0.001 to 0.5 s: 6501 + 1 + 500
+    again = il.run(path.with_suffix(".json"))  # the record, as a path
+    assert_equals_cli_csv(again, path)
+    with_dict = il.run(json.loads(exp.read_text()))
+    assert_equals_cli_csv(with_dict, path)
+    # A Scenario holds parameters only: a record with events is refused, not run without them.
+    with pytest.raises(il.ScenarioError, match="replays 2 event"):
+        il.Scenario(str(path.with_suffix(".json")))

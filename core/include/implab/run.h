@@ -37,9 +37,10 @@ struct RunResult {
   bool cancelled = false;  // stopped by RunOptions::cancel: the metrics cover only a part
   bool stopped = false;    // on_step asked to stop
   std::string message;     // the divergence, when there is one
-  long steps = 0;
-  double t_end = 0.0;  // [s]
-  RunMetrics metrics;  // status kOk or kDiverged (with the message)
+  long steps = 0;          // steps run, across resets
+  long resets = 0;         // reset events applied
+  double t_end = 0.0;      // the run's clock at the end [s]: since the last reset, if any
+  RunMetrics metrics;      // status kOk or kDiverged (with the message)
 };
 
 // Steps between rows; throws ScenarioError unless sample is a positive multiple of the step.

@@ -44,10 +44,11 @@ nlohmann::ordered_json metricsJson(const RunMetrics& m);
 std::string recordPathFor(const std::string& csv_path);
 
 // The JSON record of a run (beside its CSV, or where --json says): the full scenario (loadable as
-// a scenario file) and the run's status, plant, steps, sample interval, CSV name (null when the
-// rows went nowhere, "-" for standard output) and metrics (run.metrics).
+// a scenario file) and the run's status, plant, steps (all of them, across resets), the resets
+// when there were any, t_end (the run's clock, since the last reset), sample interval, CSV name
+// (null when the rows went nowhere, "-" for standard output) and metrics (run.metrics).
 nlohmann::ordered_json runRecord(const Scenario& sc, bool diverged, const std::string& message,
-                                 long steps, double t_end, double sample,
+                                 long steps, long resets, double t_end, double sample,
                                  const std::string& csv_name, const RunMetrics& metrics);
 
 }  // namespace implab

@@ -219,7 +219,7 @@ ExperimentSource experimentSourceFromJson(const nlohmann::json& in) {
   // A run's record: {"scenario": ..., "events": [...], "run": ...}; a scenario file: the events
   // beside the parameters.
   if (in.contains("scenario") && in.contains("run")) {
-    src.scenario = scenarioFromJson(in);
+    src.scenario = scenarioFromJson(in["scenario"]);
     if (in.contains("events")) src.events = in["events"];
     return src;
   }
