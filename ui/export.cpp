@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "implab/atomic_file.h"
+#include "implab/run.h"
 #include "implab/run_log.h"
 
 namespace implab::ui {
@@ -67,17 +68,17 @@ QStringList saveRunData(const QString& csv_path, const Scenario& sc,
                         const std::vector<Snapshot>& rows, double sample,
                         const std::vector<Event>& events) {
   std::string csv(csvHeader());
-  // The metrics of the recorded rows, one every `sample` seconds: each row stands for that long.
-  Scenario at_rows = sc;
-  at_rows.sim.step = sample;
-  MetricsAccumulator acc(at_rows);
-  for (const Snapshot& row : rows) {
-    appendCsvRow(&csv, row);
-    acc.add(metricSample(row));
-  }
-  const Snapshot last = rows.empty() ? Snapshot{} : rows.back();
-  auto record = runRecord(sc, false, "", last.step, last.t, sample,
-                          QFileInfo(csv_path).fileName().toStdString(), acc.finish());
+  for (const Snapshot& row : rows) appendCsvRow(&csv, row);
+  // The record's figures are the replay's, which the rows are: the metrics at every step with the
+  // values in force (not from the rows, one per `sample`, with the values of t = 0), the steps
+  // across resets. So the record says what `impedance-lab-cli run` of it says, number for number.
+  Simulator replay(sc);
+  RunOptions opts;
+  opts.sample = sample;
+  opts.events = &events;
+  const RunResult r = runToEnd(replay, opts);
+  auto record = runRecord(sc, r.diverged, r.message, r.steps, r.resets, r.t_end, sample,
+                          QFileInfo(csv_path).fileName().toStdString(), r.metrics);
   record["events"] = eventsToJson(events);  // with sc at t = 0: the record replays the rows
   AtomicFile data(localPath(csv_path));
   data.write(csv);

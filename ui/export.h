@@ -28,7 +28,8 @@ void saveSvg(const QString& path, QSize size, const QString& title, const PaintF
 
 // rows → path (CSV, the CLI's columns) and, when that is a regular file, its record beside it
 // (path with .json): sc is the scenario at t = 0 and events the live changes, so that the record
-// replays the rows. Returns the files written.
+// replays the rows; its metrics and step count are that replay's (run.h), as the CLI's. Returns
+// the files written.
 QStringList saveRunData(const QString& csv_path, const Scenario& sc,
                         const std::vector<Snapshot>& rows, double sample,
                         const std::vector<Event>& events = {});

@@ -99,6 +99,11 @@ TEST(Timeline, GuiExperimentReplaysByteForByteFromItsRecord) {
   const QByteArray cli = readAll(again);
   EXPECT_EQ(gui.size(), cli.size());
   EXPECT_TRUE(gui == cli);
+  // And the records' figures: the export's metrics and step count are the CLI's for the same
+  // experiment (both from the replay at every step, with the Kt, Ke and wall in force).
+  const auto cli_rec = nlohmann::json::parse(readAll(dir.path() + "/again.json").toStdString());
+  for (const char* key : {"status", "steps", "t_end_s", "metrics"})
+    EXPECT_EQ(rec["run"][key], cli_rec["run"][key]) << key;
 }
 
 TEST(Timeline, ScrubbingShowsThePastAndStepsBackAndForth) {
