@@ -44,7 +44,9 @@ SimRunner::SimRunner(const Scenario& sc, bool start_paused)
 Experiment Timeline::experiment(long end_k) const {
   Experiment e;
   e.scenario = initial;
-  e.scenario.sim.duration = static_cast<double>(end_k) * step;
+  // k·h as the decimal the user would write (58.7476 s, not 58.747600000000006); stepCount gives
+  // back exactly end_k steps from it.
+  e.scenario.sim.duration = onDecimalGrid(static_cast<double>(end_k) * step, stepDecimals(step));
   for (const Event& ev : events)
     if (ev.step <= end_k) e.events.push_back(ev);
   return e;

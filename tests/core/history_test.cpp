@@ -226,6 +226,11 @@ TEST(SimRunnerTimeline, BranchAtSixSecondsEqualsTheHeadlessRunWithThatEvent) {
   EXPECT_EQ(tl.latest_k, 70000);
   const Experiment e = tl.experiment(70000);
   EXPECT_EQ(e.scenario.sim.duration, 7.0);
+  // A duration as the user would write it: 587476 steps of 1e-4 s are 58.7476 s (the product in
+  // floating point is 58.747600000000006), and it gives back exactly that many steps.
+  const Experiment odd = tl.experiment(587476);
+  EXPECT_EQ(odd.scenario.sim.duration, 58.7476);
+  EXPECT_EQ(stepCount(odd.scenario.sim.duration, 1e-4), 587476);
 }
 
 TEST(SimRunnerTimeline, ResumingWhileScrubbedBackBranchesAndResetIsRecorded) {
