@@ -13,6 +13,7 @@
 
 #include "cli_sweep.h"
 #include "implab/atomic_file.h"
+#include "implab/csv_text.h"
 #include "implab/event.h"
 #ifdef IMPLAB_WITH_UI
 #include <QApplication>
@@ -175,7 +176,7 @@ int runCommand(const RunArgs& a) {
       if (a.compare.empty())
         throw ScenarioError("compare", std::string(name) + " needs --compare REF.csv");
       if (!std::isfinite(*tol) || *tol < 0.0)
-        throw ScenarioError("compare", std::string(name) + " = " + std::to_string(*tol) +
+        throw ScenarioError("compare", std::string(name) + " = " + numberText(*tol) +
                                            " must be a finite number >= 0");
     }
     if (!a.compare.empty()) {

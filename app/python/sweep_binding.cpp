@@ -130,10 +130,16 @@ py::dict runSweepToDict(py::handle sc, py::handle grid, py::handle random, py::h
   const SweepSpec spec = sweepSpec(sc, grid, random, seed);
   SweepOptions opts;
   if (!jobs.is_none()) {
-    opts.jobs = py::cast<int>(jobs);
-    if (opts.jobs < 1)
+    // A whole number of threads (an int, or a float such as 2.0), named in the refusal otherwise.
+    const bool number = py::isinstance<py::int_>(jobs) || py::isinstance<py::float_>(jobs);
+    const double j = number ? py::cast<double>(jobs) : 0.0;
+    const std::string shown = py::cast<std::string>(py::repr(jobs));
+    if (!number || std::floor(j) != j)
       throw ScenarioError(
-          "jobs", "jobs = " + std::to_string(opts.jobs) + " must be at least 1 (None: every core)");
+          "jobs", "jobs = " + shown + " must be a whole number of threads (None: every core)");
+    if (!(j >= 1.0 && j <= 4096.0))
+      throw ScenarioError("jobs", "jobs = " + shown + " must be 1 to 4096 (None: every core)");
+    opts.jobs = int(j);
   }
   const long runs = sweepRunCount(spec);
   opts.begin = begin;

@@ -1,6 +1,7 @@
 #include "implab/scenario.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -137,12 +138,7 @@ size_t editDistance(std::string_view a, std::string_view b) {
 }
 
 [[noreturn]] void unknownKey(std::string_view key) {
-  std::string best;
-  size_t best_d = 4;
-  for (const auto& e : entries()) {
-    const size_t d = editDistance(key, e.info.key);
-    if (d < best_d) best_d = d, best = e.info.key;
-  }
+  const std::string best = closestParameterKey(key);
   std::string msg = "unknown key '" + std::string(key) + "'";
   if (!best.empty()) msg += " (did you mean '" + best + "'?)";
   msg += "; `impedance-lab-cli list` shows every key";
@@ -237,6 +233,23 @@ const std::vector<ParamKey>& parameterKeys() {
     return keys;
   }();
   return kKeys;
+}
+
+std::string closestParameterKey(std::string_view key) {
+  // Case does not count (Impedance.Kt is impedance.kt, not impedance.mt); at most 3 edits.
+  auto lower = [](std::string_view s) {
+    std::string out(s);
+    for (char& c : out) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return out;
+  };
+  const std::string wanted = lower(key);
+  std::string best;
+  size_t best_d = 4;
+  for (const auto& e : entries()) {
+    const size_t d = editDistance(wanted, lower(e.info.key));
+    if (d < best_d) best_d = d, best = e.info.key;
+  }
+  return best;
 }
 
 const ParamKey* findParameterKey(std::string_view key) {

@@ -77,7 +77,8 @@ TEST(Events, EveryRefusalNamesTheFieldAndWhatIsAllowed) {
   expectRefused(R"([{"t": 1, "step": 10, "set": {"impedance.kt": 45}}])", "one of them");
   expectRefused(R"([{"t": "soon", "set": {"impedance.kt": 45}}])", "events[0].t");
   expectRefused(R"([{"t": -0.5, "set": {"impedance.kt": 45}}])", "allowed 0 to sim.duration = 7");
-  expectRefused(R"([{"t": 7.5, "set": {"impedance.kt": 45}}])", "outside the run");
+  expectRefused(R"([{"t": 7.5, "set": {"impedance.kt": 45}}])",
+                "events[0].t = 7.5 s is outside the run");
   expectRefused(R"([{"step": 1.5, "set": {"impedance.kt": 45}}])", "whole step index");
   expectRefused(R"([{"step": 70001, "set": {"impedance.kt": 45}}])", "allowed 0 to 70000");
   expectRefused(R"([{"step": -1, "set": {"impedance.kt": 45}}])", "events[0].step");
@@ -86,7 +87,8 @@ TEST(Events, EveryRefusalNamesTheFieldAndWhatIsAllowed) {
   expectRefused(R"([{"t": 1, "when": 2, "reset": true}])", "events[0].when");
   expectRefused(R"([{"t": 1, "set": {}}])", "events[0].set");
   expectRefused(R"([{"t": 1, "set": 45}])", "events[0].set");
-  expectRefused(R"([{"t": 1, "set": {"impedance.kq": 45}}])", "impedance.kq");
+  expectRefused(R"([{"t": 1, "set": {"impedance.kq": 45}}])",
+                "events[0].set.impedance.kq is not a parameter key (did you mean 'impedance.kt'?");
   expectRefused(R"([{"t": 1, "set": {"sim.step": 1e-5}}])", "cannot change during a run");
   expectRefused(R"([{"t": 1, "set": {"sim.duration": 20}}])", "cannot change during a run");
   expectRefused(R"([{"t": 1, "set": {"impedance.kt": -4}}])", "impedance.kt");

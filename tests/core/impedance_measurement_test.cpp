@@ -162,8 +162,8 @@ TEST(ImpedanceMeasurement, BadOptionsNameTheField) {
       << message(o);
   EXPECT_NE(message(o).find("up to 500 Hz"), std::string::npos) << message(o);
   o = MeasureOptions{};
-  o.f0 = 2.0 * o.f1;  // f0 above f1: the range names f0's value
-  EXPECT_NE(message(o).find("above f0 = " + std::to_string(int(o.f0)) + " Hz"), std::string::npos)
+  o.f0 = 2.0 * o.f1;  // f0 above f1: both are named, either may be the one the user set
+  EXPECT_NE(message(o).find("f0 = 100 Hz is not below f1 = 50 Hz"), std::string::npos)
       << message(o);
   o = MeasureOptions{};
   o.duration = 0.0;

@@ -75,6 +75,9 @@ TEST(Scenario, UnknownKeyIsAnErrorWithASuggestion) {
   EXPECT_TRUE(contains(msg, "f.json")) << msg;
   EXPECT_TRUE(contains(msg, "unknown key 'impedance.kk'")) << msg;
   EXPECT_TRUE(contains(msg, "did you mean 'impedance.kt'")) << msg;
+  // Case does not count: Impedance.Kt is two edits from impedance.mt too, but it means kt.
+  const std::string cased = errorOf([] { parseScenario(R"({"Impedance.Kt": 5})", "f.json"); });
+  EXPECT_TRUE(contains(cased, "did you mean 'impedance.kt'")) << cased;
 }
 
 TEST(Scenario, OutOfRangeNamesFieldValueAndRange) {

@@ -127,6 +127,9 @@ def test_bad_spec_raises_before_any_task_is_sent(client, monkeypatch):
         assert str(raised.value) == str(local_raised.value)
     with pytest.raises(ValueError):
         ild.sweep(client, SCENARIO, GRID, chunk_runs=0)
+    for bad in [float("nan"), float("inf"), 2.5, "3"]:
+        with pytest.raises(il.ScenarioError, match="chunk_runs = .* must be a whole number"):
+            ild.sweep(client, SCENARIO, GRID, chunk_runs=bad)
     with pytest.raises(ValueError):
         ild.sweep(client, {"impedance": {"kt": -1}}, GRID)
     assert keys() <= known  # nothing new reached the scheduler

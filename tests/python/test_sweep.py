@@ -138,6 +138,8 @@ def test_bad_arguments_raise():
         il.sweep("paper", {"wall.ke": "1:2:2"}, seed=-1)
     with pytest.raises(ValueError):
         il.sweep("paper", {"wall.ke": "1:2:2"}, jobs=0)
+    with pytest.raises(il.ScenarioError, match=r"jobs = 1\.5 must be a whole number"):
+        il.sweep("paper", {"wall.ke": "1:2:2"}, jobs=1.5)
     with pytest.raises(ValueError):
         il.sweep("paper", {"wall.ke": "1:2:2"}, begin=1, end=5)
     with pytest.raises(TypeError):

@@ -96,7 +96,9 @@ def sweep(client, sc, grid, random=None, seed=0, chunk_runs=None, retries=3):
     """
     scenario = _il.Scenario(sc)
     total = _il.sweep_size(scenario, grid, random, seed)  # a bad spec raises here, nothing sent
-    if chunk_runs is not None and (int(chunk_runs) != chunk_runs or chunk_runs < 1):
+    if chunk_runs is not None and not (isinstance(chunk_runs, (int, float))
+                                       and math.isfinite(chunk_runs)
+                                       and int(chunk_runs) == chunk_runs and chunk_runs >= 1):
         raise _il.ScenarioError(f"chunk_runs = {chunk_runs!r} must be a whole number >= 1")
     plain = _plain_grid(grid)
     base = scenario.to_dict()

@@ -115,8 +115,10 @@ ReferenceCurve parseReferenceCsv(std::string_view text, const ReferenceColumnMap
     cols.push_back(c);
   }
   if (cols.empty())
-    refuseCurve(source,
-                "no usable column: none of x, y, fx, fy is in the header (map them by name)");
+    refuseCurve(
+        source,
+        "no usable column: none of x, y, fx, fy is in the header (rename the columns in the "
+        "file, or map them in the desktop program's reference dialog)");
   ref.values.assign(cols.size(), {});
 
   auto number = [&](std::string_view cell, int line, std::string_view column) {

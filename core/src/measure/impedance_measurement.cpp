@@ -27,6 +27,12 @@ void checkOptions(const MeasureOptions& o, double h) {
   require(std::isfinite(o.duration) && o.duration >= 1.0 && o.duration <= 600.0, "sweep duration",
           o.duration, "1 to 600 s");
   require(std::isfinite(o.f0) && o.f0 >= 0.001, "f0", o.f0, "at least 0.001 Hz");
+  if (std::isfinite(o.f1) && !(o.f1 > o.f0)) {  // both named: either may be the one set
+    std::ostringstream os;
+    os << "measure: f0 = " << o.f0 << " Hz is not below f1 = " << o.f1
+       << " Hz: the chirp sweeps up from f0 to f1";
+    throw ScenarioError("f0", os.str());
+  }
   const double nyquist_tenth = 0.05 / h;
   std::ostringstream f1_range;
   f1_range << "above f0 = " << o.f0 << " Hz, up to " << nyquist_tenth

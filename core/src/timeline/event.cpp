@@ -21,8 +21,11 @@ std::string tenDigits(double v) {
   return os.str();
 }
 
+// "events[0].t = 9 s is outside the run", "events[0].set.k is not a parameter key", but
+// "events[0]: needs exactly one of ...".
 [[noreturn]] void refuseEvent(const std::string& field, const std::string& message) {
-  throw ScenarioError(field, field + ": " + message);
+  const bool phrase = message.rfind("= ", 0) == 0 || message.rfind("is ", 0) == 0;
+  throw ScenarioError(field, field + (phrase ? " " : ": ") + message);
 }
 
 long stepOf(const nlohmann::json& j, const std::string& where, const Scenario& sc, long last) {
@@ -105,8 +108,12 @@ Event Event::reset() {
 
 void checkLiveKeys(const Event& e, const std::string& where) {
   for (const auto& [key, value] : e.set) {
-    if (!findParameterKey(key))
-      refuseEvent(where + "." + key, "is not a parameter key (see `impedance-lab-cli list`)");
+    if (!findParameterKey(key)) {
+      const std::string best = closestParameterKey(key);
+      refuseEvent(where + "." + key, "is not a parameter key (" +
+                                         (best.empty() ? "" : "did you mean '" + best + "'? ") +
+                                         "see `impedance-lab-cli list`)");
+    }
     if (key == "sim.step" || key == "sim.duration")
       refuseEvent(
           where + "." + key,
