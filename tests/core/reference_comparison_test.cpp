@@ -154,6 +154,10 @@ TEST(ReferenceCurve, RefusesWhatItCannotUse) {
   expectRefused("t,x\n0,nan\n", "not a finite number");
   expectRefused("t,x,y\n0,1\n", "line 2 has 2 cells, 3 needed");
   expectRefused("t,x\n", "no data rows");
+  // Ambiguous headers: a name twice, or both names of the time.
+  expectRefused("t,x,x\n0,1,2\n", "names 'x' twice (columns 2 and 3)");
+  expectRefused("t,X,x\n0,1,2\n", "names 'x' twice");
+  expectRefused("t,time,x\n0,0,1\n", "both a 't' and a 'time' column");
 }
 
 TEST(ReferenceCurve, NoOverlapIsRefused) {

@@ -59,11 +59,21 @@ std::vector<std::pair<int, std::string_view>> dataLines(std::string_view text) {
   return lines;
 }
 
-int findColumn(const std::vector<std::string_view>& names, const std::string& wanted) {
+// The column named `wanted` (case ignored), −1 when there is none; a name that appears twice is
+// refused, since either column could be the one meant.
+int findColumn(const std::vector<std::string_view>& names, const std::string& wanted,
+               const std::string& source) {
   const std::string w = lower(wanted);
-  for (size_t i = 0; i < names.size(); ++i)
-    if (lower(names[i]) == w) return static_cast<int>(i);
-  return -1;
+  int found = -1;
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (lower(names[i]) != w) continue;
+    if (found >= 0)
+      refuseCurve(source, "the header names '" + wanted + "' twice (columns " +
+                              std::to_string(found + 1) + " and " + std::to_string(i + 1) +
+                              "): which one is meant is not clear");
+    found = static_cast<int>(i);
+  }
+  return found;
 }
 }  // namespace
 
@@ -92,11 +102,16 @@ ReferenceCurve parseReferenceCsv(std::string_view text, const ReferenceColumnMap
 
   int time_col = -1;
   if (!map.time.empty()) {
-    time_col = findColumn(header, map.time);
+    time_col = findColumn(header, map.time, source);
     if (time_col < 0) refuseCurve(source, "no time column named '" + map.time + "'");
   } else {
-    time_col = findColumn(header, "t");
-    if (time_col < 0) time_col = findColumn(header, "time");
+    time_col = findColumn(header, "t", source);
+    const int time_named = findColumn(header, "time", source);
+    if (time_col >= 0 && time_named >= 0)
+      refuseCurve(source,
+                  "the header has both a 't' and a 'time' column: which one is the time is "
+                  "not clear (rename one, or map the time column)");
+    if (time_col < 0) time_col = time_named;
     if (time_col < 0) refuseCurve(source, "no time column (a column named t or time is needed)");
   }
   ReferenceCurve ref;
@@ -106,7 +121,7 @@ ReferenceCurve parseReferenceCsv(std::string_view text, const ReferenceColumnMap
     const std::string& mapped = map.columns[q];
     if (mapped == "-") continue;
     const std::string name = mapped.empty() ? refQuantityName(RefQuantity(q)) : mapped;
-    const int c = findColumn(header, name);
+    const int c = findColumn(header, name, source);
     if (c < 0) {
       if (!mapped.empty()) refuseCurve(source, "no column named '" + mapped + "'");
       continue;
