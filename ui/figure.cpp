@@ -109,11 +109,25 @@ void writeSweepMap(const QString& path, const SweepSpec& spec, const std::vector
              [&](QPainter* p, const QRectF& r) { view.paintMap(*p, r); });
 }
 
+namespace {
+QtMessageHandler qt_default_handler = nullptr;
+// Qt's debug and warning lines of a headless draw ("XDG_RUNTIME_DIR not set", "This plugin does
+// not support propagateSizeHints()") say nothing a user of the CLI can act on and broke -q's
+// silence; they are dropped unless IMPLAB_QT_MESSAGES is set. Critical and fatal ones stay.
+void headlessMessage(QtMsgType type, const QMessageLogContext& context, const QString& text) {
+  if (type == QtCriticalMsg || type == QtFatalMsg ||
+      !qEnvironmentVariableIsEmpty("IMPLAB_QT_MESSAGES"))
+    qt_default_handler(type, context, text);
+}
+}  // namespace
+
 std::unique_ptr<QApplication> headlessApplication() {
   static int argc = 1;
   static char name[] = "impedance-lab-cli";
   static char* argv[] = {name, nullptr};
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  QtMessageHandler previous = qInstallMessageHandler(headlessMessage);
+  if (!qt_default_handler) qt_default_handler = previous;
   return std::make_unique<QApplication>(argc, argv);
 }
 

@@ -341,7 +341,11 @@ TEST_F(Cli, PlotIntoAFifoAndThroughALink) {
 
   fs::create_directories(dir_ / "figs");
   fs::create_symlink("figs/run.svg", dir_ / "run.svg");
-  ASSERT_EQ(run("run --duration 0.02 -q --plot " + path("run.svg")).code, 0);
+  const Result svg = run("run --duration 0.02 -q --plot " + path("run.svg"));
+  ASSERT_EQ(svg.code, 0);
+  // -q is quiet: none of Qt's headless chatter (XDG_RUNTIME_DIR, propagateSizeHints) either.
+  EXPECT_EQ(svg.err, "");
+  EXPECT_EQ(r.err, "");
   EXPECT_TRUE(fs::is_symlink(dir_ / "run.svg"));
   EXPECT_NE(read(dir_ / "figs" / "run.svg").find("<svg"), std::string::npos);
 }
