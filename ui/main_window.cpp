@@ -247,7 +247,10 @@ void MainWindow::buildLayout() {
   history_->watchPanel(params_);
   history_->watchDrags(view_);
   history_dock_ = new UndoHistoryDock(history_->stack(), this);
-  addDockWidget(Qt::RightDockWidgetArea, history_dock_);
+  // Below the parameters, whose panel scrolls: on the right it took its width from the scene.
+  addDockWidget(Qt::LeftDockWidgetArea, history_dock_);
+  if (auto* params_dock = findChild<QDockWidget*>("parameters"))
+    splitDockWidget(params_dock, history_dock_, Qt::Vertical);
   history_dock_->hide();
 }
 
