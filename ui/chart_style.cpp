@@ -75,7 +75,10 @@ void setNiceRange(QValueAxis* axis, double lo, double hi) {
   // The interval before the range: a wide range with the old, fine interval would make Qt Charts
   // build one item per tick (billions, when a force runs away before divergence is declared).
   axis->setTickType(QValueAxis::TicksDynamic);
-  axis->setTickAnchor(0.0);
+  // Qt adds the interval tick after tick, so the zero tick lands at ±1e-17 and prints as "-0.00"
+  // half the time; anchored a billionth of a step above zero it is always positive, and no label
+  // or grid line moves visibly.
+  axis->setTickAnchor(step * 1e-9);
   if (step > axis->tickInterval()) {
     axis->setTickInterval(step);
     axis->setRange(lo, hi);
