@@ -69,6 +69,15 @@ RunResult runToEnd(Simulator& sim, const RunOptions& opts) {
     const Snapshot& s = sim.snapshot();
     r.steps = k;
     if (!ok) {  // the diverged state is not written: the data stays finite up to there
+      // A reset recorded at this step (the desktop program's Reset after a divergence, which the
+      // window records where the run stopped) starts the run over, as it did in the window.
+      bool reset_here = false;
+      for (size_t i = next; i < events.size() && events[i].step <= k; ++i)
+        reset_here = reset_here || events[i].kind == Event::Kind::kReset;
+      if (reset_here) {
+        applyEventsAt(k);
+        continue;
+      }
       r.diverged = true;
       r.message = sim.statusMessage();
       break;

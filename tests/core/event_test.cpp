@@ -204,6 +204,47 @@ TEST(Events, ReplayEqualsTheSameChangesAppliedByHand) {
   EXPECT_NE(plain, replay);
 }
 
+TEST(Events, AResetAtTheStepOfADivergenceStartsTheRunOver) {
+  // The desktop program's Reset after a divergence, then Paper values: the window records both at
+  // the step where the run stopped. The replay must go on from the reset, not end diverged.
+  Scenario wild = shortPaper(12.0);
+  wild.impedance.mt = Eigen::Vector2d(0.001, 0.001);
+  wild.wall.ke = 1e8;
+  Simulator probe(wild);
+  RunOptions plain;
+  const RunResult diverged = runToEnd(probe, plain);
+  ASSERT_TRUE(diverged.diverged) << "the test needs a run that diverges";
+  const long kd = diverged.steps;  // the step that diverged
+  const long after = 10000;        // 1 s after the reset
+  Scenario sc = wild;
+  sc.sim.duration = double(kd + after) * sc.sim.step;
+  Event reset = Event::reset();
+  reset.step = kd;
+  Event paper = diffEvent(wild, shortPaper(12.0));
+  paper.step = kd;
+  const std::vector<Event> events = {reset, paper};
+  Simulator sim(sc);
+  RunOptions opts;
+  opts.events = &events;
+  Snapshot last;
+  opts.on_row = [&](const Snapshot& s) { last = s; };
+  const RunResult r = runToEnd(sim, opts);
+  EXPECT_FALSE(r.diverged) << r.message;
+  EXPECT_EQ(r.resets, 1);
+  EXPECT_EQ(r.steps, kd + after);
+  // From the reset on it is the paper run from rest: 1 s of it, the same bits.
+  Simulator fresh(shortPaper(double(after) * 1e-4));
+  Snapshot fresh_last;
+  RunOptions f;
+  f.on_row = [&](const Snapshot& s) { fresh_last = s; };
+  const RunResult ref = runToEnd(fresh, f);
+  EXPECT_EQ(r.t_end, ref.t_end);
+  EXPECT_EQ(last.x, fresh_last.x);
+  EXPECT_EQ(last.f, fresh_last.f);
+  EXPECT_EQ(r.metrics.peak_force_n, ref.metrics.peak_force_n);
+  EXPECT_EQ(r.metrics.max_tracking_error_m, ref.metrics.max_tracking_error_m);
+}
+
 TEST(Events, StepCountOfAWholeNumberOfStepsIsExact) {
   for (long k : {1L, 7L, 150000L, 1234567L, 36000000L})
     EXPECT_EQ(stepCount(static_cast<double>(k) * 1e-4, 1e-4), k) << k;

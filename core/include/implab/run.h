@@ -3,6 +3,8 @@
 //
 // With events (event.h), this is the headless replay of an experiment: event k is applied after
 // row k is emitted, so step k + 1 sees it; a reset event emits the row of the reset state too.
+// A run that diverges stops there, unless a reset is recorded at that very step (the desktop
+// program's Reset after a divergence): the run then starts over from the reset, as it did.
 // The metrics are those of the run since the last reset, each step's f_pred with the Kt, Ke and
 // wall in force at that step (a live change, or its ramp, moves it from there).
 // Rows fall on the simulator's own step grid (its step index a multiple of the row stride), as the
