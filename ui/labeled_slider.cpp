@@ -4,6 +4,7 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
+#include <QRegularExpression>
 #include <QSignalBlocker>
 #include <QSlider>
 #include <cmath>
@@ -18,15 +19,28 @@ constexpr int kSteps = 1000;
 // into a field whose maximum is 10000 leaves 5000 in it, which Enter then applies. This field keeps
 // an out-of-range number as it was typed (Intermediate), so that Enter applies nothing (the spin
 // box goes back to its value) and the row can say why.
+// It also takes numbers in exponent form (1e6, 2.5E-3), which the spin box's own validator drops
+// the 'e' of: typing 1e9 set 19.
 class RangeField : public QDoubleSpinBox {
  public:
   using QDoubleSpinBox::QDoubleSpinBox;
   QValidator::State validate(QString& input, int& pos) const override {
     const QValidator::State state = QDoubleSpinBox::validate(input, pos);
     if (state != QValidator::Invalid) return state;
+    const QString t = input.trimmed();
     bool ok = false;
-    const double v = locale().toDouble(input.trimmed(), &ok);
-    return ok && (v < minimum() || v > maximum()) ? QValidator::Intermediate : state;
+    const double v = locale().toDouble(t, &ok);
+    if (ok)
+      return v < minimum() || v > maximum() ? QValidator::Intermediate : QValidator::Acceptable;
+    // A number on its way: "1e", "1e-", "-2.5E".
+    static const QRegularExpression partial(
+        QStringLiteral("^[+-]?[0-9]*[.,]?[0-9]*([eE][+-]?[0-9]*)?$"));
+    return partial.match(t).hasMatch() ? QValidator::Intermediate : state;
+  }
+  double valueFromText(const QString& text) const override {
+    bool ok = false;
+    const double v = locale().toDouble(text.trimmed(), &ok);
+    return ok ? v : QDoubleSpinBox::valueFromText(text);
   }
 };
 }  // namespace
@@ -40,6 +54,8 @@ LabeledSlider::LabeledSlider(const QString& name, const QString& unit, double mi
       unit_(new QLabel(unit, this)),
       min_(min),
       max_(max),
+      accept_lo_(min),
+      accept_hi_(max),
       log_(log_scale) {
   auto* row = new QHBoxLayout(this);
   row->setContentsMargins(0, 1, 0, 1);
@@ -66,11 +82,11 @@ LabeledSlider::LabeledSlider(const QString& name, const QString& unit, double mi
   connect(field_->findChild<QLineEdit*>(), &QLineEdit::textEdited, this, [this](const QString& t) {
     bool ok = false;
     const double v = QLocale().toDouble(t.trimmed(), &ok);
-    pending_refusal_ = ok && (v < min_ || v > max_)
+    pending_refusal_ = ok && (v < accept_lo_ || v > accept_hi_)
                            ? QStringLiteral("%1 = %2 %3 is refused: allowed %4 to %5 %3")
                                  .arg(name_->text(), t.trimmed(), unit_->text())
-                                 .arg(min_)
-                                 .arg(max_)
+                                 .arg(accept_lo_)
+                                 .arg(accept_hi_)
                            : QString();
   });
   connect(field_, &QDoubleSpinBox::editingFinished, this, [this] {
@@ -94,10 +110,22 @@ void LabeledSlider::reconfigure(const QString& name, const QString& unit, double
   max_ = max;
   log_ = log_scale && min > 0.0;
   field_->setDecimals(decimals);
-  field_->setRange(min, max);
   field_->setSingleStep(log_ ? std::pow(10.0, std::floor(std::log10(std::max(min, 1e-12)))) * 1.0
                              : (max - min) / 100.0);
-  field_->setToolTip(QStringLiteral("%1 to %2 %3").arg(min).arg(max).arg(unit));
+  setAcceptedRange(min, max);
+}
+
+void LabeledSlider::setAcceptedRange(double lo, double hi) {
+  const QSignalBlocker b(field_);
+  accept_lo_ = lo;
+  accept_hi_ = hi;
+  field_->setRange(lo, hi);
+  const QString unit = unit_->text();
+  QString tip = QStringLiteral("%1 to %2 %3").arg(lo).arg(hi).arg(unit);
+  if (lo != min_ || hi != max_)
+    tip +=
+        tr(" (the slider spans %1 to %2 %3; type a value beyond it)").arg(min_).arg(max_).arg(unit);
+  field_->setToolTip(tip);
   slider_->setToolTip(field_->toolTip());
 }
 

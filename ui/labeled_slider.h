@@ -18,9 +18,13 @@ class LabeledSlider : public QWidget {
                 int decimals, QWidget* parent = nullptr);
   double value() const;
   void setValue(double v);  // silent
-  // Changes what the row shows (e.g. damping as D or as ζ); silent.
+  // Changes what the row shows (e.g. damping as D or as ζ); silent. The field then accepts the
+  // slider's span, until setAcceptedRange says otherwise.
   void reconfigure(const QString& name, const QString& unit, double min, double max, bool log_scale,
                    int decimals);
+  // What the field accepts when typed (the model's range, wider than the slider's span, whose
+  // ends then hold the values beyond it); a number outside is refused naming this range.
+  void setAcceptedRange(double lo, double hi);
   QSlider* slider() const { return slider_; }
   QDoubleSpinBox* field() const { return field_; }
   void setExtraWidget(QWidget* w);  // e.g. a 'critical' button after the unit
@@ -40,7 +44,8 @@ class LabeledSlider : public QWidget {
   QSlider* slider_;
   QDoubleSpinBox* field_;
   QLabel* unit_;
-  double min_, max_;
+  double min_, max_;              // the slider's span
+  double accept_lo_, accept_hi_;  // what the field accepts
   bool log_;
   QString pending_refusal_;  // an out-of-range number typed and not yet committed
 };

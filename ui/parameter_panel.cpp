@@ -16,6 +16,14 @@
 
 namespace implab::ui {
 
+namespace {
+// A field accepts what the model accepts (the CLI's `list`), wider than its slider's span.
+void acceptModelRange(LabeledSlider* row, const char* key) {
+  const ParamKey* k = findParameterKey(key);
+  row->setAcceptedRange(k->min, k->max);
+}
+}  // namespace
+
 ParameterPanel::ParameterPanel(QWidget* parent) : QWidget(parent) { build(); }
 
 void ParameterPanel::build() {
@@ -159,6 +167,15 @@ void ParameterPanel::build() {
     sc.control.kv = dampingForRatio(1.0, 1.0, sc.control.kp);
     emit edited(sc);
   });
+  for (auto [row, key] : {std::pair{mt_, "impedance.mt"},
+                          {kt_, "impedance.kt"},
+                          {ke_, "wall.ke"},
+                          {be_, "wall.be"},
+                          {wall_x_, "wall.x"},
+                          {wall_angle_, "wall.normal_deg"},
+                          {kp_, "control.kp"}})
+    acceptModelRange(row, key);
+  showDampingAsRatio(damping_as_ratio_);  // Dt and Kv: the model's range too, in their units
   setScenario(sc_);
 }
 
@@ -170,6 +187,8 @@ void ParameterPanel::showDampingAsRatio(bool ratio) {
   } else {
     dt_->reconfigure("Dt", "N·s/m", 0.01, 1e4, true, 3);
     kv_->reconfigure("Kv", "1/s", 0.1, 1e4, true, 2);
+    acceptModelRange(dt_, "impedance.dt");
+    acceptModelRange(kv_, "control.kv");
   }
   refreshDamping();
 }

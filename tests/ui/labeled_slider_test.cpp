@@ -9,6 +9,7 @@
 #include <QDoubleSpinBox>
 #include <QLineEdit>
 #include <QSignalSpy>
+#include <QSlider>
 #include <QTest>
 
 namespace implab::ui {
@@ -58,6 +59,42 @@ TEST(LabeledSlider, ATypedNumberBelowTheRangeIsRefusedAndChangesNothing) {
   EXPECT_EQ(t.refused.front(), "Mt = 0.01 kg is refused: allowed 0.1 to 100 kg");
   EXPECT_TRUE(t.applied.isEmpty());
   EXPECT_EQ(t.value, 1.0);
+}
+
+TEST(LabeledSlider, ANumberInExponentFormIsTakenWhole) {
+  // Qt's spin box dropped the 'e' of 1e9, so that 19 applied in silence.
+  LabeledSlider row("Kt", "N/m", 0.1, 1e5, /*log_scale=*/true, 2);
+  row.setValue(90.0);
+  row.show();
+  const Typed big = typeInto(row, "1e9");
+  EXPECT_EQ(big.text_after, "1e9");
+  ASSERT_EQ(big.refused.size(), 1);
+  EXPECT_EQ(big.refused.front(), "Kt = 1e9 N/m is refused: allowed 0.1 to 100000 N/m");
+  EXPECT_TRUE(big.applied.isEmpty());
+  EXPECT_EQ(big.value, 90.0);
+  const Typed ok = typeInto(row, "2.5e3");
+  EXPECT_TRUE(ok.refused.isEmpty());
+  ASSERT_EQ(ok.applied.size(), 1);
+  EXPECT_EQ(ok.applied.front(), 2500.0);
+}
+
+TEST(LabeledSlider, TheFieldAcceptsTheModelsRangeBeyondTheSlidersSpan) {
+  // The slider spans 0.1 to 1e5 N/m, the model allows 0 to 1e7: 1e6 is taken and shown as it is
+  // (the slider at its end), and only what the model refuses is refused, naming its range.
+  LabeledSlider row("Kt", "N/m", 0.1, 1e5, /*log_scale=*/true, 2);
+  row.setAcceptedRange(0.0, 1e7);
+  row.setValue(90.0);
+  row.show();
+  const Typed t = typeInto(row, "1000000");
+  EXPECT_TRUE(t.refused.isEmpty());
+  EXPECT_EQ(t.value, 1e6);
+  EXPECT_EQ(row.slider()->value(), row.slider()->maximum());
+  row.setValue(1e6);  // as the panel mirrors a value set elsewhere (a sweep cell): not clamped
+  EXPECT_EQ(row.value(), 1e6);
+  const Typed over = typeInto(row, "2e7");
+  ASSERT_EQ(over.refused.size(), 1);
+  EXPECT_EQ(over.refused.front(), "Kt = 2e7 N/m is refused: allowed 0 to 1e+07 N/m");
+  EXPECT_EQ(over.value, 1e6);
 }
 
 TEST(LabeledSlider, ATypedNumberInsideTheRangeAppliesWithoutRefusal) {
