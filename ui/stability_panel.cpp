@@ -4,12 +4,14 @@
 #include <QGroupBox>
 #include <QLabel>
 #include <QVBoxLayout>
+#include <algorithm>
 
 namespace implab::ui {
 
 namespace {
-const char* const kRows[] = {"free space ωn", "free space ζ", "contact ωn", "contact ζ",
-                             "inner poles",   "Kv·h (< 2)",   "ωn·h (< 2)", "inner radius (< 1)"};
+const char* const kRows[] = {"free space ωn", "free space ζ",       "contact ωn",
+                             "contact ζ",     "inner poles",        "Kv·h (< 2)",
+                             "ωn·h (< 2)",    "inner radius (< 1)", "filter radius (< 1)"};
 
 QString num(double v, int digits = 4) { return QString::number(v, 'g', digits); }
 
@@ -69,7 +71,10 @@ void StabilityPanel::setScenario(const Scenario& sc) {
                             pole(s.inner_poles[0]) + ", " + pole(s.inner_poles[1]) + " 1/s",
                             num(s.kv_h),
                             num(s.contact_wn_h),
-                            num(s.inner_radius, 6)};
+                            num(s.inner_radius, 6),
+                            s.filter_radius_free == 0.0
+                                ? tr("— (filter off)")
+                                : num(std::max(s.filter_radius_free, s.filter_radius_contact), 6)};
   for (int i = 0; i < cells_.size(); ++i) cells_[i].second->setText(values[i]);
   const char* colours[] = {"#1e8449", "#b9770e", "#c0392b"};
   const char* words[] = {"stable", "caution", "unstable"};

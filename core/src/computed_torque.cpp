@@ -24,8 +24,14 @@ Eigen::Vector2d computedTorque(const ArmParams& arm, const ControlGains& gains, 
 }
 
 double innerLoopSpectralRadius(double kp, double kv, double h) {
-  const double a11 = 1.0 - 0.5 * kp * h * h, a12 = h - 0.5 * kv * h * h;
-  const double a21 = -kp * h, a22 = 1.0 - kv * h;
+  return spectralRadius2x2(1.0 - 0.5 * kp * h * h, h - 0.5 * kv * h * h, -kp * h, 1.0 - kv * h);
+}
+
+double filterSpectralRadius(double m, double d, double k, double h) {
+  return spectralRadius2x2(1.0 - h * h * k / m, h - h * h * d / m, -h * k / m, 1.0 - h * d / m);
+}
+
+double spectralRadius2x2(double a11, double a12, double a21, double a22) {
   const double half_trace = 0.5 * (a11 + a22);
   const double det = a11 * a22 - a12 * a21;
   const std::complex<double> root = std::sqrt(std::complex<double>(half_trace * half_trace - det));

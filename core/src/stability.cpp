@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "implab/computed_torque.h"
+
 namespace implab {
 
 namespace {
@@ -55,7 +57,14 @@ StabilityReport analyzeStability(const Scenario& sc) {
   r.kv_h = kv * h;
   r.contact_wn_h = r.contact.wn * h;
   r.inner_radius = innerLoopSpectralRadius(kp, kv, h);
+  if (sc.impedance.enabled && mt > 0.0) {
+    r.filter_radius_free = filterSpectralRadius(mt, dt, kt, h);
+    if (sc.wall.enabled) r.filter_radius_contact = filterSpectralRadius(mt, dt + be, kt + ke, h);
+  }
 
+  // An undamped filter's map has |λ| = 1 exactly (it neither grows nor decays): not a divergence,
+  // so a radius counts as unstable only above 1 by more than round-off.
+  constexpr double kMarginal = 1.0 + 1e-9;
   // The worst finding decides; the reason names it.
   if (r.inner_radius >= 1.0) {
     r.verdict = Verdict::kRed;
@@ -65,6 +74,13 @@ StabilityReport analyzeStability(const Scenario& sc) {
     r.verdict = Verdict::kRed;
     r.reason = "in-contact mode too fast for the step (ωn·h = " + fmt(r.contact_wn_h) +
                " ≥ 2): the filter will diverge on contact";
+  } else if (r.filter_radius_free > kMarginal || r.filter_radius_contact > kMarginal) {
+    const bool free = r.filter_radius_free > kMarginal;
+    r.verdict = Verdict::kRed;
+    r.reason = std::string("impedance filter unstable at this step (spectral radius ") +
+               fmt(free ? r.filter_radius_free : r.filter_radius_contact, 4) + " ≥ 1 " +
+               (free ? "in free space" : "in contact") + ", Dt·h/Mt = " + fmt(dt * h / mt) +
+               "): raise Mt, or lower Dt or the step";
   } else if (sc.impedance.enabled && sc.wall.enabled && r.contact.zeta < kLightDamping) {
     r.verdict = Verdict::kAmber;
     r.reason = "in-contact mode very lightly damped (ζ = " + fmt(r.contact.zeta, 2) +

@@ -170,6 +170,12 @@ TEST(MainWindow, StabilityPanelShowsTheFormulas) {
   sc.impedance.kt.setConstant(400);
   ASSERT_TRUE(w->apply(sc));
   EXPECT_TRUE(near(number("free space ωn"), std::sqrt(200.0))) << number("free space ωn");
+  // The GUI review's case: Mt = 0.01, Dt = 5000 (Dt·h/Mt = 50) diverges; the panel said stable.
+  sc.impedance.mt.setConstant(0.01);
+  sc.impedance.dt.setConstant(5000);
+  ASSERT_TRUE(w->apply(sc));
+  EXPECT_EQ(sp->report().verdict, Verdict::kRed) << sp->report().reason;
+  EXPECT_GT(number("filter radius (< 1)"), 48.0);
 }
 
 TEST(MainWindow, RefusedValuesChangeNothingAndSayWhy) {

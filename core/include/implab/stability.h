@@ -7,7 +7,9 @@
 //   inner loop   the roots of s² + Kv s + Kp
 //   discrete     Kv·h against 2 (the inner loop's limit for small Kp), ωn·h of the in-contact mode
 //                against 2 (semi-implicit Euler's limit for an oscillator), and the spectral
-//                radius of the sampled inner loop (computed_torque.h).
+//                radius of the sampled inner loop (computed_torque.h), and those of the impedance
+//                filter's semi-implicit Euler map in free space and in contact (computed_torque.h:
+//                with Dt·h/Mt above 2 it diverges whatever ωn·h says).
 #pragma once
 
 #include <complex>
@@ -31,6 +33,10 @@ struct StabilityReport {
   double kv_h = 0.0;                    // Kv·h [-], limit 2
   double contact_wn_h = 0.0;            // ωn·h of the in-contact mode [-], limit 2
   double inner_radius = 0.0;            // spectral radius of the sampled inner loop, limit 1
+  // Spectral radii of the impedance filter's sampled map (computed_torque.h), limit 1: free
+  // space (Mt, Dt, Kt) and in contact (Mt, Dt + Be, Kt + Ke); 0 with the filter off.
+  double filter_radius_free = 0.0;
+  double filter_radius_contact = 0.0;
   Verdict verdict = Verdict::kGreen;
   std::string reason;  // one line
 };
