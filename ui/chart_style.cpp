@@ -17,6 +17,9 @@ QChart* makeChart(const QString& title) {
   f.setBold(true);
   c->setTitleFont(f);
   c->legend()->setAlignment(Qt::AlignTop);  // on top: every chart keeps the same plot width
+  // Each entry a short piece of its line, dashes included: a dashed curve (the previous branch,
+  // the series-spring estimate) is told from the solid one of the same colour.
+  c->legend()->setMarkerShape(QLegend::MarkerShapeFromSeries);
   c->setMargins(QMargins(4, 2, 4, 2));
   c->layout()->setContentsMargins(0, 0, 0, 0);
   c->setBackgroundRoundness(0);
