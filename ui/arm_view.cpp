@@ -1,5 +1,6 @@
 #include "arm_view.h"
 
+#include <QFontMetricsF>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
@@ -274,8 +275,12 @@ void ArmView::drawArm(QPainter& p, const Snapshot& s, double alpha, bool ghost) 
   p.drawEllipse(ee, jr * 0.9, jr * 0.9);
   if (ghost) {
     p.setPen(pal_.text);
-    p.drawText(ee + QPointF(12, 52),
-               QStringLiteral("ghost: no filter, |f| = %1 N").arg(s.f.norm(), 0, 'f', 1));
+    const QString label = QStringLiteral("ghost: no filter, |f| = %1 N").arg(s.f.norm(), 0, 'f', 1);
+    // Right of the end effector, or left of it where it would pass the scene's edge.
+    const double w = QFontMetricsF(p.font()).horizontalAdvance(label);
+    QPointF at = ee + QPointF(12, 52);
+    if (at.x() + w > p.window().right() - 4) at.setX(std::max(4.0, ee.x() - 12 - w));
+    p.drawText(at, label);
   }
 }
 
