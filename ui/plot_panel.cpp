@@ -139,7 +139,7 @@ void PlotPanel::setCursor(const std::optional<Snapshot>& at) {
   cursor_ = at;
   if (!window_bar_) return;
   if (!at) return window_bar_->showCursor({});
-  window_bar_->showCursor(tr("at t = %1 s:  X = %2 m,  Y = %3 m,  fx = %4 N,  fy = %5 N,  "
+  window_bar_->showCursor(tr("at t = %1 s:  X = %2 m, Y = %3 m, fx = %4 N, fy = %5 N, "
                              "e = (%6, %7) mm")
                               .arg(at->t, 0, 'f', 4)
                               .arg(at->x(0), 0, 'f', 5)

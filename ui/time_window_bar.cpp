@@ -37,7 +37,10 @@ TimeWindowBar::TimeWindowBar(double window_s, double max_s, QWidget* parent) : Q
   cursor_label_ = new QLabel(this);
   cursor_label_->setStyleSheet("color: #b9770e;");
   cursor_label_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
-  cursor_label_->setFixedHeight(cursor_label_->fontMetrics().height() + 2);
+  // Two lines, wrapped between the figures: one line cut the read-out off at the pane's edge.
+  // Fixed, so that a scrub never moves the plots.
+  cursor_label_->setWordWrap(true);
+  cursor_label_->setFixedHeight(2 * cursor_label_->fontMetrics().lineSpacing() + 2);
   root->addWidget(cursor_label_);
   setPaused(false);
   connect(window_box_, &QDoubleSpinBox::valueChanged, this, &TimeWindowBar::windowEdited);
