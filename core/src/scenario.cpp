@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <variant>
@@ -96,7 +97,8 @@ const std::vector<Entry>& entries() {
        IL_FIELD(trajectory.blend)},
       {{"sim.step", KeyType::kNumber, "s", 1e-6, 1e-2, "", "fixed time step h"},
        IL_FIELD(sim.step)},
-      {{"sim.duration", KeyType::kNumber, "s", 0, 1e6, "", "length of the run"},
+      {{"sim.duration", KeyType::kNumber, "s", 0, 1e6, "",
+        "length of the run, at least one sim.step"},
        IL_FIELD(sim.duration)},
       {{"sim.plant", KeyType::kChoice, "", 0, 0, "analytic|box2d", "plant that integrates the arm"},
        IL_FIELD(sim.plant)},
@@ -336,6 +338,20 @@ void applyOverride(Scenario& sc, std::string_view assignment) {
   const std::string key(assignment.substr(0, eq));
   const std::string text(assignment.substr(eq + 1));
   nlohmann::json value;
+  // nan and inf, which JSON has no words for, are the numbers they name: refused as a number out
+  // of range, as Python's float('nan') is, not as the word "nan".
+  std::string word;
+  for (char c : text) word += char(std::tolower(static_cast<unsigned char>(c)));
+  const double inf = std::numeric_limits<double>::infinity();
+  if (word == "nan" || word == "+nan" || word == "-nan") {
+    setParameter(sc, key, std::numeric_limits<double>::quiet_NaN());
+    return;
+  }
+  if (word == "inf" || word == "+inf" || word == "infinity" || word == "-inf" ||
+      word == "-infinity") {
+    setParameter(sc, key, word[0] == '-' ? -inf : inf);
+    return;
+  }
   try {
     value = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception&) {

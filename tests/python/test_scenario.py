@@ -74,6 +74,8 @@ def test_set_changes_one_key_and_reads_back():
     ("sim.plant", "mujoco", "mujoco"),
     ("wall.enabled", 3, "3"),
     ("wall.kee", 1, "1"),
+    ("wall.ke", float("nan"), "nan"),  # the CLI's word nan is the number, as Python's float
+    ("wall.be", float("-inf"), "-inf"),
 ])
 def test_bad_values_raise_the_clis_message_and_change_nothing(cli, key, value, cli_value):
     sc = il.Scenario("paper")
