@@ -189,7 +189,10 @@ void SimRunner::setUnpaced(bool unpaced) {
 void SimRunner::sync() {
   auto done = std::make_shared<std::promise<void>>();
   std::future<void> f = done->get_future();
-  post([done] { done->set_value(); });
+  // Released after the loop's publish step, not when the command runs: a waiter released at once
+  // could read the state before this pass published it (a test read Kt = 90 after a change to
+  // 300, one run in many under load).
+  post([this, done] { synced_.push_back(done); });
   f.wait();
 }
 
@@ -446,6 +449,8 @@ void SimRunner::loop() {
       }
     }
     produced.clear();
+    for (auto& done : synced_) done->set_value();
+    synced_.clear();
 
     // 4. Sleep until the next wake, or until a command arrives.
     std::unique_lock<std::mutex> lk(mtx_);

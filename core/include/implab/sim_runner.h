@@ -26,6 +26,8 @@
 #include <atomic>
 #include <condition_variable>
 #include <functional>
+#include <future>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -119,7 +121,8 @@ class SimRunner {
   void setGhost(bool on);
   // As fast as possible instead of following the wall clock (benchmarks, soak tests).
   void setUnpaced(bool unpaced);
-  // Blocks until every command posted before it has been applied.
+  // Blocks until every command posted before it has been applied and its result published: the
+  // reads below (latest, status, appliedScenario, ...) then show it.
   void sync();
 
   // ---- reads ----------------------------------------------------------------------------------
@@ -167,6 +170,9 @@ class SimRunner {
   mutable std::mutex mtx_;
   std::condition_variable wake_;
   std::vector<std::function<void()>> commands_;
+  // sync() waiters whose commands ran in this pass of the loop, released once it has published
+  // (the runner thread's alone).
+  std::vector<std::shared_ptr<std::promise<void>>> synced_;
   Snapshot latest_;
   std::optional<Snapshot> latest_ghost_;
   std::vector<RunnerSample> samples_;
