@@ -54,8 +54,6 @@ LabeledSlider::LabeledSlider(const QString& name, const QString& unit, double mi
       unit_(new QLabel(unit, this)),
       min_(min),
       max_(max),
-      accept_lo_(min),
-      accept_hi_(max),
       log_(log_scale) {
   auto* row = new QHBoxLayout(this);
   row->setContentsMargins(0, 1, 0, 1);
@@ -82,11 +80,12 @@ LabeledSlider::LabeledSlider(const QString& name, const QString& unit, double mi
   connect(field_->findChild<QLineEdit*>(), &QLineEdit::textEdited, this, [this](const QString& t) {
     bool ok = false;
     const double v = QLocale().toDouble(t.trimmed(), &ok);
-    pending_refusal_ = ok && (v < accept_lo_ || v > accept_hi_)
+    const double lo = field_->minimum(), hi = field_->maximum();  // the accepted range
+    pending_refusal_ = ok && (v < lo || v > hi)
                            ? QStringLiteral("%1 = %2 %3 is refused: allowed %4 to %5 %3")
                                  .arg(name_->text(), t.trimmed(), unit_->text())
-                                 .arg(accept_lo_)
-                                 .arg(accept_hi_)
+                                 .arg(lo)
+                                 .arg(hi)
                            : QString();
   });
   connect(field_, &QDoubleSpinBox::editingFinished, this, [this] {
@@ -117,8 +116,6 @@ void LabeledSlider::reconfigure(const QString& name, const QString& unit, double
 
 void LabeledSlider::setAcceptedRange(double lo, double hi) {
   const QSignalBlocker b(field_);
-  accept_lo_ = lo;
-  accept_hi_ = hi;
   field_->setRange(lo, hi);
   const QString unit = unit_->text();
   QString tip = QStringLiteral("%1 to %2 %3").arg(lo).arg(hi).arg(unit);

@@ -44,8 +44,7 @@ class LabeledSlider : public QWidget {
   QSlider* slider_;
   QDoubleSpinBox* field_;
   QLabel* unit_;
-  double min_, max_;              // the slider's span
-  double accept_lo_, accept_hi_;  // what the field accepts
+  double min_, max_;  // the slider's span; the field's own range is what it accepts
   bool log_;
   QString pending_refusal_;  // an out-of-range number typed and not yet committed
 };
