@@ -30,10 +30,24 @@ double alongDirection(const Eigen::Vector2d& per_axis, const Eigen::Vector2d& n)
   return per_axis(0) * n(0) * n(0) + per_axis(1) * n(1) * n(1);
 }
 
+double stiffnessAlong(const Eigen::Vector2d& per_axis, const Eigen::Vector2d& n) {
+  // At rest k e = F n per axis, so e moves along n by (nx²/kx + ny²/ky) F. Written without the
+  // divisions so that an axis along which n has no part drops out exactly.
+  const double kx = per_axis(0), ky = per_axis(1), nx2 = n(0) * n(0), ny2 = n(1) * n(1);
+  if (ny2 == 0.0) return kx;
+  if (nx2 == 0.0) return ky;
+  const double den = nx2 * ky + ny2 * kx;
+  return den > 0.0 ? kx * ky / den : 0.0;
+}
+
 double seriesStiffness(const Scenario& sc) {
-  const double kt = alongDirection(sc.impedance.kt, wallNormal(sc.wall.normal_deg));
+  if (!sc.wall.enabled) return 0.0;
+  const bool rigid = sc.wall.rigid;  // no spring: the wall gives no way (Ke → ∞)
   const double ke = sc.wall.ke;
-  return sc.wall.enabled && kt + ke > 0.0 ? kt * ke / (kt + ke) : 0.0;
+  if (!sc.impedance.enabled) return rigid ? 0.0 : ke;  // Pr = Pd: nor does the filter (Kt → ∞)
+  const double kt = stiffnessAlong(sc.impedance.kt, wallNormal(sc.wall.normal_deg));
+  if (rigid) return kt;
+  return kt + ke > 0.0 ? kt * ke / (kt + ke) : 0.0;
 }
 
 double dampingRatio(double m, double d, double k) {

@@ -209,8 +209,10 @@ TEST(Metrics, ColumnsAreTheIssuesList) {
 }
 
 TEST(Metrics, KtAlongAnObliqueNormal) {
-  // Normal at 135°: n = (−1, 1)/√2, Kt along n = (Kx + Ky)/2 = (50 + 150)/2 = 100 N/m; with
-  // Ke = 100 N/m the series stiffness is 50 N/m. Pd 0.01 m inside along −n: f_pred = 0.5 N.
+  // Normal at 135°: n = (−1, 1)/√2. At rest the filter holds Kt e = f = −F n, so the reference
+  // gives way along n by nᵀ Kt⁻¹ n · F = (0.5/50 + 0.5/150) F = F/75: Kt along n is 75 N/m (not
+  // the mean of the axes, 100). With Ke = 100 N/m the series stiffness is 75·100/175 N/m, and Pd
+  // 0.01 m inside along −n gives f_pred = 3/7 N.
   Scenario sc;
   sc.impedance.kt = Eigen::Vector2d(50.0, 150.0);
   sc.wall.ke = 100.0;
@@ -221,7 +223,24 @@ TEST(Metrics, KtAlongAnObliqueNormal) {
   MetricSample s;
   s.pd = Eigen::Vector2d(0.2, 0.0) - wallNormal(135.0) * 0.01;
   acc.add(s);
-  EXPECT_NEAR(acc.finish().predicted_force_n, 0.5, 1e-12);
+  EXPECT_NEAR(acc.finish().predicted_force_n, 3.0 / 7.0, 1e-12);
+  // The Box2D plant's rigid wall has no spring (Ke → ∞): the filter alone, 75 N/m · 0.01 m.
+  sc.sim.plant = PlantKind::kBox2D;
+  sc.wall.rigid = true;
+  MetricsAccumulator rigid(sc);
+  rigid.add(s);
+  EXPECT_NEAR(rigid.finish().predicted_force_n, 0.75, 1e-12);
+  sc.impedance.enabled = false;  // and no filter: nothing gives way, no finite estimate
+  MetricsAccumulator stiff(sc);
+  stiff.add(s);
+  EXPECT_EQ(stiff.finish().predicted_force_n, 0.0);
+  sc.impedance.enabled = true;
+  sc.wall.rigid = false;
+  sc.sim.plant = PlantKind::kAnalytic;
+  sc.impedance.kt = Eigen::Vector2d(50.0, 0.0);  // no stiffness along Y, which n has a part of
+  MetricsAccumulator soft(sc);
+  soft.add(s);
+  EXPECT_EQ(soft.finish().predicted_force_n, 0.0);
   sc.wall.enabled = false;  // no wall: no estimate
   MetricsAccumulator none(sc);
   none.add(s);
@@ -301,6 +320,38 @@ TEST(Metrics, HeldPushSettlesAtTheSeriesSpringForce) {
   // the run settles once the transient has died.
   ASSERT_TRUE(m.settling_time_s.has_value());
   EXPECT_LT(*m.settling_time_s, 5.0);
+}
+
+TEST(Metrics, HeldPushOnATiltedWallWithPerAxisKtSettlesAtTheSeriesSpringForce) {
+  // A wall facing 150° (n = (−√3/2, 1/2)), Kt = (90, 30) N/m: the filter's stiffness along n is
+  // (nᵀ Kt⁻¹ n)⁻¹ = 1/(0.75/90 + 0.25/30) = 60 N/m, so f_pred = 60·2000/2060 · 0.01 m. The rest
+  // force solved from the model's equations (heldPushRestForce) is what the run reaches; it lies
+  // within the inner loop's compliance (3 %) of that estimate, and far (24 %) from the estimate
+  // with nᵀ diag(Kt) n = 75 N/m. Dt = 20 N·s/m: every mode of the filter decays at ≈ Dt/(2 Mt)
+  // = 5 /s or faster, so after 15 s e^(−75) of the start is left.
+  Scenario sc = builtinScenario("paper");
+  sc.wall.normal_deg = 150.0;
+  sc.impedance.kt = Eigen::Vector2d(90.0, 30.0);
+  sc.impedance.dt = Eigen::Vector2d(20.0, 20.0);
+  const Eigen::Vector2d n = wallNormal(150.0);
+  const Eigen::Vector2d pd = Eigen::Vector2d(sc.wall.x, sc.wall.y) - 0.01 * n;
+  sc.trajectory.kind = TrajectoryKind::kHold;
+  sc.trajectory.x0 = pd(0);
+  sc.trajectory.y0 = pd(1);
+  sc.sim.duration = 15.0;
+  RunResult r;
+  test::runRows(sc, 0.1, &r);
+  ASSERT_FALSE(r.diverged) << r.message;
+  const double kt_n = 60.0, ke = 2000.0;
+  const double f_pred = kt_n * ke / (kt_n + ke) * 0.01;
+  const double exact = heldPushRestForce(sc, pd);
+  const RunMetrics& m = r.metrics;
+  EXPECT_NEAR(m.predicted_force_n, f_pred, 1e-12);
+  EXPECT_NEAR(m.final_force_n, exact, 1e-6);
+  EXPECT_LT(std::abs(exact - f_pred), 0.03 * f_pred);
+  const double old_estimate = 75.0 * ke / (75.0 + ke) * 0.01;
+  EXPECT_GT(std::abs(exact - old_estimate), 0.2 * exact);
+  ASSERT_TRUE(m.settling_time_s.has_value());
 }
 
 TEST(Metrics, RampMakesFirstContactAtFiveSeconds) {

@@ -24,8 +24,13 @@
 // Where the words leave a choice, this is what the code does:
 //   - "in contact" is the sample's contact flag (δ > 0 for the spring wall); contact_losses counts
 //     samples in contact followed by one that is not, from first contact on.
-//   - Kt along n is nᵀ diag(Kt) n. With the impedance filter disabled Pr = Pd, so the filter adds
-//     no compliance and the estimate is Ke·δref (Kt → ∞). Kt + Ke = 0 gives 0.
+//   - Kt along n is (nᵀ Kt⁻¹ n)⁻¹ = kx·ky / (nx²·ky + ny²·kx): at rest Kt e = f = −F n, so the
+//     filter's compliance along n is nᵀ Kt⁻¹ n (kx along an X normal, ky along a Y one; 0 when an
+//     axis the normal has a part along has no stiffness). With the impedance filter disabled
+//     Pr = Pd, so the filter adds no compliance and the estimate is Ke·δref (Kt → ∞); a rigid wall
+//     (Box2D) adds none either, so the estimate is Kt·δref (Ke → ∞); with neither the series
+//     picture has no finite force, and the estimate is 0, as is Kt + Ke = 0. The stiffness is
+//     stability.h's seriesStiffness, which the plots' dashed line uses too.
 //   - settling_time_s = t_s − first_contact_s, t_s the time of the first sample of the last
 //     unbroken run of in-band samples that reaches the end (0 when no sample after first contact
 //     left the band). Samples out of contact after first contact count too.

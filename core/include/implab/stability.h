@@ -45,8 +45,15 @@ StabilityReport analyzeStability(const Scenario& sc);
 
 // A per-axis (X, Y) gain taken along the unit direction n: nᵀ diag(g) n.
 double alongDirection(const Eigen::Vector2d& per_axis, const Eigen::Vector2d& n);
-// Kt·Ke/(Kt+Ke), Kt along the wall's normal: target and wall springs in series [N/m]; 0 without
-// a wall. Times the reference's penetration it predicts the settled contact force.
+// A per-axis (X, Y) stiffness as a spring along the unit direction n, for a force along n: the
+// inverse of the compliance nᵀ diag(k)⁻¹ n, kx·ky / (nx²·ky + ny²·kx) (kx along X, ky along Y; 0
+// when an axis n has a part along has no stiffness).
+double stiffnessAlong(const Eigen::Vector2d& per_axis, const Eigen::Vector2d& n);
+// Kt·Ke/(Kt+Ke), Kt along the wall's normal (stiffnessAlong): target and wall springs in series
+// [N/m]. Ke alone with the filter off (Kt → ∞), Kt alone for the Box2D plant's rigid wall
+// (Ke → ∞), 0 with neither or without a wall. Times the reference's penetration it predicts the
+// settled contact force: the one definition of f_pred (core/MODEL.md, "Run metrics"), for the
+// metrics, the plots and the sweeps.
 double seriesStiffness(const Scenario& sc);
 // ζ = D / (2 √(M K)) [-]; 0 when M or K is not positive.
 double dampingRatio(double m, double d, double k);

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "implab/simulator.h"
+#include "implab/stability.h"
 #include "implab/wall.h"
 
 namespace implab {
@@ -76,18 +77,10 @@ MetricsAccumulator::MetricsAccumulator(const Scenario& sc) { setParameters(sc); 
 void MetricsAccumulator::setParameters(const Scenario& sc) {
   h_ = sc.sim.step;
   wall_ = sc.wall.enabled;
-  k_series_ = 0.0;
+  k_series_ = implab::seriesStiffness(sc);  // stability.h: the one definition, the plots use it
   if (!wall_) return;
   n_ = wallNormal(sc.wall.normal_deg);
   pw_ = Eigen::Vector2d(sc.wall.x, sc.wall.y);
-  const double ke = sc.wall.ke;
-  if (!sc.impedance.enabled) {
-    k_series_ = ke;  // Pr = Pd: the filter adds no compliance (Kt → ∞)
-    return;
-  }
-  // Kt is diagonal in the world frame; its stiffness along n is nᵀ diag(Kt) n.
-  const double kt = sc.impedance.kt(0) * n_(0) * n_(0) + sc.impedance.kt(1) * n_(1) * n_(1);
-  k_series_ = kt + ke > 0.0 ? kt * ke / (kt + ke) : 0.0;
 }
 
 double MetricsAccumulator::predicted(const Eigen::Vector2d& pd) const {
