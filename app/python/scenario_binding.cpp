@@ -1,6 +1,8 @@
 // class Scenario: the scenario file's parameters, addressed by the CLI's dotted keys.
 #include <pybind11/stl.h>
 
+#include <optional>
+
 #include "bindings.h"
 #include "implab/scenario_io.h"
 #include "py_json.h"
@@ -38,31 +40,49 @@ Scenario fromText(const std::string& text) { return parseScenario(text, "pickled
 
 }  // namespace
 
-Scenario scenarioFrom(py::handle source) {
-  if (py::isinstance<Scenario>(source)) return py::cast<Scenario>(source);
-  if (py::isinstance<py::str>(source)) return loadScenario(py::cast<std::string>(source));
-  if (py::hasattr(source, "__fspath__"))
-    return loadScenarioFile(py::cast<std::string>(py::str(source.attr("__fspath__")())));
+namespace {
+
+// The one reading of what Python passes as a scenario or an experiment: a Scenario, a built-in
+// name or a path (str), an os.PathLike, or a mapping in the scenario file's structure.
+struct Source {
+  std::optional<Scenario> scenario;
+  std::optional<nlohmann::json> json;
+  std::string name_or_path;
+};
+
+Source sourceOf(py::handle source) {
+  if (py::isinstance<Scenario>(source)) return {py::cast<Scenario>(source), {}, {}};
+  if (py::isinstance<py::str>(source)) return {{}, {}, py::cast<std::string>(source)};
+  if (py::hasattr(source, "__fspath__")) {
+    const std::string path = py::cast<std::string>(py::str(source.attr("__fspath__")()));
+    // A path without '/' or ".json" would be taken for a built-in name.
+    return {{}, {}, path.find('/') == std::string::npos ? "./" + path : path};
+  }
   if (PyMapping_Check(source.ptr()) && py::hasattr(source, "keys"))
-    return scenarioFromJson(toJson(source));
+    return {{}, toJson(source), {}};
   throw py::type_error(
       "a scenario is a Scenario, a built-in name, a JSON file path or a dict, not " +
       std::string(Py_TYPE(source.ptr())->tp_name));
 }
 
+}  // namespace
+
+// Events in a file or dict are refused here (a Scenario holds parameters only), by core's reader.
+Scenario scenarioFrom(py::handle source) {
+  Source s = sourceOf(source);
+  if (s.scenario) return std::move(*s.scenario);
+  if (s.json) return scenarioFromJson(*s.json);
+  return loadScenario(s.name_or_path);
+}
+
 Experiment experimentFrom(py::handle source) {
-  if (py::isinstance<Scenario>(source)) return {py::cast<Scenario>(source), {}};
-  if (py::isinstance<py::str>(source)) return loadExperiment(py::cast<std::string>(source));
-  if (py::hasattr(source, "__fspath__")) {
-    const std::string path = py::cast<std::string>(py::str(source.attr("__fspath__")()));
-    // A path without '/' or ".json" would be taken for a built-in name.
-    return loadExperiment(path.find('/') == std::string::npos ? "./" + path : path);
-  }
-  if (PyMapping_Check(source.ptr()) && py::hasattr(source, "keys")) {
-    const ExperimentSource src = experimentSourceFromJson(toJson(source));
+  Source s = sourceOf(source);
+  if (s.scenario) return {std::move(*s.scenario), {}};
+  if (s.json) {
+    const ExperimentSource src = experimentSourceFromJson(*s.json);
     return {src.scenario, eventsFromJson(src.events, src.scenario)};
   }
-  return {scenarioFrom(source), {}};  // raises the type error
+  return loadExperiment(s.name_or_path);
 }
 
 void bindScenario(py::module_& m) {

@@ -237,18 +237,19 @@ const std::vector<ParamKey>& parameterKeys() {
   return kKeys;
 }
 
+std::string lowerAscii(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
 std::string closestParameterKey(std::string_view key) {
   // Case does not count (Impedance.Kt is impedance.kt, not impedance.mt); at most 3 edits.
-  auto lower = [](std::string_view s) {
-    std::string out(s);
-    for (char& c : out) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return out;
-  };
-  const std::string wanted = lower(key);
+  const std::string wanted = lowerAscii(key);
   std::string best;
   size_t best_d = 4;
   for (const auto& e : entries()) {
-    const size_t d = editDistance(wanted, lower(e.info.key));
+    const size_t d = editDistance(wanted, lowerAscii(e.info.key));
     if (d < best_d) best_d = d, best = e.info.key;
   }
   return best;
@@ -340,8 +341,7 @@ void applyOverride(Scenario& sc, std::string_view assignment) {
   nlohmann::json value;
   // nan and inf, which JSON has no words for, are the numbers they name: refused as a number out
   // of range, as Python's float('nan') is, not as the word "nan".
-  std::string word;
-  for (char c : text) word += char(std::tolower(static_cast<unsigned char>(c)));
+  const std::string word = lowerAscii(text);
   const double inf = std::numeric_limits<double>::infinity();
   if (word == "nan" || word == "+nan" || word == "-nan") {
     setParameter(sc, key, std::numeric_limits<double>::quiet_NaN());

@@ -31,18 +31,24 @@ std::string sectionOf(const std::string& key) { return key.substr(0, key.find('.
 
 Scenario scenarioFromJson(const nlohmann::json& in) {
   if (!in.is_object()) throw ScenarioError("", "a scenario must be a JSON object");
-  // A run's sidecar holds the scenario under "scenario". Its events are an experiment's, which a
-  // scenario alone cannot hold: refused rather than dropped (loadExperimentSource reads both).
+  // A run's sidecar holds the scenario under "scenario". Its events, or a scenario file's, are an
+  // experiment's, which a scenario alone cannot hold: refused rather than dropped or called an
+  // unknown key (experimentSourceFromJson reads both). An empty list is no event.
   const bool record = in.contains("scenario") && in.contains("run");
-  if (record && in.contains("events") && in["events"].is_array() && !in["events"].empty())
-    throw ScenarioError("events", "this run record replays " + std::to_string(in["events"].size()) +
-                                      " event(s), which a scenario's parameters alone leave "
-                                      "out: replay it with `run`, or delete its \"events\"");
+  if (in.contains("events") && !(in["events"].is_array() && in["events"].empty())) {
+    const std::string n =
+        in["events"].is_array() ? std::to_string(in["events"].size()) + " event(s)" : "events";
+    throw ScenarioError("events", std::string(record ? "this run record" : "this scenario") +
+                                      " replays " + n +
+                                      ", which a scenario's parameters alone leave out: replay "
+                                      "it with `run`, or delete its \"events\"");
+  }
   const nlohmann::json& j = record ? in["scenario"] : in;
   Scenario sc;
   std::vector<std::pair<std::string, nlohmann::json>> values;
   for (auto it = j.begin(); it != j.end(); ++it) {
     if (it.key() == "kept_runs") continue;  // checked below, against the scenario
+    if (!record && it.key() == "events") continue;  // an empty list, above
     if (it.key() == "name" || it.key() == "description") {
       if (!it->is_string()) throw ScenarioError(it.key(), it.key() + " must be a string");
       (it.key() == "name" ? sc.name : sc.description) = it->get<std::string>();
@@ -93,19 +99,29 @@ nlohmann::json scenarioToJson(const Scenario& sc) {
 
 std::string scenarioToText(const Scenario& sc) { return orderedScenarioJson(sc).dump(2) + "\n"; }
 
-std::string readInputFile(const std::string& path, const std::string& what,
-                          const std::string& field) {
-  auto refuse = [&](const std::string& why) {
-    throw ScenarioError(field, "cannot read " + what + " '" + path + "': " + why);
-  };
+namespace {
+[[noreturn]] void refuseInput(const std::string& path, const std::string& what,
+                              const std::string& field, const std::string& why) {
+  throw ScenarioError(field, "cannot read " + what + " '" + path + "': " + why);
+}
+}  // namespace
+
+std::ifstream openInputFile(const std::string& path, const std::string& what,
+                            const std::string& field) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) refuse("it is a directory");
+  if (std::filesystem::is_directory(path, ec)) refuseInput(path, what, field, "it is a directory");
   errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) refuse(errno ? std::strerror(errno) : "it cannot be opened");
+  if (!in) refuseInput(path, what, field, errno ? std::strerror(errno) : "it cannot be opened");
+  return in;
+}
+
+std::string readInputFile(const std::string& path, const std::string& what,
+                          const std::string& field) {
+  std::ifstream in = openInputFile(path, what, field);
   std::ostringstream text;
   text << in.rdbuf();
-  if (in.bad()) refuse("a read failed");
+  if (in.bad()) refuseInput(path, what, field, "a read failed");
   return text.str();
 }
 
@@ -128,11 +144,14 @@ Scenario builtinScenario(const std::string& name) {
                                       ", or give a .json file");
 }
 
+bool isScenarioName(const std::string& name_or_path) {
+  return isBuiltinScenario(name_or_path) || (name_or_path.find('/') == std::string::npos &&
+                                             name_or_path.find(".json") == std::string::npos);
+}
+
 Scenario loadScenario(const std::string& name_or_path) {
-  if (isBuiltinScenario(name_or_path)) return builtinScenario(name_or_path);
-  if (name_or_path.find('/') == std::string::npos &&
-      name_or_path.find(".json") == std::string::npos)
-    return builtinScenario(name_or_path);  // not a path: report it as an unknown name
+  // A name that is not built in is reported as an unknown name, with the built-in ones.
+  if (isScenarioName(name_or_path)) return builtinScenario(name_or_path);
   return loadScenarioFile(name_or_path);
 }
 

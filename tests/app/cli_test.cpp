@@ -810,7 +810,10 @@ TEST_F(Cli, MergeRefusesMissingDuplicateAndForeignShards) {
   refused(s1 + " " + path("bare.csv") + " " + s3, "has no record");
   // A shard that is not there is named as itself, with the system's reason, not by its record.
   refused(s1 + " " + path("gone.csv") + " " + s3,
-          "cannot read '" + path("gone.csv") + "': No such file or directory");
+          "merge: cannot read shard '" + path("gone.csv") + "': No such file or directory");
+  fs::create_directory(path("adir"));
+  refused(s1 + " " + path("adir") + " " + s3,
+          "merge: cannot read shard '" + path("adir") + "': it is a directory");
   const std::string cut = read(s2);
   std::ofstream(s2, std::ios::trunc) << cut.substr(0, cut.find('\n') + 1);
   refused(s1 + " " + s2 + " " + s3, "row 1 of 6 is missing");
@@ -843,7 +846,8 @@ TEST_F(Cli, AResetCountsEveryStepAndSaysTheClockStartedOver) {
 }
 
 TEST_F(Cli, ARecordsEventsAreNeverDroppedInSilence) {
-  // A run's record with a Kt change: `run` replays it; `sweep` cannot and refuses it (exit 2,
+  // A run's record with a Kt change (and the scenario file it came from): `run` replays it;
+  // `sweep` cannot and refuses it (exit 2,
   // nothing written), rather than sweeping the scenario without its event; `measure` probes the
   // scenario as it starts and says that the event is not replayed.
   std::ofstream(path("exp.json")) << R"({"sim": {"duration": 1},
@@ -853,6 +857,13 @@ TEST_F(Cli, ARecordsEventsAreNeverDroppedInSilence) {
                        " --grid wall.ke=[1000,2000] --out " + path("s.csv"));
   EXPECT_EQ(s.code, 2);
   EXPECT_NE(s.err.find("replays 1 event(s)"), std::string::npos) << s.err;
+  EXPECT_FALSE(fs::exists(path("s.csv")));
+  // The scenario file with the event, too: named as events, not as an unknown key.
+  const Result f = run("sweep -q --scenario " + path("exp.json") +
+                       " --grid wall.ke=[1000,2000] --out " + path("s.csv"));
+  EXPECT_EQ(f.code, 2);
+  EXPECT_NE(f.err.find("this scenario replays 1 event(s)"), std::string::npos) << f.err;
+  EXPECT_EQ(f.err.find("unknown key"), std::string::npos) << f.err;
   EXPECT_FALSE(fs::exists(path("s.csv")));
   const Result m = run("measure -q --scenario " + path("r.json") + " --sweep 1 --tail 0.5 --out " +
                        path("m.csv"));

@@ -71,6 +71,8 @@ const std::vector<ParamKey>& parameterKeys();
 const ParamKey* findParameterKey(std::string_view key);
 // The key nearest to a mistyped one (case ignored, at most 3 edits away), or "".
 std::string closestParameterKey(std::string_view key);
+// s with its ASCII letters in lower case: keys, words and column names compare without case.
+std::string lowerAscii(std::string_view s);
 
 // Reads and writes one parameter as JSON. set throws ScenarioError (wrong type, out of range,
 // unknown key) and leaves the scenario unchanged when it does.

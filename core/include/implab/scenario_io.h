@@ -7,6 +7,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -20,8 +21,12 @@ nlohmann::json scenarioToJson(const Scenario& sc);
 nlohmann::ordered_json orderedScenarioJson(const Scenario& sc);  // keys in table order
 std::string scenarioToText(const Scenario& sc);                  // pretty JSON, newline-terminated
 
-// The whole of an input file as text; throws ScenarioError(field, "cannot read <what> '<path>':
-// <the system's reason>") when it cannot be opened or read (what: "scenario file", "reference").
+// An input file opened for reading (binary); throws ScenarioError(field, "cannot read <what>
+// '<path>': <the system's reason>") when it is a directory or cannot be opened (what: "scenario
+// file", "reference", "shard"). The one place that opens a file the user names as input.
+std::ifstream openInputFile(const std::string& path, const std::string& what,
+                            const std::string& field = "");
+// The whole of an input file as text, opened by openInputFile; the same error when a read fails.
 std::string readInputFile(const std::string& path, const std::string& what,
                           const std::string& field = "");
 
@@ -35,6 +40,9 @@ struct BuiltinScenario {
 const std::vector<BuiltinScenario>& builtinScenarios();
 bool isBuiltinScenario(const std::string& name);
 Scenario builtinScenario(const std::string& name);  // throws ScenarioError for unknown names
+// Whether a --scenario argument is a name (a built-in one, or one to report as unknown) rather
+// than a file path: a built-in name, or neither a '/' nor ".json" in it.
+bool isScenarioName(const std::string& name_or_path);
 // A built-in name, or else a file path.
 Scenario loadScenario(const std::string& name_or_path);
 

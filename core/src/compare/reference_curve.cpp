@@ -1,7 +1,6 @@
 #include "implab/reference_curve.h"
 
 #include <algorithm>
-#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <sstream>
@@ -21,12 +20,6 @@ std::string_view trimView(std::string_view s) {
   while (!s.empty() && blank(s.front())) s.remove_prefix(1);
   while (!s.empty() && blank(s.back())) s.remove_suffix(1);
   return s;
-}
-
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
 }
 
 std::vector<std::string_view> splitCells(std::string_view line) {
@@ -63,10 +56,10 @@ std::vector<std::pair<int, std::string_view>> dataLines(std::string_view text) {
 // refused, since either column could be the one meant.
 int findColumn(const std::vector<std::string_view>& names, const std::string& wanted,
                const std::string& source) {
-  const std::string w = lower(wanted);
+  const std::string w = lowerAscii(wanted);
   int found = -1;
   for (size_t i = 0; i < names.size(); ++i) {
-    if (lower(names[i]) != w) continue;
+    if (lowerAscii(names[i]) != w) continue;
     if (found >= 0)
       refuseCurve(source, "the header names '" + wanted + "' twice (columns " +
                               std::to_string(found + 1) + " and " + std::to_string(i + 1) +

@@ -1,14 +1,12 @@
 // `merge`: shard CSVs back into one, in run order, streaming (two passes: check, then write).
-#include <cerrno>
 #include <charconv>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <memory>
 
 #include "implab/atomic_file.h"
 #include "implab/run_log.h"
+#include "implab/scenario_io.h"
 #include "implab/sweep.h"
 
 namespace implab {
@@ -19,14 +17,13 @@ namespace {
   throw ScenarioError("merge", "merge: " + msg);
 }
 
-// A shard or its record, opened for reading; refused with the system's reason otherwise.
-std::unique_ptr<std::ifstream> openInput(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) refuseMerge("'" + path + "' is a directory");
-  errno = 0;
-  auto in = std::make_unique<std::ifstream>(path, std::ios::binary);
-  if (!*in) refuseMerge("cannot read '" + path + "': " + (errno ? std::strerror(errno) : "?"));
-  return in;
+// A shard opened for reading, or refused with the system's reason (openInputFile's message).
+std::ifstream openShard(const std::string& path) {
+  try {
+    return openInputFile(path, "shard", "merge");
+  } catch (const ScenarioError& e) {
+    refuseMerge(e.what());
+  }
 }
 
 // One CSV record per call (RFC 4180: a quoted field may hold line breaks), without its newline.
@@ -72,42 +69,42 @@ long runOf(const std::string& rec, const std::string& file) {
 
 struct Shard {
   std::string path;
-  std::unique_ptr<std::ifstream> in;
+  std::ifstream in;
   std::string head;   // the current record
   long run = -1;      // its run index; -1 at the end
   size_t fields = 0;  // the header's
   // A record cut short (a shard still being written, a copy that stopped) is refused: it lacks
   // fields, or the line end every row of a sweep's CSV has.
   void advance() {
-    if (!readRecord(*in, &head)) {
+    if (!readRecord(in, &head)) {
       run = -1;
       return;
     }
     run = runOf(head, path);
     const size_t got = fieldCount(head);
-    if (in->eof() || got != fields)
+    if (in.eof() || got != fields)
       refuseMerge("'" + path + "': row " + std::to_string(run) + " is cut short (" +
                   std::to_string(got) + " of " + std::to_string(fields) + " fields" +
-                  (in->eof() ? ", no line end" : "") + ")");
+                  (in.eof() ? ", no line end" : "") + ")");
   }
 };
 
-std::vector<Shard> openShards(const std::vector<std::string>& paths, std::string* header) {
-  std::vector<Shard> shards;
-  for (const auto& p : paths) {
-    Shard s;
-    s.path = p;
-    s.in = openInput(p);
+// Each shard from its start: its header (the same for all), then its first row. Called once per
+// pass, so each shard is opened once and read twice.
+void startShards(std::vector<Shard>& shards, std::string* header) {
+  header->clear();
+  for (auto& s : shards) {
+    s.in.clear();
+    s.in.seekg(0);
     std::string h;
-    if (!readRecord(*s.in, &h)) refuseMerge("'" + p + "' is empty");
+    if (!readRecord(s.in, &h)) refuseMerge("'" + s.path + "' is empty");
     if (header->empty()) *header = h;
     if (h != *header)
-      refuseMerge("'" + p + "' has other columns than '" + paths.front() + "': not the same sweep");
+      refuseMerge("'" + s.path + "' has other columns than '" + shards.front().path +
+                  "': not the same sweep");
     s.fields = fieldCount(h);
     s.advance();
-    shards.push_back(std::move(s));
   }
-  return shards;
 }
 
 // Walks the shards in run order, calling emit for each record; refuses a gap or a duplicate.
@@ -149,8 +146,13 @@ MergeSummary mergeSweepShards(const std::vector<std::string>& paths, const std::
   double wall = 0.0;
   std::vector<long> seen;
   nlohmann::ordered_json sources = nlohmann::ordered_json::array();
+  std::vector<Shard> shards;
   for (const auto& p : paths) {
-    openInput(p);  // the shard itself first: a missing CSV is named as such, not by its record
+    // The shard itself first: a missing CSV is named as such, not by its record.
+    Shard shard;
+    shard.path = p;
+    shard.in = openShard(p);
+    shards.push_back(std::move(shard));
     const std::string rp = recordPathFor(p);
     std::ifstream in(rp, std::ios::binary);
     if (!in)
@@ -192,14 +194,11 @@ MergeSummary mergeSweepShards(const std::vector<std::string>& paths, const std::
 
   // Pass 1: check every row is there once, before anything is written.
   std::string header;
-  {
-    auto shards = openShards(paths, &header);
-    walk(shards, runs, [](const std::string&) {});
-  }
+  startShards(shards, &header);
+  walk(shards, runs, [](const std::string&) {});
   // Pass 2: write.
   MergeSummary summary;
-  std::string h2;
-  auto shards = openShards(paths, &h2);
+  startShards(shards, &header);
   OutputStream stream(out);
   stream.write(header + "\n");
   walk(shards, runs, [&](const std::string& rec) {

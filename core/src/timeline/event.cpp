@@ -240,10 +240,7 @@ ExperimentSource experimentSourceFromJson(const nlohmann::json& in) {
 }
 
 ExperimentSource loadExperimentSource(const std::string& name_or_path) {
-  if (isBuiltinScenario(name_or_path)) return {builtinScenario(name_or_path), nullptr};
-  if (name_or_path.find('/') == std::string::npos &&
-      name_or_path.find(".json") == std::string::npos)
-    return {builtinScenario(name_or_path), nullptr};  // reported as an unknown name
+  if (isScenarioName(name_or_path)) return {builtinScenario(name_or_path), nullptr};
   const std::string text = readInputFile(name_or_path, "scenario file");
   nlohmann::json j;
   try {
