@@ -191,13 +191,19 @@ int runCommand(const RunArgs& a) {
     return kExitBadInput;
   }
 
-  if (!a.csv.empty() && a.csv != "-" && a.csv == a.json) {
-    std::fprintf(stderr,
-                 "impedance-lab-cli: --csv and --json are both '%s': the record would replace the "
-                 "rows; give the record another file\n",
-                 a.csv.c_str());
+  // The record goes beside a CSV that is a file, never beside a device or a FIFO (a path that
+  // cannot be written at all is refused below, when it is opened).
+  std::string record_path = a.json;  // where the JSON record goes; empty: nowhere
+  if (record_path.empty() && !a.csv.empty() && a.csv != "-" && recordGoesBeside(a.csv))
+    record_path = recordPathFor(a.csv);
+  // No output may be an input or another output, however it is spelt.
+  if (!outputsApart({{scenarioFileOf(a.scenario), "--scenario"}, {a.compare, "--compare"}},
+                    {{a.csv, "--csv"},
+                     {record_path, a.json.empty() ? "the record beside --csv" : "--json",
+                      a.json.empty() ? "give the record another file with --json FILE" : ""},
+                     {a.plot, "--plot"},
+                     {a.video, "--video"}}))
     return kExitBadInput;
-  }
   if (a.csv == "-" && a.json == "-") {
     std::fprintf(stderr,
                  "impedance-lab-cli: --csv and --json cannot both be - (standard output): give "
@@ -209,13 +215,8 @@ int runCommand(const RunArgs& a) {
   // directory, a missing folder) stops here, with nothing created.
   std::unique_ptr<OutputStream> csv_out;  // the rows: a file, or - for standard output
   const bool to_stdout = a.csv == "-";
-  std::string record_path = a.json;  // where the JSON record goes; empty: nowhere
   try {
-    if (!a.csv.empty()) {
-      csv_out = std::make_unique<OutputStream>(a.csv);
-      // A record beside the CSV only when the CSV is a file: never beside a device or a FIFO.
-      if (record_path.empty() && csv_out->isFile()) record_path = recordPathFor(a.csv);
-    }
+    if (!a.csv.empty()) csv_out = std::make_unique<OutputStream>(a.csv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
     return kExitWriteFailed;
@@ -342,6 +343,11 @@ int measureCommand(MeasureArgs a) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
     return kExitBadInput;
   }
+  if (!outputsApart({{scenarioFileOf(a.scenario), "--scenario"}},
+                    {{a.out, "--out"},
+                     {recordPathFor(a.out), "the record beside --out", "give --out another name"},
+                     {a.plot, "--plot"}}))
+    return kExitBadInput;
   if (!outputPlacesWritable({a.out, recordPathFor(a.out), a.plot})) return kExitWriteFailed;
   if (!a.quiet && ::isatty(STDERR_FILENO))
     a.opts.on_progress = [](double f) { std::fprintf(stderr, "\r  measuring %3.0f%%", 100.0 * f); };
@@ -457,6 +463,28 @@ void removeTemporariesOnSignals() {
 }
 
 }  // namespace
+
+std::string scenarioFileOf(const std::string& name_or_path) {
+  return isScenarioName(name_or_path) ? std::string() : name_or_path;
+}
+
+bool recordGoesBeside(const std::string& path) {
+  try {
+    return resolveOutputTarget(path).kind == TargetKind::kFile;
+  } catch (const std::exception&) {
+    return false;  // the path cannot be written: refused when it is opened
+  }
+}
+
+bool outputsApart(const std::vector<NamedFile>& inputs, const std::vector<NamedFile>& outputs) {
+  try {
+    refuseSameFiles(inputs, outputs);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
+    return false;
+  }
+  return true;
+}
 
 bool outputPlacesWritable(std::initializer_list<std::string> paths) {
   try {

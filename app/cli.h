@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "implab/atomic_file.h"
 #include "implab/scenario.h"
 
 namespace implab::cli {
@@ -34,6 +35,14 @@ Scenario commandLineScenario(const ScenarioArgs& a, Scenario loaded);
 // that a failure writes nothing: false after printing why. Empty paths and "-" (standard output)
 // are skipped.
 bool outputPlacesWritable(std::initializer_list<std::string> paths);
+// Whether no output is an input or another output (refuseSameFiles: however each is spelt):
+// false after printing why. Checked before anything is opened; exit 2.
+bool outputsApart(const std::vector<NamedFile>& inputs, const std::vector<NamedFile>& outputs);
+// The file a --scenario argument names, or "" for a built-in name.
+std::string scenarioFileOf(const std::string& name_or_path);
+// Whether a run's record goes beside its CSV: when the CSV is (or becomes) a regular file, not a
+// device or a FIFO; false too for a path that cannot be written (refused when it is opened).
+bool recordGoesBeside(const std::string& path);
 
 int main(int argc, char** argv);
 

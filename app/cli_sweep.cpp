@@ -167,6 +167,14 @@ int sweepCommand(const SweepArgs& a) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
     return kExitBadInput;
   }
+  // The record goes beside a CSV file, never beside standard output, a device or a FIFO.
+  const std::string record_path =
+      a.out != "-" && recordGoesBeside(a.out) ? recordPathFor(a.out) : std::string();
+  if (!outputsApart({{scenarioFileOf(a.scenario), "--scenario"}},
+                    {{a.out, "--out"},
+                     {record_path, "the record beside --out", "give --out another name"},
+                     {a.plot, "--plot"}}))
+    return kExitBadInput;
   std::unique_ptr<OutputStream> out;
   try {
     out = std::make_unique<OutputStream>(a.out);
@@ -175,8 +183,7 @@ int sweepCommand(const SweepArgs& a) {
     return kExitWriteFailed;
   }
   // The record's and the map's places too, before any run: a failure replaces nothing.
-  if (!outputPlacesWritable({out->toStdout() ? std::string() : recordPathFor(a.out), a.plot}))
-    return kExitWriteFailed;
+  if (!outputPlacesWritable({record_path, a.plot})) return kExitWriteFailed;
 
   std::string buf;  // one row at a time; the stream buffers
   SweepOptions opts;
@@ -196,11 +203,11 @@ int sweepCommand(const SweepArgs& a) {
     out->write(sweepCsvHeader(spec));
     const SweepSummary s = runSweep(spec, opts);
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-    if (!out->toStdout()) {
+    if (!record_path.empty()) {
       const auto record = sweepRecord(spec, s, std::filesystem::path(a.out).filename().string(),
                                       IMPLAB_VERSION_LINE, wall);
       // The record first: a CSV never stands without the parameters that made it.
-      writeFileAtomically(recordPathFor(a.out), record.dump(2) + "\n");
+      writeFileAtomically(record_path, record.dump(2) + "\n");
     }
     out->commit();
 #ifdef IMPLAB_WITH_UI
@@ -221,6 +228,16 @@ int sweepCommand(const SweepArgs& a) {
 }
 
 int mergeCommand(const MergeArgs& a) {
+  // The merged CSV and its record may not be a shard or a shard's record.
+  std::vector<NamedFile> inputs;
+  for (const std::string& p : a.shards) {
+    inputs.push_back({p, "a shard"});
+    inputs.push_back({recordPathFor(p), "the record of shard '" + p + "'"});
+  }
+  if (!outputsApart(inputs, {{a.out, "--out"},
+                             {a.out != "-" ? recordPathFor(a.out) : std::string(),
+                              "the record beside --out", "give --out another name"}}))
+    return kExitBadInput;
   try {
     mergeSweepShards(a.shards, a.out, IMPLAB_VERSION_LINE);
   } catch (const ScenarioError& e) {

@@ -269,4 +269,36 @@ void writeFileAtomically(const std::string& path, std::string_view contents) {
   f.commit();
 }
 
+bool sameFile(const std::string& a, const std::string& b) {
+  namespace fs = std::filesystem;
+  if (a.empty() || b.empty() || a == "-" || b == "-") return false;
+  std::error_code ec_a, ec_b;
+  const fs::file_status sa = fs::status(a, ec_a), sb = fs::status(b, ec_b);
+  const bool there_a = fs::exists(sa), there_b = fs::exists(sb);
+  if ((there_a && !fs::is_regular_file(sa)) || (there_b && !fs::is_regular_file(sb))) return false;
+  if (there_a != there_b) return false;
+  std::error_code ec;
+  if (there_a) return fs::equivalent(a, b, ec) && !ec;
+  const fs::path ca = fs::weakly_canonical(fs::absolute(a, ec_a), ec_a),
+                 cb = fs::weakly_canonical(fs::absolute(b, ec_b), ec_b);
+  return !ec_a && !ec_b && ca == cb;
+}
+
+void refuseSameFiles(const std::vector<NamedFile>& inputs, const std::vector<NamedFile>& outputs) {
+  auto remedy = [](const NamedFile& f) {
+    return f.remedy.empty() ? "give " + f.what + " another file" : f.remedy;
+  };
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    const NamedFile& o = outputs[i];
+    for (const NamedFile& in : inputs)
+      if (sameFile(o.path, in.path))
+        throw std::invalid_argument(o.what + " '" + o.path + "' is the file of " + in.what +
+                                    ": writing it would replace it; " + remedy(o));
+    for (size_t j = 0; j < i; ++j)
+      if (sameFile(o.path, outputs[j].path))
+        throw std::invalid_argument(outputs[j].what + " and " + o.what + " are both '" + o.path +
+                                    "': one would replace the other; " + remedy(o));
+  }
+}
+
 }  // namespace implab

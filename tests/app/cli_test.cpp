@@ -482,6 +482,58 @@ TEST_F(Cli, TheRowsAndTheRecordInOneFileAreRefused) {
   EXPECT_EQ(read(path("x.csv")), "mine\n");
 }
 
+// An output that is an input (or another output), however it is spelt, is refused with exit 2
+// before anything is run or written: the user's files stay as they were and nothing is created.
+TEST_F(Cli, AnOutputThatIsAnInputIsRefusedAndTheInputIsKept) {
+  const std::string scenario = R"({"sim": {"duration": 0.1}, "kept_runs": []})";
+  std::ofstream(path("tune.json")) << scenario;
+  std::ofstream(path("ref.csv")) << "t,x\n0,0.1\n0.1,0.1\n";
+  fs::create_directory(path("sub"));
+  fs::create_symlink("../tune.json", path("sub/link.json"));
+  const std::string tune = path("tune.json"), dot = dir_.string() + "/./sub/../tune.json";
+  const std::pair<std::string, std::string> cases[] = {
+      // The record beside --csv would be tune.json, the scenario.
+      {"run --scenario " + tune + " --csv " + path("tune.csv"),
+       "the record beside --csv '" + tune + "' is the file of --scenario"},
+      {"run --scenario " + tune + " --json " + dot, "is the file of --scenario"},
+      {"run --scenario " + tune + " --json " + path("sub/link.json"), "is the file of --scenario"},
+      {"run --scenario " + tune + " --csv " + tune, "--csv '" + tune + "' is the file of"},
+      {"run --duration 0.1 --compare " + path("ref.csv") + " --csv " + path("ref.csv"),
+       "is the file of --compare"},
+      {"run --duration 0.1 --csv " + path("a.csv") + " --json " + dir_.string() + "/./a.csv",
+       "--csv and --json are both"},
+      {"sweep --scenario " + tune + " --grid impedance.kt=[10,20] --out " + path("tune.csv"),
+       "the record beside --out '" + tune + "' is the file of --scenario"},
+      {"measure --scenario " + tune + " --out " + path("tune.csv"), "is the file of --scenario"},
+  };
+  for (const auto& [args, why] : cases) {
+    const Result r = run(args);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_NE(r.err.find(why), std::string::npos) << args << "\n" << r.err;
+    EXPECT_EQ(read(tune), scenario) << args;
+    EXPECT_EQ(read(path("ref.csv")), "t,x\n0,0.1\n0.1,0.1\n") << args;
+    for (const char* made : {"tune.csv", "a.csv", "a.json"}) EXPECT_FALSE(fs::exists(path(made)));
+  }
+  // merge: --out may be neither a shard nor a shard's record.
+  const std::string grid = "sweep -q --duration 0.1 --grid impedance.kt=[10,20] --shard ";
+  ASSERT_EQ(run(grid + "1/2 --out " + path("s1.csv")).code, 0);
+  ASSERT_EQ(run(grid + "2/2 --out " + path("s2.csv")).code, 0);
+  const std::string s1 = read(path("s1.csv")), r2 = read(path("s2.json"));
+  const std::string shards = "merge " + path("s1.csv") + " " + path("s2.csv") + " --out ";
+  const Result m1 = run(shards + path("s1.csv"));
+  EXPECT_EQ(m1.code, 2);
+  EXPECT_NE(m1.err.find("is the file of a shard"), std::string::npos) << m1.err;
+  const Result m2 = run(shards + path("s2.json"));
+  EXPECT_EQ(m2.code, 2);
+  EXPECT_NE(m2.err.find("is the file of the record of shard"), std::string::npos) << m2.err;
+  EXPECT_EQ(read(path("s1.csv")), s1);
+  EXPECT_EQ(read(path("s2.json")), r2);
+  // Standard output and devices are no file of the user's: allowed, and no record beside them.
+  EXPECT_EQ(run("run -q --duration 0.1 --csv /dev/null --json /dev/null").code, 0);
+  EXPECT_EQ(run(shards + "/dev/null").code, 0);
+  EXPECT_FALSE(fs::exists("/dev/null.json"));
+}
+
 TEST_F(Cli, SweepAndMeasureRefuseAnUnwritablePlotBeforeWritingAnything) {
   std::ofstream(path("keep.csv")) << "mine\n";
   std::ofstream(path("keep.json")) << "{}\n";

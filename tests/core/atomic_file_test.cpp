@@ -214,5 +214,39 @@ TEST_F(OutputTargets, CharacterDeviceIsWrittenInPlaceAndKeepsItsKind) {
   EXPECT_TRUE(S_ISCHR(st.st_mode));
 }
 
+// sameFile: one file however it is spelt; never a stream, a device or a directory.
+TEST_F(OutputTargets, SameFileSeesThroughSpellingsAndLinks) {
+  const std::string a = path("a.csv");
+  const std::string spelt = dir_.string() + "/sub/../a.csv";
+  std::filesystem::create_directory(path("sub"));
+  // Not there yet: by their absolute paths.
+  EXPECT_TRUE(sameFile(a, spelt));
+  EXPECT_FALSE(sameFile(a, path("b.csv")));
+  writeFileAtomically(a, "x\n");
+  EXPECT_TRUE(sameFile(a, spelt));
+  std::filesystem::create_symlink(a, path("sub/link.csv"));
+  EXPECT_TRUE(sameFile(path("sub/link.csv"), a));
+  std::filesystem::create_hard_link(a, path("hard.csv"));
+  EXPECT_TRUE(sameFile(path("hard.csv"), a));
+  writeFileAtomically(path("b.csv"), "x\n");  // the same bytes, another file
+  EXPECT_FALSE(sameFile(a, path("b.csv")));
+  EXPECT_FALSE(sameFile("-", "-"));
+  EXPECT_FALSE(sameFile("", ""));
+  EXPECT_FALSE(sameFile("/dev/null", "/dev/null"));
+  EXPECT_FALSE(sameFile(path("sub"), path("sub")));
+  // refuseSameFiles names the output, the input and the remedy.
+  try {
+    refuseSameFiles({{a, "--scenario"}}, {{path("c.csv"), "--csv"}, {spelt, "--json"}});
+    ADD_FAILURE() << "not refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "--json '" + spelt +
+                                         "' is the file of --scenario: writing it would replace "
+                                         "it; give --json another file");
+  }
+  EXPECT_THROW(refuseSameFiles({}, {{path("c.csv"), "--csv"}, {path("c.csv"), "--json"}}),
+               std::invalid_argument);
+  EXPECT_NO_THROW(refuseSameFiles({{a, "--scenario"}}, {{path("c.csv"), "--csv"}, {"-", "--json"}}));
+}
+
 }  // namespace
 }  // namespace implab

@@ -111,7 +111,7 @@ def test_an_experiments_events_are_replayed_as_by_the_cli(cli, tmp_path):
     exp.write_text(json.dumps({"sim": {"duration": 7},
                                "events": [{"t": 6, "set": {"impedance.kt": 45}},
                                           {"t": 6.5, "reset": True}]}))
-    path = tmp_path / "exp.csv"
+    path = tmp_path / "run.csv"
     cli("run", "--scenario", exp, "--csv", path, "-q")
     r = il.run(str(exp))
     assert_equals_cli_csv(r, path)

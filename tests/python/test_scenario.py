@@ -166,8 +166,8 @@ def test_to_dict_and_to_json_round_trip_and_the_cli_reads_them(tmp_path, cli):
     assert il.Scenario(json.loads(sc.to_json())) == sc
     path = tmp_path / "s.json"
     path.write_text(sc.to_json())
-    cli("run", "--scenario", path, "--csv", tmp_path / "s.csv")
-    record = json.loads((tmp_path / "s.json").read_text())
+    cli("run", "--scenario", path, "--csv", tmp_path / "run.csv")
+    record = json.loads((tmp_path / "run.json").read_text())
     assert il.Scenario(record) == sc  # the CLI's record holds the same scenario
 
 

@@ -18,6 +18,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace implab {
 
@@ -79,6 +80,27 @@ class OutputStream {
 
 // One whole output: AtomicFile, write, commit.
 void writeFileAtomically(const std::string& path, std::string_view contents);
+
+// A file a command names: one it reads or one it writes, and what it is to the user ("--scenario",
+// "the record beside --csv"); remedy is what to do about a clash (default: "give <what> another
+// file").
+struct NamedFile {
+  std::string path;
+  std::string what;
+  std::string remedy = {};
+};
+
+// Whether two paths name the same regular file, however each is spelt (relative or absolute, "..",
+// symbolic links followed, hard links): for files that exist, by their identity; for files not
+// there yet, by their paths made absolute with the links of their folders followed. A path that is
+// empty, "-", or names a FIFO, a device or a directory is never the same file as another.
+bool sameFile(const std::string& a, const std::string& b);
+
+// Refuses, before anything is written, an output that is the same file (sameFile) as one of the
+// inputs or as another output; throws std::invalid_argument naming both and the remedy:
+//   --csv 'tune.json' is the file of --scenario: writing it would replace it; give --csv ...
+//   --csv and --json are both 'x.csv': one would replace the other; give ...
+void refuseSameFiles(const std::vector<NamedFile>& inputs, const std::vector<NamedFile>& outputs);
 
 // Removes the temporary file of every AtomicFile not yet committed or destroyed. Async-signal-safe
 // (unlink(2) only, over a fixed table): for a front end's SIGINT / SIGTERM handler, so that an

@@ -217,7 +217,7 @@ MergeSummary mergeSweepShards(const std::vector<std::string>& paths, const std::
   o["wall_clock_s"] = wall;  // the shards' sum
   record["output"] = o;
   summary.record = record;
-  if (!stream.toStdout()) writeFileAtomically(recordPathFor(out), record.dump(2) + "\n");
+  if (stream.isFile()) writeFileAtomically(recordPathFor(out), record.dump(2) + "\n");
   stream.commit();
   return summary;
 }
