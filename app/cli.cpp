@@ -36,7 +36,8 @@ namespace {
 
 struct RunArgs : ScenarioArgs {
   std::string impedance, wall;  // --impedance on|off, --wall on|off
-  double sample = 1e-3;
+  double sample = 1e-3;       // --sample, or a replayed record's sample_s when not given
+  bool sample_given = false;  // --sample was on the command line
   std::string csv;
   std::string json;
   std::string plot;
@@ -71,8 +72,11 @@ void checkPlotPath(const std::string& path) {
 
 // --scenario, then every --set in order, then the shorthand flags, which win; the scenario's (or
 // record's) events are validated against the result.
-Experiment buildExperiment(const RunArgs& a) {
+// A replayed record's sample_s is the CSV's row interval unless --sample says otherwise, so that
+// the record reproduces its CSV.
+Experiment buildExperiment(RunArgs& a) {
   const ExperimentSource src = loadExperimentSource(a.scenario);
+  if (!a.sample_given && src.sample_s) a.sample = *src.sample_s;
   Scenario sc = commandLineScenario(a, src.scenario);
   if (!a.impedance.empty()) setParameter(sc, "impedance.enabled", a.impedance);
   if (!a.wall.empty()) setParameter(sc, "wall.enabled", a.wall);
@@ -158,7 +162,7 @@ nlohmann::ordered_json comparisonJson(const ReferenceComparison& c, const RunArg
   return j;
 }
 
-int runCommand(const RunArgs& a) {
+int runCommand(RunArgs a) {
   Scenario sc;
   Experiment exp;
   std::unique_ptr<Simulator> sim;
@@ -626,7 +630,10 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitBadInput;
   }
-  if (*run) return runCommand(ra);
+  if (*run) {
+    ra.sample_given = run->count("--sample") > 0;
+    return runCommand(ra);
+  }
   if (*measure) return measureCommand(ma);
   if (*list) return listCommand();
   if (*sweep) return sweepCommand(sa);

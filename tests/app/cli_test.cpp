@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <csignal>
@@ -584,6 +585,20 @@ TEST_F(Cli, ScenarioEventsRunAndTheRecordReplaysThem) {
   EXPECT_TRUE(read(path("a.csv")) == read(path("b.csv")));
   ASSERT_EQ(run("run -q --duration 6.5 --csv " + path("plain.csv")).code, 0);
   EXPECT_NE(read(path("plain.csv")), read(path("a.csv")));
+}
+
+// A record keeps the CSV's row interval: replayed without --sample it writes the same rows; a
+// --sample given wins. 0.2 s at 0.01 s: 21 rows and the header.
+TEST_F(Cli, ARecordReplaysAtTheSampleItsCsvWasWrittenWith) {
+  ASSERT_EQ(run("run -q --duration 0.2 --sample 0.01 --csv " + path("a.csv")).code, 0);
+  ASSERT_EQ(run("run -q --scenario " + path("a.json") + " --csv " + path("b.csv")).code, 0);
+  EXPECT_TRUE(read(path("a.csv")) == read(path("b.csv")));
+  const std::string a = read(path("a.csv"));
+  EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 22);
+  ASSERT_EQ(run("run -q --scenario " + path("a.json") + " --sample 0.1 --csv " + path("c.csv")).code,
+            0);
+  const std::string c = read(path("c.csv"));
+  EXPECT_EQ(std::count(c.begin(), c.end(), '\n'), 4);  // 0, 0.1, 0.2 and the header
 }
 
 // live.policy = filter in a scenario file with an event: the run works, is deterministic (two runs

@@ -23,6 +23,7 @@
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -68,6 +69,7 @@ nlohmann::ordered_json eventsToJson(const std::vector<Event>& events);
 struct ExperimentSource {
   Scenario scenario;
   nlohmann::json events;  // null, or the "events" array as written
+  std::optional<double> sample_s;  // a run's record: the row interval its CSV was written with
 };
 ExperimentSource experimentSourceFromJson(const nlohmann::json& j);
 // A built-in name or a file path (as loadScenario); throws ScenarioError.

@@ -228,6 +228,9 @@ ExperimentSource experimentSourceFromJson(const nlohmann::json& in) {
   if (in.contains("scenario") && in.contains("run")) {
     src.scenario = scenarioFromJson(in["scenario"]);
     if (in.contains("events")) src.events = in["events"];
+    const nlohmann::json& run = in["run"];
+    if (run.is_object() && run.contains("sample_s") && run["sample_s"].is_number())
+      src.sample_s = run["sample_s"].get<double>();
     return src;
   }
   nlohmann::json params = in;
@@ -240,7 +243,7 @@ ExperimentSource experimentSourceFromJson(const nlohmann::json& in) {
 }
 
 ExperimentSource loadExperimentSource(const std::string& name_or_path) {
-  if (isScenarioName(name_or_path)) return {builtinScenario(name_or_path), nullptr};
+  if (isScenarioName(name_or_path)) return {builtinScenario(name_or_path), nullptr, std::nullopt};
   const std::string text = readInputFile(name_or_path, "scenario file");
   nlohmann::json j;
   try {
