@@ -36,8 +36,8 @@ namespace {
 
 struct RunArgs : ScenarioArgs {
   std::string impedance, wall;  // --impedance on|off, --wall on|off
-  double sample = 1e-3;       // --sample, or a replayed record's sample_s when not given
-  bool sample_given = false;  // --sample was on the command line
+  double sample = 1e-3;         // --sample, or a replayed record's sample_s when not given
+  bool sample_given = false;    // --sample was on the command line
   std::string csv;
   std::string json;
   std::string plot;

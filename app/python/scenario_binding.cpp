@@ -58,8 +58,7 @@ Source sourceOf(py::handle source) {
     // A path without '/' or ".json" would be taken for a built-in name.
     return {{}, {}, path.find('/') == std::string::npos ? "./" + path : path};
   }
-  if (PyMapping_Check(source.ptr()) && py::hasattr(source, "keys"))
-    return {{}, toJson(source), {}};
+  if (PyMapping_Check(source.ptr()) && py::hasattr(source, "keys")) return {{}, toJson(source), {}};
   throw py::type_error(
       "a scenario is a Scenario, a built-in name, a JSON file path or a dict, not " +
       std::string(Py_TYPE(source.ptr())->tp_name));

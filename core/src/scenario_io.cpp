@@ -47,7 +47,7 @@ Scenario scenarioFromJson(const nlohmann::json& in) {
   Scenario sc;
   std::vector<std::pair<std::string, nlohmann::json>> values;
   for (auto it = j.begin(); it != j.end(); ++it) {
-    if (it.key() == "kept_runs") continue;  // checked below, against the scenario
+    if (it.key() == "kept_runs") continue;          // checked below, against the scenario
     if (!record && it.key() == "events") continue;  // an empty list, above
     if (it.key() == "name" || it.key() == "description") {
       if (!it->is_string()) throw ScenarioError(it.key(), it.key() + " must be a string");

@@ -595,8 +595,8 @@ TEST_F(Cli, ARecordReplaysAtTheSampleItsCsvWasWrittenWith) {
   EXPECT_TRUE(read(path("a.csv")) == read(path("b.csv")));
   const std::string a = read(path("a.csv"));
   EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 22);
-  ASSERT_EQ(run("run -q --scenario " + path("a.json") + " --sample 0.1 --csv " + path("c.csv")).code,
-            0);
+  ASSERT_EQ(
+      run("run -q --scenario " + path("a.json") + " --sample 0.1 --csv " + path("c.csv")).code, 0);
   const std::string c = read(path("c.csv"));
   EXPECT_EQ(std::count(c.begin(), c.end(), '\n'), 4);  // 0, 0.1, 0.2 and the header
 }

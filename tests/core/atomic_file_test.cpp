@@ -245,7 +245,8 @@ TEST_F(OutputTargets, SameFileSeesThroughSpellingsAndLinks) {
   }
   EXPECT_THROW(refuseSameFiles({}, {{path("c.csv"), "--csv"}, {path("c.csv"), "--json"}}),
                std::invalid_argument);
-  EXPECT_NO_THROW(refuseSameFiles({{a, "--scenario"}}, {{path("c.csv"), "--csv"}, {"-", "--json"}}));
+  EXPECT_NO_THROW(
+      refuseSameFiles({{a, "--scenario"}}, {{path("c.csv"), "--csv"}, {"-", "--json"}}));
 }
 
 }  // namespace

@@ -68,7 +68,7 @@ nlohmann::ordered_json eventsToJson(const std::vector<Event>& events);
 // (the CLI's --set, --duration, --step) and then validate them with eventsFromJson.
 struct ExperimentSource {
   Scenario scenario;
-  nlohmann::json events;  // null, or the "events" array as written
+  nlohmann::json events;           // null, or the "events" array as written
   std::optional<double> sample_s;  // a run's record: the row interval its CSV was written with
 };
 ExperimentSource experimentSourceFromJson(const nlohmann::json& j);

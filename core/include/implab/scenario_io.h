@@ -6,8 +6,8 @@
 // "run") is accepted too, so a run can be reproduced from its output.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
