@@ -67,6 +67,25 @@ TEST(Metrics, HandSequenceOvershootAndSettling) {
   EXPECT_TRUE(m.message.empty());
 }
 
+TEST(Metrics, DurationsAreDecimalsOfTheStepGrid) {
+  // Contact at 5.0001 s, in band from 10.4823 s on (h = 1e-4): the settling time is 5.4822 s, the
+  // decimal the rows' times differ by; the difference of the two doubles is 5.482200000000001.
+  // Three out-of-reach samples are 0.0003 s (3 · 1e-4 is 0.00030000000000000003).
+  MetricsAccumulator acc(handScenario(1e-4));
+  acc.add(sample(5.0001, 3.0, true));
+  MetricSample far = sample(10.4822, 3.0, true);
+  for (int i = 0; i < 3; ++i) {
+    far.out_of_reach = true;
+    acc.add(far);
+  }
+  acc.add(sample(10.4823, 1.0, true));
+  acc.add(sample(10.4824, 1.0, true));
+  const RunMetrics m = acc.finish();
+  ASSERT_TRUE(m.settling_time_s.has_value());
+  EXPECT_EQ(*m.settling_time_s, 5.4822);
+  EXPECT_EQ(m.out_of_reach_s, 0.0003);
+}
+
 TEST(Metrics, NeverSettlesWhenTheLastSampleIsOutsideTheBand) {
   MetricsAccumulator acc(handScenario(0.1));
   acc.add(sample(0.0, 1.0, true));

@@ -19,6 +19,7 @@
 //   contact_losses      contact-to-free transitions after first contact (bounces)
 //   max_penetration_m   max δ over the run, floored at 0
 //   out_of_reach_s      samples whose reference the reach clamp moved, times h
+//                       (both durations in h's decimals: 5.4822 s, not 5.482200000000001)
 //   max_tracking_error_m  max |X − Pr| over samples with t ≥ 0.5 s (Pr before the clamp); empty
 //                       when the run has no such sample (it is shorter than 0.5 s)
 // Where the words leave a choice, this is what the code does:

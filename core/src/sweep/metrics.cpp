@@ -125,12 +125,15 @@ RunMetrics MetricsAccumulator::finish(RunStatus status, std::string message) con
   r.status = status;
   r.message = std::move(message);
   r.final_error_n = r.final_force_n - r.predicted_force_n;
-  r.out_of_reach_s = static_cast<double>(st_.reach_samples) * h_;
+  // Durations as the decimals of the step grid they are multiples of (4.7411 s, not the
+  // 4.741099999999999 that the difference of two sample times gives), as the rows' t is.
+  const int decimals = stepDecimals(h_);
+  r.out_of_reach_s = onDecimalGrid(static_cast<double>(st_.reach_samples) * h_, decimals);
   r.settling_time_s.reset();
   r.max_tracking_error_m.reset();
   if (st_.max_tracking != MetricsState::kNoTracking) r.max_tracking_error_m = st_.max_tracking;
   if (r.first_contact_s && st_.settle_started && !st_.last_outside)
-    r.settling_time_s = st_.settle_start_t - *r.first_contact_s;
+    r.settling_time_s = onDecimalGrid(st_.settle_start_t - *r.first_contact_s, decimals);
   return r;
 }
 
