@@ -90,6 +90,8 @@ int main(int argc, char** argv) {
       implab::Experiment exp = implab::loadExperiment(cl.value("scenario").toStdString());
       kept = implab::loadKeptRuns(cl.value("scenario").toStdString());
       opts.scenario = exp.scenario;
+      if (!implab::isScenarioName(cl.value("scenario").toStdString()))
+        opts.scenario_file = cl.value("scenario");  // a file: no export may replace it
       scheduled = std::move(exp.events);
     } catch (const implab::ScenarioError& e) {
       std::fprintf(stderr, "impedance-lab: %s\n", e.what());

@@ -4,6 +4,7 @@
 #include <QFile>
 #include <QFileInfo>
 #include <QImage>
+#include <QMessageBox>
 #include <QPainter>
 #include <QSvgGenerator>
 #include <stdexcept>
@@ -22,6 +23,92 @@ void writeBytes(const QString& path, const QByteArray& bytes) {
                       std::string_view(bytes.constData(), static_cast<size_t>(bytes.size())));
 }
 }  // namespace
+
+QStringList ExportFiles::all() const {
+  QStringList out;
+  for (const QString& f : {plots_png, plots_svg})
+    if (!f.isEmpty()) out << f;
+  for (const Figure& f : each) out << f.png << f.svg;
+  for (const QString& f : {runs_csv, csv, record})
+    if (!f.isEmpty()) out << f;
+  return out;
+}
+
+ExportFiles exportFiles(const ExportRequest& req, bool with_kept_runs) {
+  if (req.name.isEmpty()) throw std::runtime_error("the run name is empty");
+  const QString base = req.folder + "/" + req.name;
+  ExportFiles f;
+  if (req.plots_png) f.plots_png = base + "-plots.png";
+  if (req.plots_svg) f.plots_svg = base + "-plots.svg";
+  if (req.each_plot)
+    for (const char* n : {"x", "y", "force", "xy"})
+      f.each.push_back({base + "-" + n + ".png", base + "-" + n + ".svg"});
+  if (with_kept_runs) f.runs_csv = base + "-runs.csv";
+  if (req.data) {
+    f.csv = base + ".csv";
+    // saveRunData's rule: a record beside a regular file only. A path the writer refuses keeps
+    // its record here; the writing then fails on the CSV with the writer's reason.
+    bool special = false;
+    try {
+      special = resolveOutputTarget(localPath(f.csv)).kind == TargetKind::kSpecial;
+    } catch (const std::exception&) {
+    }
+    if (!special)
+      f.record = QFile::decodeName(QByteArray::fromStdString(recordPathFor(localPath(f.csv))));
+  }
+  return f;
+}
+
+QStringList existingFiles(const QStringList& planned) {
+  QStringList out;
+  for (const QString& p : planned) {
+    const QFileInfo fi(p);  // follows links: a link to a file is that file
+    if (fi.exists() && fi.isFile()) out << p;
+  }
+  return out;
+}
+
+bool confirmExport(QWidget* parent, const QStringList& planned, const QString& keep,
+                   QString* status) {
+  if (!keep.isEmpty()) {
+    for (const QString& p : planned) {
+      if (!sameFile(localPath(p), localPath(keep))) continue;
+      const QString why =
+          QObject::tr(
+              "'%1' is the scenario file '%2': exporting would replace it. Give the run "
+              "another name or folder.")
+              .arg(p, keep);
+      QMessageBox::warning(parent, QObject::tr("Export refused"), why);
+      if (status) *status = QObject::tr("Nothing exported: %1").arg(why);
+      return false;
+    }
+  }
+  const QStringList existing = existingFiles(planned);
+  if (existing.isEmpty()) return true;
+  QStringList names;
+  QStringList folders;
+  for (const QString& p : existing) {
+    const QFileInfo fi(p);
+    names << fi.fileName();
+    if (!folders.contains(fi.path())) folders << fi.path();
+  }
+  const QString where = folders.size() == 1 ? QObject::tr(" in %1").arg(folders.front()) : "";
+  const QString text =
+      existing.size() == 1
+          ? QObject::tr("Replace the existing file %1%2?").arg(names.front(), where)
+          : QObject::tr("Replace %1 existing files%2? %3")
+                .arg(existing.size())
+                .arg(where, names.join(", "));
+  const auto answer = QMessageBox::question(parent, QObject::tr("Replace files?"), text,
+                                            QMessageBox::Yes | QMessageBox::No, QMessageBox::No);
+  if (answer == QMessageBox::Yes) return true;
+  if (status)
+    *status = QObject::tr("Nothing exported: kept %1%2 (%3)")
+                  .arg(existing.size() == 1 ? QObject::tr("the existing file")
+                                            : QObject::tr("%1 existing files").arg(existing.size()),
+                       where, names.join(", "));
+  return false;
+}
 
 void savePng(const QString& path, QSize size, const PaintFn& paint) {
   QImage img(size, QImage::Format_ARGB32_Premultiplied);

@@ -67,7 +67,7 @@ Scenario initialScenario(const MainWindow::Options& o) {
 }
 }  // namespace
 
-MainWindow::MainWindow(const Options& opts) : opts_(opts) {
+MainWindow::MainWindow(const Options& opts) : opts_(opts), scenario_file_(opts.scenario_file) {
   setWindowTitle(tr("Impedance Lab"));
   const Scenario sc = initialScenario(opts);
   runner_ = std::make_unique<SimRunner>(sc, opts.start_paused);
@@ -629,6 +629,7 @@ bool MainWindow::openScenarioFile(const QString& path, QString* error) {
       throw ScenarioError("", err.toStdString());
     kept_->clear();
     for (const KeptRunSpec& k : kept) kept_->keep(k.experiment, QString::fromStdString(k.name));
+    scenario_file_ = path;
     return true;
   } catch (const ScenarioError& e) {
     if (error) *error = QString::fromStdString(e.what());
@@ -651,14 +652,14 @@ void MainWindow::saveScenario() {
   if (path.isEmpty()) return;
   try {
     writeFileAtomically(QFile::encodeName(path).toStdString(), scenarioFileText());
+    scenario_file_ = path;
   } catch (const std::exception& e) {
     QMessageBox::warning(this, tr("Cannot save scenario"), QString::fromStdString(e.what()));
   }
 }
 
 QStringList MainWindow::exportRun(const ExportRequest& req) {
-  if (req.name.isEmpty()) throw std::runtime_error("the run name is empty");
-  const QString base = req.folder + "/" + req.name;
+  const ExportFiles files = exportFiles(req, !kept_->runs().empty());
   QStringList written;
   const int w = req.png_width;
   // All plots: the time plots stacked on the left, the XY path (equal scales) on the right.
@@ -668,39 +669,54 @@ QStringList MainWindow::exportRun(const ExportRequest& req) {
     plots_->renderTo(p, QRectF(r.x(), r.y(), split, r.height()));
     xy_->renderTo(p, QRectF(r.x() + split, r.y(), r.width() - split, r.height()));
   };
-  if (req.plots_png) {
-    savePng(base + "-plots.png", all_size, paintAll);
-    written << base + "-plots.png";
+  if (!files.plots_png.isEmpty()) {
+    savePng(files.plots_png, all_size, paintAll);
+    written << files.plots_png;
   }
-  if (req.plots_svg) {
-    saveSvg(base + "-plots.svg", QSize(1200, 720), req.name, paintAll);
-    written << base + "-plots.svg";
+  if (!files.plots_svg.isEmpty()) {
+    saveSvg(files.plots_svg, QSize(1200, 720), req.name, paintAll);
+    written << files.plots_svg;
   }
-  if (req.each_plot) {
-    const char* names[] = {"x", "y", "force"};
+  if (!files.each.empty()) {  // x, y, force, then the XY path
     const auto views = plots_->views();
     for (int i = 0; i < views.size() && i < 3; ++i) {
       auto paint = [this, i](QPainter* p, const QRectF& r) { plots_->renderChartTo(i, p, r); };
-      const QString stem = base + "-" + names[i];
-      savePng(stem + ".png", QSize(w, w / 3), paint);
-      saveSvg(stem + ".svg", QSize(1200, 400), req.name, paint);
-      written << stem + ".png" << stem + ".svg";
+      savePng(files.each[size_t(i)].png, QSize(w, w / 3), paint);
+      saveSvg(files.each[size_t(i)].svg, QSize(1200, 400), req.name, paint);
+      written << files.each[size_t(i)].png << files.each[size_t(i)].svg;
     }
     auto paint_xy = [this](QPainter* p, const QRectF& r) { xy_->renderTo(p, r); };
-    savePng(base + "-xy.png", QSize(w, int(w * 0.8)), paint_xy);
-    saveSvg(base + "-xy.svg", QSize(1000, 800), req.name, paint_xy);
-    written << base + "-xy.png" << base + "-xy.svg";
+    savePng(files.each[3].png, QSize(w, int(w * 0.8)), paint_xy);
+    saveSvg(files.each[3].svg, QSize(1000, 800), req.name, paint_xy);
+    written << files.each[3].png << files.each[3].svg;
   }
-  if (!kept_->runs().empty()) {  // the kept runs' table beside the figures
-    kept_->writeCsv(QFile::encodeName(base + "-runs.csv").toStdString());
-    written << base + "-runs.csv";
+  if (!files.runs_csv.isEmpty()) {  // the kept runs' table beside the figures
+    kept_->writeCsv(QFile::encodeName(files.runs_csv).toStdString());
+    written << files.runs_csv;
   }
-  if (req.data) {
+  if (!files.csv.isEmpty()) {
     const std::vector<Snapshot> rows(record_.rows().begin(), record_.rows().end());
     const Experiment exp = recordedExperiment();  // the scenario at t = 0 plus the events
-    written << saveRunData(base + ".csv", exp.scenario, rows, 1e-3, exp.events);
+    written << saveRunData(files.csv, exp.scenario, rows, 1e-3, exp.events);
   }
   return written;
+}
+
+QStringList MainWindow::exportInteractive(const ExportRequest& req) {
+  try {
+    QString status;
+    if (!confirmExport(this, exportFiles(req, !kept_->runs().empty()).all(), scenario_file_,
+                       &status)) {
+      statusBar()->showMessage(status, 10000);
+      return {};
+    }
+    const QStringList files = exportRun(req);
+    statusBar()->showMessage(tr("Exported %1 files to %2").arg(files.size()).arg(req.folder), 6000);
+    return files;
+  } catch (const std::exception& e) {
+    QMessageBox::warning(this, tr("Export failed"), QString::fromStdString(e.what()));
+    return {};
+  }
 }
 
 void MainWindow::exportDialog() {
@@ -740,12 +756,7 @@ void MainWindow::exportDialog() {
   ExportRequest req{folder->text(),   name->text().trimmed(), width->value(),   png->isChecked(),
                     svg->isChecked(), each->isChecked(),      data->isChecked()};
   settings.setLastFolder(req.folder);
-  try {
-    const QStringList files = exportRun(req);
-    statusBar()->showMessage(tr("Exported %1 files to %2").arg(files.size()).arg(req.folder), 6000);
-  } catch (const std::exception& e) {
-    QMessageBox::warning(this, tr("Export failed"), QString::fromStdString(e.what()));
-  }
+  exportInteractive(req);
 }
 
 // The recorded experiment (the scenario at t = 0 and every live change), so that the video shows

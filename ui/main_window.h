@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 
+#include "export.h"
 #include "implab/sim_runner.h"
 #include "run_recorder.h"
 #include "video_recorder.h"
@@ -39,12 +40,6 @@ class SweepPanel;
 class TimelineBar;
 class XyPathPlot;
 
-struct ExportRequest {
-  QString folder, name;  // files are <folder>/<name>.csv, <name>.json, <name>-plots.png, ...
-  int png_width = 1600;  // [px]; the height follows the plots' aspect
-  bool plots_png = true, plots_svg = true, each_plot = false, data = true;
-};
-
 class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
@@ -52,6 +47,7 @@ class MainWindow : public QMainWindow {
     std::optional<Scenario> scenario;  // else the remembered one, else the paper
     bool use_settings = true;          // read and write QSettings (off in tests and profiling)
     bool start_paused = false;
+    QString scenario_file;  // the file `scenario` came from, if any (see scenarioFile())
   };
   static constexpr size_t kMaxRecordedRows = RunRecorder::kMaxRows;  // 3 min, for export
   static constexpr double kFrameSeconds = 0.02;  // Shift+Left/Right: one video frame at 50 fps
@@ -70,6 +66,13 @@ class MainWindow : public QMainWindow {
   bool apply(const Scenario& sc);
   // Writes the requested files; throws std::runtime_error. Returns the paths written.
   QStringList exportRun(const ExportRequest& req);
+  // What the Export dialog's Save does: exportRun after confirmExport (export.h) against the
+  // scenario file, with the outcome in the status bar and a failure in a message box. Returns the
+  // paths written (none when declined, refused or failed).
+  QStringList exportInteractive(const ExportRequest& req);
+  // The scenario file last opened or saved (or named on the command line), which no export may
+  // replace; empty when there is none.
+  const QString& scenarioFile() const { return scenario_file_; }
   void saveScreenshot(const QString& path);
   // What Export video replays: the one place a replay's inputs come from (today the running
   // scenario from t = 0; the timeline adds the run's events here).
@@ -172,6 +175,7 @@ class MainWindow : public QMainWindow {
   int fps_frames_ = 0;
   double fps_ = 0.0;
   std::vector<double> frame_ms_;
+  QString scenario_file_;
 };
 
 }  // namespace implab::ui

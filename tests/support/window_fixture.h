@@ -2,10 +2,13 @@
 // loop, and settling the simulation thread's command queue.
 #pragma once
 
+#include <QAbstractButton>
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QFile>
+#include <QMessageBox>
 #include <QThread>
+#include <QTimer>
 #include <cstdlib>
 #include <functional>
 #include <memory>
@@ -64,6 +67,32 @@ inline int runCli(const std::string& args) {
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
+
+// Answers the message boxes that `parent`'s children show while it lives, as a user would: it
+// presses `button` in each (OK in a box without it: a warning), the timer's way the video export
+// test presses Cancel on its progress dialog, and keeps each box's text, in order.
+class AnswerMessageBoxes {
+ public:
+  AnswerMessageBoxes(QWidget* parent, QMessageBox::StandardButton button) {
+    QObject::connect(&timer_, &QTimer::timeout, [this, parent, button] {
+      for (QMessageBox* box : parent->findChildren<QMessageBox*>()) {
+        if (!box->isVisible()) continue;  // a box answered is hidden at once
+        texts << box->text();
+        QAbstractButton* b = box->button(button);
+        if (!b) b = box->button(QMessageBox::Ok);
+        if (b)
+          b->click();
+        else
+          box->reject();
+      }
+    });
+    timer_.start(1);
+  }
+  QStringList texts;
+
+ private:
+  QTimer timer_;
+};
 
 // A file's bytes (empty when it cannot be read).
 inline QByteArray readAll(const QString& path) {

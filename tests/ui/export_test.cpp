@@ -1,6 +1,7 @@
 // The GUI's exports go through core's one output writer: a figure through a link replaces the
 // link's target, run data into a FIFO reaches its reader with no record beside it, a directory
-// is refused.
+// is refused. File > Export asks once before it replaces files, and never replaces the scenario
+// file the program opened, however the folder is spelt.
 #include "export.h"
 
 #include <fcntl.h>
@@ -8,14 +9,19 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <QDir>
+#include <QFile>
 #include <QImage>
 #include <QPainter>
+#include <QStatusBar>
 #include <QSvgRenderer>
 #include <QTemporaryDir>
 #include <filesystem>
 #include <thread>
 
 #include "implab/scenario_io.h"
+#include "main_window.h"
+#include "window_fixture.h"
 
 namespace implab::ui {
 namespace {
@@ -90,6 +96,99 @@ TEST(Export, ADirectoryIsRefusedAndLeftAlone) {
         << e.what();
   }
   EXPECT_TRUE(fs::is_empty(sub.toStdString()));
+}
+
+QByteArray bytesOf(const QString& path) { return test::readAll(path); }
+
+void writeText(const QString& path, const QByteArray& text) {
+  QFile f(path);
+  ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+  f.write(text);
+}
+
+TEST(ExportDialog, AnExistingFileIsReplacedOnlyWhenTheUserAgrees) {
+  auto w = test::makeWindow(/*paused=*/true);
+  test::steps(*w, 1000);
+  QTemporaryDir dir;
+  const QString csv = dir.filePath("sweep.csv"), record = dir.filePath("sweep.json");
+  writeText(csv, "the sweep panel's map\n");  // the run is named as a file already there
+  const ExportRequest req{dir.path(), "sweep", 400, true, false, false, true};
+  EXPECT_EQ(exportFiles(req, false).all(),
+            (QStringList{dir.filePath("sweep-plots.png"), csv, record}));
+  {
+    test::AnswerMessageBoxes no(w.get(), QMessageBox::No);
+    EXPECT_TRUE(w->exportInteractive(req).isEmpty());
+    EXPECT_EQ(no.texts,
+              QStringList{QString("Replace the existing file sweep.csv in %1?").arg(dir.path())});
+  }
+  EXPECT_EQ(bytesOf(csv), "the sweep panel's map\n");
+  EXPECT_EQ(QDir(dir.path()).entryList(QDir::Files), QStringList{"sweep.csv"}) << "nothing written";
+  EXPECT_EQ(w->statusBar()->currentMessage(),
+            QString("Nothing exported: kept the existing file in %1 (sweep.csv)").arg(dir.path()));
+  {
+    test::AnswerMessageBoxes yes(w.get(), QMessageBox::Yes);
+    EXPECT_EQ(w->exportInteractive(req).size(), 3);
+    EXPECT_EQ(yes.texts.size(), 1);
+  }
+  EXPECT_TRUE(bytesOf(csv).startsWith("t,")) << bytesOf(csv).left(40).toStdString();
+  EXPECT_TRUE(QFile::exists(record));
+  EXPECT_EQ(w->statusBar()->currentMessage(), QString("Exported 3 files to %1").arg(dir.path()));
+  // Exporting the name again: one question for all three, which stay as they are on No.
+  const QByteArray before = bytesOf(csv);
+  test::steps(*w, 500);
+  {
+    test::AnswerMessageBoxes no(w.get(), QMessageBox::No);
+    EXPECT_TRUE(w->exportInteractive(req).isEmpty());
+    EXPECT_EQ(no.texts, QStringList{QString("Replace 3 existing files in %1? sweep-plots.png, "
+                                            "sweep.csv, sweep.json")
+                                        .arg(dir.path())});
+  }
+  EXPECT_EQ(bytesOf(csv), before);
+  EXPECT_EQ(w->statusBar()->currentMessage(),
+            QString("Nothing exported: kept 3 existing files in %1 (sweep-plots.png, sweep.csv, "
+                    "sweep.json)")
+                .arg(dir.path()));
+  // A new name asks nothing.
+  test::AnswerMessageBoxes none(w.get(), QMessageBox::No);
+  EXPECT_EQ(w->exportInteractive({dir.path(), "fresh", 400, false, false, false, true}).size(), 2);
+  EXPECT_TRUE(none.texts.isEmpty()) << none.texts.join(" | ").toStdString();
+}
+
+TEST(ExportDialog, TheOpenedScenarioFileIsNeverReplacedHoweverItIsSpelt) {
+  auto w = test::makeWindow(/*paused=*/true);
+  test::steps(*w, 500);
+  QTemporaryDir dir;
+  const fs::path root = dir.path().toStdString();
+  const QString scenario = dir.filePath("tune.json");
+  writeText(scenario, QByteArray::fromStdString(w->scenarioFileText()));
+  QString err;
+  ASSERT_TRUE(w->openScenarioFile(scenario, &err)) << err.toStdString();
+  EXPECT_EQ(w->scenarioFile(), scenario);
+  const QByteArray kept = bytesOf(scenario);
+  fs::create_directories(root / "sub");
+  fs::create_symlink(root, root / "alias");
+  fs::create_hard_link(root / "tune.json", root / "copy.json");
+  // The record beside tune.csv is tune.json: through "sub/..", a link to the folder, a hard link.
+  const QString folders[] = {dir.path(), dir.filePath("sub/.."), dir.filePath("alias"), dir.path()};
+  const QString names[] = {"tune", "tune", "tune", "copy"};
+  for (int i = 0; i < 4; ++i) {
+    SCOPED_TRACE(folders[i].toStdString() + " / " + names[i].toStdString());
+    const ExportRequest req{folders[i], names[i], 400, false, false, false, true};
+    const QString record = folders[i] + "/" + names[i] + ".json";
+    test::AnswerMessageBoxes yes(w.get(), QMessageBox::Yes);  // a user who would agree to all
+    EXPECT_TRUE(w->exportInteractive(req).isEmpty());
+    const QString why = QString(
+                            "'%1' is the scenario file '%2': exporting would replace it. "
+                            "Give the run another name or folder.")
+                            .arg(record, scenario);
+    EXPECT_EQ(yes.texts, QStringList{why});
+    EXPECT_EQ(w->statusBar()->currentMessage(), "Nothing exported: " + why);
+    EXPECT_EQ(bytesOf(scenario), kept);
+    EXPECT_FALSE(QFile::exists(folders[i] + "/" + names[i] + ".csv")) << "nothing written";
+  }
+  // Figures alone under that name leave it be: tune-plots.png is another file.
+  EXPECT_EQ(w->exportInteractive({dir.path(), "tune", 400, true, false, false, false}).size(), 1);
+  EXPECT_EQ(bytesOf(scenario), kept);
 }
 
 }  // namespace
