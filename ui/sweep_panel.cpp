@@ -6,6 +6,7 @@
 #include <QDoubleValidator>
 #include <QElapsedTimer>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QGridLayout>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -17,6 +18,7 @@
 #include <QTimer>
 #include <QToolTip>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 #include <thread>
 
@@ -240,6 +242,7 @@ bool SweepPanel::startSweep() {
   nx_ = int(spec->axes.back().size());
   ny_ = spec->axes.size() == 2 ? int(spec->axes.front().size()) : 1;
   rows_.assign(size_t(nx_) * size_t(ny_), std::nullopt);
+  cancelled_ = failed_ = false;
   recolour();
 
   SweepOptions opts;
@@ -284,6 +287,8 @@ void SweepPanel::poll() {
     timer_->stop();
     const QString err = QString::fromStdString(job_->error());
     if (!err.isEmpty()) showError(err);
+    cancelled_ = job_->cancelled();
+    failed_ = !err.isEmpty();
     status_->setText(
         job_->cancelled()
             ? tr("cancelled after %1 of %2 runs (%3 s)").arg(done).arg(total).arg(s, 0, 'f', 1)
@@ -357,12 +362,69 @@ void SweepPanel::exportFigure(const QString& path) {
              [this](QPainter* p, const QRectF& r) { map_->paintMap(*p, r); });
 }
 
-void SweepPanel::exportCsv(const QString& path) {
+long SweepPanel::runsDone() const {
+  return long(
+      std::count_if(rows_.begin(), rows_.end(), [](const auto& r) { return r.has_value(); }));
+}
+
+std::string SweepPanel::csvText(long* rows) const {
   if (!spec_) throw std::runtime_error("no sweep to export yet: run one first");
   std::string csv = sweepCsvHeader(*spec_);
-  for (const auto& r : rows_)
-    if (r) appendSweepCsvRow(&csv, *r);
+  *rows = 0;
+  for (const auto& r : rows_) {
+    if (!r) continue;
+    appendSweepCsvRow(&csv, *r);
+    ++*rows;
+  }
+  return csv;
+}
+
+long SweepPanel::exportCsv(const QString& path) {
+  long rows = 0;
+  const std::string csv = csvText(&rows);
   writeFileAtomically(path.toStdString(), csv);
+  return rows;
+}
+
+bool SweepPanel::exportCsvInteractive(const QString& path) {
+  try {
+    if (job_) poll();  // the rows finished by now
+    long rows = 0;
+    const std::string csv = csvText(&rows);  // these bytes, whatever arrives while asking
+    const long total = runsTotal();
+    const QString name = QFileInfo(path).fileName();
+    if (rows < total) {
+      const QString how = running()    ? tr("The sweep is still running: %1 of %2 runs are done.")
+                          : cancelled_ ? tr("The sweep was cancelled after %1 of %2 runs.")
+                          : failed_    ? tr("The sweep stopped on an error after %1 of %2 runs.")
+                                       : tr("The sweep has %1 of %2 runs.");
+      if (rows == 0) {
+        QMessageBox::warning(
+            this, tr("Nothing to export"),
+            how.arg(rows).arg(total) + tr(" Nothing was written to '%1'.").arg(name));
+        status_->setText(tr("nothing exported: none of the %1 runs had finished").arg(total));
+        return false;
+      }
+      const auto answer =
+          QMessageBox::question(this, tr("Export an incomplete sweep?"),
+                                how.arg(rows).arg(total) +
+                                    tr(" Export the %1 finished rows to '%2'?").arg(rows).arg(name),
+                                QMessageBox::Yes | QMessageBox::No, QMessageBox::Yes);
+      if (answer != QMessageBox::Yes) {
+        status_->setText(
+            tr("not exported to %1: %2 of %3 runs finished").arg(path).arg(rows).arg(total));
+        return false;
+      }
+    }
+    writeFileAtomically(path.toStdString(), csv);
+    status_->setText(rows < total
+                         ? tr("exported %1 of %2 runs to %3").arg(rows).arg(total).arg(path)
+                         : tr("saved %1").arg(path));
+    return true;
+  } catch (const std::exception& e) {
+    QMessageBox::warning(this, tr("Export failed"), QString::fromStdString(e.what()));
+    return false;
+  }
 }
 
 void SweepPanel::exportDialog(const QString& filter, const QString& suffix) {
@@ -370,8 +432,12 @@ void SweepPanel::exportDialog(const QString& filter, const QString& suffix) {
   const QString path = QFileDialog::getSaveFileName(
       this, tr("Export sweep"), settings.lastFolder() + "/sweep." + suffix, filter);
   if (path.isEmpty()) return;
+  if (suffix == "csv") {
+    exportCsvInteractive(path);
+    return;
+  }
   try {
-    suffix == "csv" ? exportCsv(path) : exportFigure(path);
+    exportFigure(path);
     status_->setText(tr("saved %1").arg(path));
   } catch (const std::exception& e) {
     QMessageBox::warning(this, tr("Export failed"), QString::fromStdString(e.what()));

@@ -68,8 +68,20 @@ class SweepPanel : public QWidget {
   // The scenario of a map cell (the live scenario with the cell's values), as a click loads it.
   std::optional<Scenario> cellScenario(int ix, int iy) const;
 
+  // The map's runs finished so far (rows()), of runsTotal(); both 0 before the first sweep.
+  long runsDone() const;
+  long runsTotal() const { return long(rows_.size()); }
+
   void exportFigure(const QString& path);  // .png or .svg; throws std::runtime_error
-  void exportCsv(const QString& path);     // the CLI's columns; throws std::runtime_error
+  // The CLI's columns, the finished rows in run order (all of them: the CLI's bytes); throws
+  // std::runtime_error. Returns the rows written.
+  long exportCsv(const QString& path);
+  // Export CSV… once the file is chosen. A sweep cancelled, failed or still running asks first,
+  // with its numbers ("The sweep was cancelled after 1024 of 1600 runs: export the 1024 finished
+  // rows to 'FILE'?"), and the status line then says "exported 1024 of 1600 runs to FILE"; a
+  // complete one is written as exportCsv writes it. Returns whether the file was written (a
+  // failure shows in a message box).
+  bool exportCsvInteractive(const QString& path);
 
  signals:
   void pointChosen(const implab::Scenario& sc);
@@ -83,6 +95,7 @@ class SweepPanel : public QWidget {
   void showCell(int ix, int iy);
   void hover(int ix, int iy);
   void exportDialog(const QString& filter, const QString& suffix);
+  std::string csvText(long* rows) const;  // exportCsv's bytes and their row count
   void updateLive();
 
   Scenario live_;
@@ -99,6 +112,7 @@ class SweepPanel : public QWidget {
   std::unique_ptr<SweepJob> job_;
   std::vector<std::optional<SweepRow>> rows_;
   int nx_ = 0, ny_ = 0;
+  bool cancelled_ = false, failed_ = false;  // how the map's sweep ended, once it has
 };
 
 }  // namespace implab::ui

@@ -13,8 +13,10 @@
 #include <QElapsedTimer>
 #include <QFile>
 #include <QImage>
+#include <QLabel>
 #include <QLineEdit>
 #include <QMouseEvent>
+#include <QRegularExpression>
 #include <QSpinBox>
 #include <QSvgRenderer>
 #include <QTemporaryDir>
@@ -151,6 +153,102 @@ TEST(SweepPanel, CancelStopsALongSweepSoon) {
   long done = 0;
   for (const auto& r : p.rows()) done += r.has_value();
   EXPECT_LT(done, 1600);
+}
+
+TEST(SweepPanel, ACancelledSweepsCsvSaysHowManyRunsItHolds) {
+  SweepPanel p;
+  p.setLiveScenario(builtinScenario("paper"));
+  setAxis(p.xControls(), "impedance.kt", "10", "1000", true, 40);
+  setAxis(p.yControls(), "wall.ke", "100", "100000", true, 40);
+  p.duration()->setValue(2.0);
+  ASSERT_TRUE(p.startSweep());
+  ASSERT_TRUE(waitUntil(
+      [&] {
+        p.poll();
+        return p.runsDone() > 0 || !p.running();
+      },
+      kSweepWaitMs));
+  p.cancelSweep();
+  ASSERT_TRUE(waitUntil([&] { return !p.running(); }, kSweepWaitMs));
+  p.poll();
+  const long done = p.runsDone();
+  ASSERT_GT(done, 0);
+  ASSERT_LT(done, 1600) << "the sweep ended before it was cancelled";
+  EXPECT_EQ(p.runsTotal(), 1600);
+  QTemporaryDir dir;
+  const QString path = dir.filePath("part.csv");
+  const QString question = QString(
+                               "The sweep was cancelled after %1 of 1600 runs. Export the %1 "
+                               "finished rows to 'part.csv'?")
+                               .arg(done);
+  {
+    test::AnswerMessageBoxes no(&p, QMessageBox::No);
+    EXPECT_FALSE(p.exportCsvInteractive(path));
+    EXPECT_EQ(no.texts, QStringList{question});
+  }
+  EXPECT_FALSE(QFile::exists(path));
+  {
+    test::AnswerMessageBoxes yes(&p, QMessageBox::Yes);
+    EXPECT_TRUE(p.exportCsvInteractive(path));
+    EXPECT_EQ(yes.texts, QStringList{question});
+  }
+  const QByteArray csv = readAll(path);
+  EXPECT_EQ(csv.count('\n'), 1 + done);  // the header and the finished rows
+  bool said = false;
+  for (QLabel* l : p.findChildren<QLabel*>())
+    said = said || l->text() == QString("exported %1 of 1600 runs to %2").arg(done).arg(path);
+  EXPECT_TRUE(said) << "no status line names the numbers";
+  // The rows are the ones exportCsv writes.
+  EXPECT_EQ(p.exportCsv(dir.filePath("plain.csv")), done);
+  EXPECT_EQ(readAll(dir.filePath("plain.csv")), csv);
+}
+
+TEST(SweepPanel, ARunningSweepsCsvHoldsTheRowsTheQuestionCounts) {
+  SweepPanel p;
+  p.setLiveScenario(builtinScenario("paper"));
+  setAxis(p.xControls(), "impedance.kt", "10", "1000", true, 40);
+  setAxis(p.yControls(), "wall.ke", "100", "100000", true, 40);
+  p.duration()->setValue(15.0);
+  ASSERT_TRUE(p.startSweep());
+  ASSERT_TRUE(waitUntil(
+      [&] {
+        p.poll();
+        return p.runsDone() > 0 || !p.running();
+      },
+      kSweepWaitMs));
+  ASSERT_TRUE(p.running()) << "the sweep ended before the export";
+  QTemporaryDir dir;
+  const QString path = dir.filePath("now.csv");
+  QStringList texts;
+  {
+    test::AnswerMessageBoxes yes(&p, QMessageBox::Yes);
+    EXPECT_TRUE(p.exportCsvInteractive(path));
+    texts = yes.texts;
+  }
+  p.cancelSweep();
+  ASSERT_EQ(texts.size(), 1);
+  const QRegularExpressionMatch m =
+      QRegularExpression(
+          "^The sweep is still running: (\\d+) of 1600 runs are done\\. Export the "
+          "\\1 finished rows to 'now\\.csv'\\?$")
+          .match(texts.front());
+  ASSERT_TRUE(m.hasMatch()) << texts.front().toStdString();
+  const long asked = m.captured(1).toLong();
+  EXPECT_GT(asked, 0);
+  EXPECT_EQ(readAll(path).count('\n'), 1 + asked) << "the rows written are the rows counted";
+}
+
+TEST(SweepPanel, ACompleteSweepExportsWithoutAQuestion) {
+  SweepPanel p;
+  p.setLiveScenario(builtinScenario("paper"));
+  smallSweep(p);
+  ASSERT_TRUE(runToEnd(p));
+  QTemporaryDir dir;
+  test::AnswerMessageBoxes any(&p, QMessageBox::No);
+  EXPECT_TRUE(p.exportCsvInteractive(dir.filePath("asked.csv")));
+  EXPECT_TRUE(any.texts.isEmpty()) << any.texts.join(" | ").toStdString();
+  EXPECT_EQ(p.exportCsv(dir.filePath("plain.csv")), 6);
+  EXPECT_EQ(readAll(dir.filePath("asked.csv")), readAll(dir.filePath("plain.csv")));
 }
 
 TEST(SweepPanel, BadRangeIsRefusedAndNothingRuns) {
