@@ -32,9 +32,11 @@ const MetricColumn* metricInfo(const std::string& name) {
   return nullptr;
 }
 
-// "settling_time_s" → "settling" over "time [s]": the words on two lines (three for a long second
-// word), so that the default pane shows every column without scrolling (on one line the headers
-// made the table about twice as wide as its values).
+// "settling_time_s" → "settling" over "time" over "[s]": the words and the unit on lines of their
+// own, so that the default pane shows every column without scrolling (on one line the headers
+// made the table about twice as wide as its values). Three lines are the header's height anyway
+// ("max", "penetration", "[m]"); with the unit beside the second word ("force [N]") the run's
+// length had no room left.
 QString metricHeader(const std::string& name) {
   QString label = QString::fromStdString(name);
   for (const char* suffix : {"_n", "_s", "_m"})
@@ -45,8 +47,7 @@ QString metricHeader(const std::string& name) {
   const qsizetype split = label.indexOf('_');
   if (split < 0) return unit.isEmpty() ? label : label + '\n' + unit;
   QString rest = label.mid(split + 1).replace('_', ' ');
-  // The unit beside a short second line, else on a third ("max", "penetration", "[m]").
-  if (!unit.isEmpty()) rest += (rest.size() + unit.size() > 12 ? '\n' : ' ') + unit;
+  if (!unit.isEmpty()) rest += '\n' + unit;
   return label.left(split) + '\n' + rest;
 }
 
