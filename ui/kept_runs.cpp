@@ -63,6 +63,7 @@ KeptRun KeptRuns::replay(const Experiment& exp, const std::atomic<bool>* cancel)
   };
   const RunResult r = runToEnd(sim, opts);
   k.metrics = r.metrics;
+  k.length_s = r.t_end;  // since the last reset, as the metrics
   k.points = std::move(points);
   return k;
 }
@@ -210,7 +211,7 @@ std::vector<OverlayTrace> KeptRuns::traces() const {
 
 std::string KeptRuns::csv() const {
   const std::vector<std::string> params = parameterColumns();
-  std::string out = "name,status";
+  std::string out = "name,status,length_s";
   for (const std::string& k : params) out.append(",").append(k);
   for (const std::string& m : metricColumns()) out.append(",").append(m);
   out += '\n';
@@ -218,6 +219,7 @@ std::string KeptRuns::csv() const {
     out += sweepValueText(nlohmann::json(r.name.toStdString()));
     out += ',';
     out += runStatusName(r.metrics.status);
+    out.append(",").append(sweepValueText(nlohmann::json(r.length_s)));
     for (const std::string& k : params)
       out.append(",").append(sweepValueText(getParameter(r.final_values, *findParameterKey(k))));
     for (const std::string& m : metricColumns()) {

@@ -6,7 +6,9 @@
 // experiment. Replays run one after another in the order kept, so kept runs appear in that order.
 //
 // Its default name lists the parameters, at the end of the run, that differ from the paper
-// scenario ("Kt=45 Dt=20"; "paper" when none do; the run's length is not a parameter here).
+// scenario ("Kt=45 Dt=20"; "paper" when none do). The run's length is not a parameter here: the
+// table shows it in a column of its own, since the live run goes on past sim.duration and a
+// run's metrics depend on how long it ran.
 #pragma once
 
 #include <QObject>
@@ -29,6 +31,7 @@ struct KeptRun {
   Experiment experiment;  // what is replayed
   Scenario final_values;  // the parameters in force at the end (the name, the table's columns)
   RunMetrics metrics;     // core's metrics of the replay
+  double length_s = 0.0;  // the time span the metrics cover: the replay's clock at its end [s]
   std::shared_ptr<const std::vector<OverlayPoint>> points;  // one per ms, since the last reset
   QColor colour;
   bool visible = true;
@@ -70,8 +73,8 @@ class KeptRuns : public QObject {
   std::vector<std::string> parameterColumns() const;
   static const std::vector<std::string>& metricColumns();  // the table's metrics, in order
   std::vector<OverlayTrace> traces() const;
-  // The table as CSV: name,status,<parameter keys>,<metric columns>; numbers as the sweep CSV
-  // writes them, empty metric fields for empty values. writeCsv uses core's one output writer.
+  // The table as CSV: name,status,length_s,<parameter keys>,<metric columns>; numbers as the sweep
+  // CSV writes them, empty metric fields for empty values. writeCsv uses core's one output writer.
   std::string csv() const;
   void writeCsv(const std::string& path) const;
   // The "kept_runs" entries for a scenario file whose scenario is base.

@@ -110,23 +110,27 @@ class KeptRunsModel : public QAbstractTableModel {
     });
   }
   int columnOf(const std::string& key) const {
+    if (key == "length_s") return RunsTable::kLengthColumn;
     for (size_t i = 0; i < params_.size(); ++i)
-      if (params_[i] == key) return 1 + int(i);
+      if (params_[i] == key) return RunsTable::kFirstParameterColumn + int(i);
     const auto& m = KeptRuns::metricColumns();
     for (size_t i = 0; i < m.size(); ++i)
-      if (m[i] == key) return 1 + int(params_.size() + i);
+      if (m[i] == key) return RunsTable::kFirstParameterColumn + int(params_.size() + i);
     return -1;
   }
   int rowCount(const QModelIndex& parent) const override {
     return parent.isValid() ? 0 : int(runs_->runs().size());
   }
   int columnCount(const QModelIndex& parent) const override {
-    return parent.isValid() ? 0 : 1 + int(params_.size() + KeptRuns::metricColumns().size());
+    return parent.isValid() ? 0
+                            : RunsTable::kFirstParameterColumn +
+                                  int(params_.size() + KeptRuns::metricColumns().size());
   }
   QVariant headerData(int section, Qt::Orientation o, int role) const override {
     if (o != Qt::Horizontal) return {};
     if (role == Qt::DisplayRole) {
       if (section == RunsTable::kRunColumn) return tr("run");
+      if (section == RunsTable::kLengthColumn) return tr("length\n[s]");
       if (const std::string* p = param(section)) {
         const ParamKey* k = findParameterKey(*p);
         QString h = KeptRuns::shortLabel(*p);
@@ -138,6 +142,10 @@ class KeptRunsModel : public QAbstractTableModel {
     if (role == Qt::ToolTipRole) {
       if (section == RunsTable::kRunColumn)
         return tr("the check box shows or hides the run's traces; double-click the name to rename");
+      if (section == RunsTable::kLengthColumn)
+        return tr(
+            "length_s: the time the run's metrics cover, from t = 0 (or its last reset) to "
+            "when it was kept; runs of different lengths are not alike");
       if (const std::string* p = param(section)) {
         const ParamKey* k = findParameterKey(*p);
         return QString::fromStdString(*p + (k ? std::string(": ") + k->help : ""));
@@ -158,6 +166,13 @@ class KeptRunsModel : public QAbstractTableModel {
       if (role == Qt::DisplayRole || role == Qt::EditRole || role == kSortRole) return r.name;
       if (role == Qt::DecorationRole) return r.colour;
       if (role == Qt::ToolTipRole) return tr("check to show its traces; double-click to rename");
+      return {};
+    }
+    if (c == RunsTable::kLengthColumn) {
+      if (role == Qt::DisplayRole) return QString::number(r.length_s, 'f', 2);
+      if (role == kSortRole) return r.length_s;
+      if (role == Qt::TextAlignmentRole) return int(Qt::AlignRight | Qt::AlignVCenter);
+      if (role == Qt::ToolTipRole) return tr("%1 s").arg(r.length_s, 0, 'g', 10);
       return {};
     }
     if (const std::string* p = param(c)) {
@@ -204,11 +219,11 @@ class KeptRunsModel : public QAbstractTableModel {
  private:
   void rebuild() { params_ = runs_->parameterColumns(); }
   const std::string* param(int c) const {
-    const int k = c - 1;
+    const int k = c - RunsTable::kFirstParameterColumn;
     return k >= 0 && k < int(params_.size()) ? &params_[k] : nullptr;
   }
   const std::string* metric(int c) const {
-    const int k = c - 1 - int(params_.size());
+    const int k = c - RunsTable::kFirstParameterColumn - int(params_.size());
     const auto& m = KeptRuns::metricColumns();
     return k >= 0 && k < int(m.size()) ? &m[k] : nullptr;
   }

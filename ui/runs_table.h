@@ -1,5 +1,6 @@
 // The Runs table: one row per kept run (kept_runs.h) with its visibility, its name (editable),
-// the parameters that differ from the paper (the union over kept runs) and core's metrics, with
+// its length (the time its metrics cover: runs kept at different times are not alike), the
+// parameters that differ from the paper (the union over kept runs) and core's metrics, with
 // units in the headers. Click a header to sort (numerically); Delete or the Remove button drops
 // the selected runs; Export CSV writes the table. The buttons above it keep the current run and
 // switch keeping at each slider release (actions the main window owns and hands in).
@@ -20,13 +21,16 @@ class KeptRunsModel;
 class RunsTable : public QWidget {
   Q_OBJECT
  public:
-  // Column indices: 0 visible, 1 name, then the parameters, then the metrics.
-  static constexpr int kRunColumn = 0;  // the check box (traces shown), the colour, the name
+  // Column indices: 0 the run, 1 its length, then the parameters, then the metrics.
+  static constexpr int kRunColumn = 0;     // the check box (traces shown), the colour, the name
+  static constexpr int kLengthColumn = 1;  // the run's length [s] (columnOf("length_s"))
+  static constexpr int kFirstParameterColumn = 2;
 
   RunsTable(KeptRuns* runs, QAction* keep, QAction* auto_keep, QWidget* parent = nullptr);
   QTableView* view() const { return view_; }
   QSortFilterProxyModel* proxy() const { return proxy_; }
-  // The column of a header key: a parameter key (impedance.kt) or a metric (peak_force_n); −1.
+  // The column of a header key: "length_s", a parameter key (impedance.kt) or a metric
+  // (peak_force_n); −1.
   int columnOf(const std::string& key) const;
   int idAtRow(int row) const;  // the kept run shown in a (sorted) row
   void removeSelected();

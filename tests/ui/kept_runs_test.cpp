@@ -227,6 +227,34 @@ TEST(KeptRunsWindow, MetricsAreCoresRunMetricsAndTheTraceIsWhatTheWindowRecorded
   }
 }
 
+// The live run goes on past sim.duration, so two kept runs may cover different times: the table
+// shows each run's length, the window's clock when it was kept (its last recorded row).
+TEST(KeptRunsWindow, TheTableShowsEachRunsLength) {
+  auto w = test::makeWindow(/*paused=*/true);
+  std::vector<double> kept_at;
+  for (long n : {5000L, 12000L}) {
+    runAndKeep(*w, contactScenario(45), n);
+    kept_at.push_back(w->recorded().back().t);
+  }
+  EXPECT_DOUBLE_EQ(kept_at[0], 0.5);  // the steps asked for, 1e-4 s each
+  EXPECT_DOUBLE_EQ(kept_at[1], 1.2);
+  RunsTable* t = w->runsTable();
+  t->view()->sortByColumn(-1, Qt::AscendingOrder);
+  const int col = t->columnOf("length_s");
+  ASSERT_EQ(col, RunsTable::kLengthColumn);
+  QSortFilterProxyModel* m = t->proxy();
+  EXPECT_EQ(m->headerData(col, Qt::Horizontal).toString(), "length\n[s]");
+  for (int r = 0; r < 2; ++r) {
+    EXPECT_EQ(w->keptRuns()->find(t->idAtRow(r))->length_s, kept_at[size_t(r)]) << r;
+    EXPECT_EQ(m->index(r, col).data().toString(), QString::number(kept_at[size_t(r)], 'f', 2));
+  }
+  // The same names (nothing else differs), told apart by their lengths; sorting by it.
+  EXPECT_EQ(w->keptRuns()->runs()[0].name, w->keptRuns()->runs()[1].name);
+  t->view()->sortByColumn(col, Qt::DescendingOrder);
+  EXPECT_EQ(m->index(0, col).data().toString(), "1.20");
+  EXPECT_EQ(m->index(1, col).data().toString(), "0.50");
+}
+
 TEST(KeptRunsWindow, KeepAtEachSliderReleaseIsAnOptionOffByDefault) {
   auto w = test::makeWindow(/*paused=*/true);
   ASSERT_TRUE(w->autoKeepAction()->isCheckable());
@@ -252,21 +280,31 @@ TEST(KeptRunsWindow, KeepAtEachSliderReleaseIsAnOptionOffByDefault) {
 }
 
 TEST(KeptRunsTableLayout, EveryColumnFitsThePaneAtTheDefaultWindowSize) {
-  // The window at 1600 × 1000, as the fixture opens it, with the run kept as it is: the name and
-  // all seven metrics are in view, with no horizontal scrolling.
+  // The window at 1600 × 1000, as the fixture opens it, with the run kept as it is: the name, its
+  // length and all seven metrics are in view, with no horizontal scrolling.
   auto w = test::makeWindow(/*paused=*/true);
+  RunsTable* t = w->runsTable();
+  QHeaderView* h = t->view()->horizontalHeader();
+  auto expectFits = [&](const char* what) {
+    QApplication::processEvents();
+    int total = 0;
+    std::ostringstream sizes;
+    for (int c = 0; c < h->count(); ++c) {
+      total += h->sectionSize(c);
+      sizes << ' ' << h->sectionSize(c);
+    }
+    EXPECT_EQ(t->view()->horizontalScrollBar()->maximum(), 0)
+        << what << ": columns " << total << " px in a viewport of "
+        << t->view()->viewport()->width() << " px:" << sizes.str();
+  };
   Experiment e{builtinScenario("paper"), {}};
   e.scenario.sim.duration = 0.5;
   w->keptRuns()->keep(e);
   ASSERT_TRUE(waitUntil([&] { return w->keptRuns()->runs().size() == 1; }));
   QApplication::processEvents();
-  RunsTable* t = w->runsTable();
-  QHeaderView* h = t->view()->horizontalHeader();
-  ASSERT_EQ(h->count(), 1 + int(KeptRuns::metricColumns().size()));
-  int total = 0;
-  for (int c = 0; c < h->count(); ++c) total += h->sectionSize(c);
-  EXPECT_EQ(t->view()->horizontalScrollBar()->maximum(), 0)
-      << "columns " << total << " px in a viewport of " << t->view()->viewport()->width() << " px";
+  ASSERT_EQ(h->count(), 2 + int(KeptRuns::metricColumns().size()));
+  EXPECT_EQ(t->columnOf("length_s"), RunsTable::kLengthColumn);
+  expectFits("paper");
 }
 
 class KeptRunsTable : public ::testing::Test {
@@ -322,7 +360,7 @@ TEST_F(KeptRunsTable, ExportedCsvHoldsTheMetrics) {
   const std::vector<std::string> header = splitCsv(line);
   std::map<std::string, size_t> col;
   for (size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
-  ASSERT_TRUE(col.count("name") && col.count("impedance.kt"));
+  ASSERT_TRUE(col.count("name") && col.count("impedance.kt") && col.count("length_s"));
   int rows = 0;
   while (std::getline(in, line)) {
     const std::vector<std::string> f = splitCsv(line);
@@ -330,6 +368,8 @@ TEST_F(KeptRunsTable, ExportedCsvHoldsTheMetrics) {
     const KeptRun& k = w_->keptRuns()->runs()[rows++];
     EXPECT_EQ(f[col["name"]], k.name.toStdString());
     EXPECT_EQ(std::stod(f[col["impedance.kt"]]), k.final_values.impedance.kt(0));
+    EXPECT_EQ(std::stod(f[col["length_s"]]), k.length_s);
+    EXPECT_NEAR(k.length_s, contactScenario(0).sim.duration, 1e-9);  // kept whole
     for (const std::string& m : KeptRuns::metricColumns()) {
       ASSERT_TRUE(col.count(m)) << m;
       const double v = metricValue(k.metrics, m).value();
