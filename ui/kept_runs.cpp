@@ -49,6 +49,7 @@ KeptRun KeptRuns::replay(const Experiment& exp, const std::atomic<bool>* cancel)
   k.final_values = exp.scenario;
   for (const Event& e : exp.events)
     if (e.kind == Event::Kind::kSet) k.final_values = applySet(k.final_values, e);
+  k.changes = changesDuring(exp);
   Simulator sim(exp.scenario);  // throws ScenarioError
   auto points = std::make_shared<std::vector<OverlayPoint>>();
   RunOptions opts;
@@ -96,10 +97,61 @@ QString KeptRuns::valueText(const nlohmann::json& v) {
   return QString::fromStdString(v.dump());
 }
 
-QString KeptRuns::defaultName(const Scenario& sc) {
+std::vector<ParameterChange> KeptRuns::changesDuring(const Experiment& exp) {
+  const double h = exp.scenario.sim.step;  // sim.step is never an event
+  const int decimals = stepDecimals(h);
+  long start = 0;  // the run's first step: its last reset's
+  for (const Event& e : exp.events)
+    if (e.kind == Event::Kind::kReset) start = std::max(start, e.step);
+  std::vector<ParameterChange> out;
+  Scenario sc = exp.scenario;
+  for (const Event& e : exp.events) {
+    if (e.kind != Event::Kind::kSet) continue;
+    const Scenario next = applySet(sc, e);
+    if (e.step > start) {  // at the start it is the run's initial value
+      double t = double(e.step - start) * h;
+      if (decimals >= 0) t = onDecimalGrid(t, decimals);
+      for (const auto& kv : e.set) {
+        const ParamKey* k = findParameterKey(kv.first);
+        if (!k) continue;
+        nlohmann::json from = getParameter(sc, *k), to = getParameter(next, *k);
+        if (from != to) out.push_back({t, kv.first, std::move(from), std::move(to)});
+      }
+    }
+    sc = next;
+  }
+  return out;
+}
+
+QString KeptRuns::changeText(const ParameterChange& c) {
+  return QStringLiteral("%1 %2→%3 @%4 s")
+      .arg(shortLabel(c.key), valueText(c.from), valueText(c.to), QString::number(c.t, 'f', 2));
+}
+
+QString KeptRuns::changesOf(const KeptRun& run, const std::string& key) {
+  QStringList lines;
+  for (const ParameterChange& c : run.changes)
+    if (c.key == key)
+      lines << QStringLiteral("%1 → %2 at %3 s")
+                   .arg(valueText(c.from), valueText(c.to), QString::number(c.t, 'g', 10));
+  return lines.join('\n');
+}
+
+QString KeptRuns::defaultName(const Scenario& final_values,
+                              const std::vector<ParameterChange>& changes) {
+  auto changed = [&](const std::string& key) {
+    return std::any_of(changes.begin(), changes.end(),
+                       [&](const ParameterChange& c) { return c.key == key; });
+  };
   QStringList parts;
-  for (const auto& [key, value] : differingParameters(sc))
-    parts << shortLabel(key) + "=" + valueText(value);
+  for (const auto& [key, value] : differingParameters(final_values))
+    if (!changed(key)) parts << shortLabel(key) + "=" + valueText(value);
+  if (!changes.empty()) {  // the first change, and how many more
+    parts << changeText(changes.front());
+    const int more = int(changes.size()) - 1;
+    if (more == 1) parts << QStringLiteral("+1 change");
+    if (more > 1) parts << QStringLiteral("+%1 changes").arg(more);
+  }
   return parts.isEmpty() ? QStringLiteral("paper") : parts.join(' ');
 }
 
@@ -137,7 +189,7 @@ void KeptRuns::keep(const Experiment& exp, const QString& name) {
             return;
           }
           run->id = next_id_++;
-          run->name = name.isEmpty() ? defaultName(run->final_values) : name;
+          run->name = name.isEmpty() ? defaultName(run->final_values, run->changes) : name;
           run->colour = paletteColour(next_colour_++);
           runs_.push_back(std::move(*run));
           emit changed();
@@ -185,9 +237,13 @@ void KeptRuns::clear() {
 
 std::vector<std::string> KeptRuns::parameterColumns() const {
   std::vector<std::string> used;
-  for (const KeptRun& r : runs_)
-    for (const auto& kv : differingParameters(r.final_values))
-      if (std::find(used.begin(), used.end(), kv.first) == used.end()) used.push_back(kv.first);
+  auto use = [&](const std::string& key) {
+    if (std::find(used.begin(), used.end(), key) == used.end()) used.push_back(key);
+  };
+  for (const KeptRun& r : runs_) {
+    for (const auto& kv : differingParameters(r.final_values)) use(kv.first);
+    for (const ParameterChange& c : r.changes) use(c.key);  // back at the paper's value, maybe
+  }
   std::vector<std::string> out;  // in the order of the names
   for (const ParamKey& k : parameterKeys())
     if (std::find(used.begin(), used.end(), k.key) != used.end()) out.push_back(k.key);

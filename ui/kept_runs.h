@@ -6,9 +6,12 @@
 // experiment. Replays run one after another in the order kept, so kept runs appear in that order.
 //
 // Its default name lists the parameters, at the end of the run, that differ from the paper
-// scenario ("Kt=45 Dt=20"; "paper" when none do). The run's length is not a parameter here: the
-// table shows it in a column of its own, since the live run goes on past sim.duration and a
-// run's metrics depend on how long it ran.
+// scenario ("Kt=45 Dt=20"; "paper" when none do), and a parameter changed during the run by its
+// change instead ("Kt 90→45 @6.01 s"; "… +2 changes" for more): the metrics of a run whose gains
+// changed half-way are not those of its final values (an impact before the change is the old
+// gains'). A run's start is t = 0 or its last reset; a change at its start is its initial value.
+// The run's length is not a parameter here: the table shows it in a column of its own, since the
+// live run goes on past sim.duration and a run's metrics depend on how long it ran.
 #pragma once
 
 #include <QObject>
@@ -25,12 +28,20 @@
 
 namespace implab::ui {
 
+// A parameter that changed during a kept run: a live change after the run's start.
+struct ParameterChange {
+  double t = 0.0;           // the run's clock at the row after which it took effect [s]
+  std::string key;          // dotted, impedance.kt
+  nlohmann::json from, to;  // as getParameter gives them
+};
+
 struct KeptRun {
   int id = 0;
   QString name;
   Experiment experiment;  // what is replayed
   Scenario final_values;  // the parameters in force at the end (the name, the table's columns)
-  RunMetrics metrics;     // core's metrics of the replay
+  std::vector<ParameterChange> changes;  // during the run, in time order (the name, the marks)
+  RunMetrics metrics;                    // core's metrics of the replay
   double length_s = 0.0;  // the time span the metrics cover: the replay's clock at its end [s]
   std::shared_ptr<const std::vector<OverlayPoint>> points;  // one per ms, since the last reset
   QColor colour;
@@ -52,7 +63,14 @@ class KeptRuns : public QObject {
   // Be, Kp, Kv first, then the others in table order.
   static std::vector<std::pair<std::string, nlohmann::json>> differingParameters(
       const Scenario& sc);
-  static QString defaultName(const Scenario& sc);
+  // The parameter changes of exp after its run's start (t = 0 or its last reset), one per key
+  // whose value an event changes, in the events' order.
+  static std::vector<ParameterChange> changesDuring(const Experiment& exp);
+  static QString defaultName(const Scenario& final_values,
+                             const std::vector<ParameterChange>& changes = {});
+  static QString changeText(const ParameterChange& c);  // "Kt 90→45 @6.01 s"
+  // The changes of one key, a line each ("90 → 45 at 6.0056 s"); empty when it did not change.
+  static QString changesOf(const KeptRun& run, const std::string& key);
   static QString shortLabel(const std::string& key);  // impedance.kt → "Kt"; others as they are
   static QString valueText(const nlohmann::json& v);  // compact: 45, 0.125, (45, 90), on
   static QColor paletteColour(int index);             // Okabe–Ito, yellow and black last
@@ -68,8 +86,8 @@ class KeptRuns : public QObject {
   void setVisible(int id, bool visible);
   void clear();  // also drops replays not yet done
 
-  // The parameter keys of the table: the union over kept runs of differingParameters, in that
-  // order.
+  // The parameter keys of the table: the union over kept runs of differingParameters and of the
+  // keys changed during the run, in that order.
   std::vector<std::string> parameterColumns() const;
   static const std::vector<std::string>& metricColumns();  // the table's metrics, in order
   std::vector<OverlayTrace> traces() const;

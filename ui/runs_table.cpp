@@ -165,7 +165,15 @@ class KeptRunsModel : public QAbstractTableModel {
       if (role == Qt::CheckStateRole) return r.visible ? Qt::Checked : Qt::Unchecked;
       if (role == Qt::DisplayRole || role == Qt::EditRole || role == kSortRole) return r.name;
       if (role == Qt::DecorationRole) return r.colour;
-      if (role == Qt::ToolTipRole) return tr("check to show its traces; double-click to rename");
+      if (role == Qt::ToolTipRole) {
+        QString tip = tr("check to show its traces; double-click to rename");
+        if (!r.changes.empty()) tip += '\n' + tr("changed during the run:");
+        for (const ParameterChange& ch : r.changes)
+          tip += QStringLiteral("\n%1 %2 → %3 at %4 s")
+                     .arg(KeptRuns::shortLabel(ch.key), KeptRuns::valueText(ch.from),
+                          KeptRuns::valueText(ch.to), QString::number(ch.t, 'g', 10));
+        return tip;
+      }
       return {};
     }
     if (c == RunsTable::kLengthColumn) {
@@ -177,7 +185,12 @@ class KeptRunsModel : public QAbstractTableModel {
     }
     if (const std::string* p = param(c)) {
       const nlohmann::json v = getParameter(r.final_values, *findParameterKey(*p));
-      if (role == Qt::DisplayRole) return KeptRuns::valueText(v);
+      const QString changes = KeptRuns::changesOf(r, *p);
+      // The value in force at the end, marked when it changed during the run.
+      if (role == Qt::DisplayRole) return KeptRuns::valueText(v) + (changes.isEmpty() ? "" : "*");
+      if (role == Qt::ToolTipRole && !changes.isEmpty())
+        return tr("%1 changed during the run (the metrics cover both values):\n%2")
+            .arg(KeptRuns::shortLabel(*p), changes);
       if (role == kSortRole) {
         const double x = sortNumber(v);
         return std::isnan(x) ? QVariant(KeptRuns::valueText(v)) : QVariant(x);

@@ -37,6 +37,7 @@
 #include "parameter_panel.h"
 #include "plot_panel.h"
 #include "runs_table.h"
+#include "timeline_bar.h"
 #include "window_fixture.h"
 
 namespace implab::ui {
@@ -305,6 +306,108 @@ TEST(KeptRunsTableLayout, EveryColumnFitsThePaneAtTheDefaultWindowSize) {
   ASSERT_EQ(h->count(), 2 + int(KeptRuns::metricColumns().size()));
   EXPECT_EQ(t->columnOf("length_s"), RunsTable::kLengthColumn);
   expectFits("paper");
+}
+
+// The review's case: run past the impact, scrub back, type Kt = 45, resume, keep. The impact was
+// the Kt = 90 run's, so the name says the change and its time, and the Kt column marks the value
+// at the end as changed. A run kept beside it without changes is named and shown as before.
+TEST(KeptRunsWindow, AGainChangedDuringTheRunIsInItsNameAndMarkedInTheTable) {
+  auto w = test::makeWindow(/*paused=*/true);
+  auto stepTo = [&](long n, long last) {
+    w->runner().stepBy(n);
+    return waitUntil([&] {
+      settle(*w);
+      return !w->recorded().empty() && w->recorded().back().step == last;
+    });
+  };
+  const Scenario sc = contactScenario(90);  // contact at 0.5 s
+  ASSERT_EQ(sc.sim.step, 1e-4);
+  ASSERT_TRUE(w->loadScenario(sc));
+  ASSERT_TRUE(stepTo(9600, 9600));        // 0.96 s
+  emit w->timelineBar()->scrubbed(6006);  // back to 0.6006 s, after the impact
+  settle(*w);
+  w->parameters()->kt()->field()->setValue(45.0);  // typed: a branch at step 6006
+  settle(*w);
+  ASSERT_TRUE(stepTo(5994, 12000));  // to 1.2 s, a row of the recorder's (one per ms)
+  w->keepRun();
+  ASSERT_TRUE(waitUntil([&] { return w->keptRuns()->runs().size() == 1; }));
+  runAndKeep(*w, contactScenario(45), 12000);  // the same final Kt, unchanged throughout
+  ASSERT_EQ(w->keptRuns()->runs().size(), 2u);
+  const KeptRun& changed = w->keptRuns()->runs()[0];
+  const KeptRun& plain = w->keptRuns()->runs()[1];
+  // contactScenario's start, 1 cm from the wall, is a parameter too; 6006 steps of 1e-4 s.
+  EXPECT_EQ(changed.name.toStdString(), "trajectory.x0=0.19 Kt 90→45 @0.60 s");
+  EXPECT_EQ(plain.name.toStdString(), "Kt=45 trajectory.x0=0.19");
+  ASSERT_EQ(changed.changes.size(), 1u);
+  EXPECT_EQ(changed.changes[0].t, 0.6006);
+  EXPECT_TRUE(plain.changes.empty());
+  EXPECT_DOUBLE_EQ(changed.length_s, 1.2);
+  EXPECT_EQ(changed.final_values.impedance.kt(0), 45.0);
+
+  RunsTable* t = w->runsTable();
+  QSortFilterProxyModel* m = t->proxy();
+  t->view()->sortByColumn(-1, Qt::AscendingOrder);
+  const int kt = t->columnOf("impedance.kt");
+  ASSERT_GE(kt, RunsTable::kFirstParameterColumn);
+  EXPECT_EQ(m->index(0, kt).data().toString(), "45*");
+  const QString tip = m->index(0, kt).data(Qt::ToolTipRole).toString();
+  EXPECT_TRUE(tip.contains("90 → 45 at 0.6006 s")) << tip.toStdString();
+  EXPECT_TRUE(m->index(0, RunsTable::kRunColumn)
+                  .data(Qt::ToolTipRole)
+                  .toString()
+                  .contains("Kt 90 → 45 at 0.6006 s"));
+  EXPECT_EQ(m->index(1, kt).data().toString(), "45");
+  EXPECT_FALSE(m->index(1, kt).data(Qt::ToolTipRole).isValid());
+  EXPECT_EQ(m->index(0, kt).data(Qt::UserRole).toDouble(), 45.0);  // sorts by the value
+}
+
+// Several changes: the first one and how many more; a parameter set from the start stays
+// "Dt=20"; a change back to the paper's value still gets its column. A change before the run's
+// last reset is its initial value: the run, and its length, start at the reset.
+TEST(KeptRunsWindow, SeveralChangesAndAChangeBeforeAResetAreNamedAsTheyActed) {
+  auto w = test::makeWindow(/*paused=*/true);
+  auto set = [](long step, std::vector<std::pair<std::string, nlohmann::json>> v) {
+    Event e = Event::assign(std::move(v));
+    e.step = step;
+    return e;
+  };
+  const double paper_ke = builtinScenario("paper").wall.ke;
+  ASSERT_NE(paper_ke, 5000.0);
+  Experiment several{contactScenario(90), {}};
+  several.scenario.impedance.dt.setConstant(20);
+  several.events = {set(3000, {{"impedance.kt", 45}}),
+                    set(6000, {{"impedance.kt", 30}, {"wall.ke", 5000}}),
+                    set(9000, {{"wall.ke", paper_ke}})};
+  Experiment reset_after{contactScenario(90), {set(3000, {{"impedance.kt", 45}})}};
+  Event reset = Event::reset();
+  reset.step = 5000;
+  reset_after.events.push_back(reset);
+  w->keptRuns()->keep(several);
+  w->keptRuns()->keep(reset_after);
+  ASSERT_TRUE(waitUntil([&] { return w->keptRuns()->runs().size() == 2; }));
+  const KeptRun& a = w->keptRuns()->runs()[0];
+  const KeptRun& b = w->keptRuns()->runs()[1];
+  EXPECT_EQ(a.name.toStdString(), "Dt=20 trajectory.x0=0.19 Kt 90→45 @0.30 s +3 changes");
+  ASSERT_EQ(a.changes.size(), 4u);
+  EXPECT_EQ(b.name.toStdString(), "Kt=45 trajectory.x0=0.19");
+  EXPECT_TRUE(b.changes.empty());
+  EXPECT_NEAR(b.length_s, (12000 - 5000) * 1e-4, 1e-9);  // since the reset
+
+  RunsTable* t = w->runsTable();
+  QSortFilterProxyModel* m = t->proxy();
+  t->view()->sortByColumn(-1, Qt::AscendingOrder);
+  const int kt = t->columnOf("impedance.kt"), ke = t->columnOf("wall.ke"),
+            dt = t->columnOf("impedance.dt");
+  ASSERT_GE(ke, 0);  // back at the paper's value at the end, but it changed
+  EXPECT_EQ(m->index(0, kt).data().toString(), "30*");
+  EXPECT_EQ(m->index(0, kt).data(Qt::ToolTipRole).toString(),
+            "Kt changed during the run (the metrics cover both values):\n"
+            "90 → 45 at 0.3 s\n45 → 30 at 0.6 s");
+  EXPECT_EQ(m->index(0, ke).data().toString(), KeptRuns::valueText(paper_ke) + "*");
+  EXPECT_TRUE(m->index(0, ke).data(Qt::ToolTipRole).toString().contains("5000 → "));
+  EXPECT_EQ(m->index(0, dt).data().toString(), "20");
+  EXPECT_EQ(m->index(1, kt).data().toString(), "45");
+  EXPECT_EQ(m->index(1, ke).data().toString(), KeptRuns::valueText(paper_ke));
 }
 
 class KeptRunsTable : public ::testing::Test {
