@@ -216,7 +216,10 @@ void MainWindow::buildLayout() {
 
   connect(params_, &ParameterPanel::edited, this, &MainWindow::apply);
   connect(params_, &ParameterPanel::speedChanged, this, &MainWindow::setSpeed);
-  connect(params_, &ParameterPanel::ghostToggled, this, [this](bool on) { runner_->setGhost(on); });
+  connect(params_, &ParameterPanel::ghostToggled, this, [this](bool on) {
+    runner_->setGhost(on);
+    plots_->setGhostShown(on);
+  });
   connect(params_, &ParameterPanel::paperValuesRequested, this, [this] {
     Scenario sc = builtinScenario("paper");
     const Scenario now = runner_->scenario();
@@ -604,6 +607,7 @@ void MainWindow::setDark(bool dark) {
 void MainWindow::setGhost(bool on) {
   params_->setGhost(on);
   runner_->setGhost(on);
+  plots_->setGhostShown(on);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -202,6 +202,12 @@ void PlotPanel::setDark(bool dark) {
 
 void PlotPanel::refresh() { refreshCharts(-1); }
 
+void PlotPanel::setGhostShown(bool shown) {
+  if (shown == ghost_shown_) return;
+  ghost_shown_ = shown;
+  refresh();
+}
+
 QChartView* PlotPanel::refreshNext() {
   if (views_.isEmpty()) return nullptr;
   const int i = next_chart_++ % views_.size();
@@ -300,7 +306,7 @@ void PlotPanel::fill(const std::deque<Point>& pts, double t0, double t1, int onl
                         begin, end, pointTime, [&](const Point& p) { return p.*tr.field; }, &tr.out,
                         &tr.ymin, &tr.ymax);
                   if (predict) pred.append({begin->t, begin->f_pred});
-                  any_ghost = any_ghost || begin->ghost;
+                  any_ghost = any_ghost || (ghost_shown_ && begin->ghost);
                   return true;
                 });
   for (int i = 0; i < 9; ++i)

@@ -68,6 +68,8 @@ class PlotPanel : public QWidget {
   // updates at a third of the frame rate and a frame stays cheap. Returns the chart's view.
   QChartView* refreshNext();
   void setPaused(bool paused);
+  // The ghost's curve follows the ghost's check box: off hides what the ghost drew before, too.
+  void setGhostShown(bool shown);
   void setWholeRun(bool whole);
   void setWindowSeconds(double s);
   // The time axis held at [t0, t1] whatever the data (a video: the curves grow across it);
@@ -135,6 +137,7 @@ class PlotPanel : public QWidget {
   double window_s_ = 10.0;
   double fixed_t0_ = 0.0, fixed_t1_ = 0.0;  // [s], the held time axis when t1 > t0
   bool whole_run_ = false, paused_ = false, dark_ = false;
+  bool ghost_shown_ = true;
   QList<QChartView*> views_;
   QList<QChart*> charts_;
   QList<int> chart_kind_;  // 0 = X, 1 = Y, 2 = force, per chart

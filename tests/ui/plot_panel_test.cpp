@@ -53,5 +53,35 @@ TEST(PlotPanel, ThePredictedForceKeepsThePastsGains) {
   EXPECT_GT(new_points, 10);
 }
 
+// The ghost's curve follows its check box: turned off while paused, what the ghost drew before
+// leaves the force chart (and so the exports, which draw these charts); turned on, it is back.
+TEST(PlotPanel, TheGhostsCurveGoesWithTheGhost) {
+  PlotPanel plots;
+  plots.setScenario(builtinScenario("paper"));
+  std::vector<RunnerSample> run;
+  for (int i = 0; i <= 100; ++i) {
+    RunnerSample r = heldInside(i * 0.01);
+    r.has_ghost = true;
+    r.ghost = r.main;
+    r.ghost.f = Eigen::Vector2d(20.0, 0.0);
+    run.push_back(r);
+  }
+  plots.append(run);
+  plots.refresh();
+  QLineSeries* ghost = nullptr;
+  for (QChartView* v : plots.views())
+    for (QAbstractSeries* s : v->chart()->series())
+      if (s->name() == QStringLiteral("ghost fx")) ghost = static_cast<QLineSeries*>(s);
+  ASSERT_NE(ghost, nullptr);
+  EXPECT_TRUE(ghost->isVisible());
+  EXPECT_FALSE(ghost->points().isEmpty());
+  plots.setGhostShown(false);
+  EXPECT_FALSE(ghost->isVisible());
+  EXPECT_TRUE(ghost->points().isEmpty());
+  plots.setGhostShown(true);
+  EXPECT_TRUE(ghost->isVisible());
+  EXPECT_FALSE(ghost->points().isEmpty());
+}
+
 }  // namespace
 }  // namespace implab::ui
