@@ -14,7 +14,8 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${scenario_files}
 configure_file(src/builtin_scenarios.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp @ONLY)
 
 # The simulation of one scenario: the model, the plants, the run loop and what a scenario's text
-# and a run need (its metrics, events and kept-run records). The fuzz targets link only these.
+# and a run need (its metrics, with the stability module's series stiffness, events and kept-run
+# records). The fuzz targets link only these.
 set(implab_core_run_sources
   src/analytic_plant.cpp
   src/arm_model.cpp
@@ -35,6 +36,7 @@ set(implab_core_run_sources
   src/scenario.cpp
   src/scenario_io.cpp
   src/simulator.cpp
+  src/stability.cpp
   src/sweep/metrics.cpp
   src/timeline/event.cpp
   src/trajectory.cpp
@@ -56,7 +58,6 @@ set(implab_core_tool_sources
   src/measure/measurement_record.cpp
   src/run_log.cpp
   src/sim_runner.cpp
-  src/stability.cpp
   src/sweep/run_sweep.cpp
   src/sweep/stability_map.cpp
   src/sweep/sweep_csv.cpp
