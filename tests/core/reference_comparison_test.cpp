@@ -152,7 +152,8 @@ TEST(ReferenceCurve, RefusesWhatItCannotUse) {
   expectRefused("t,x\n0,1\n-1,2\n", "not strictly increasing");
   expectRefused("t,x\n0,1\n0.1,abc\n", "line 3, column x: 'abc' is not a finite number");
   expectRefused("t,x\n0,nan\n", "not a finite number");
-  expectRefused("t,x,y\n0,1\n", "line 2 has 2 cells, 3 needed");
+  expectRefused("t,x,y\n0,1\n", "line 2 has 2 cells, the header 3");
+  expectRefused("t,x\n0,0.1\n1,0.1,5\n", "line 3 has 3 cells, the header 2");  // extra cell
   expectRefused("t,x\n", "no data rows");
   // Ambiguous headers: a name twice, or both names of the time.
   expectRefused("t,x,x\n0,1,2\n", "names 'x' twice (columns 2 and 3)");

@@ -137,14 +137,14 @@ ReferenceCurve parseReferenceCsv(std::string_view text, const ReferenceColumnMap
                               ": '" + std::string(cell) + "' is not a finite number");
     return v;
   };
-  const size_t needed =
-      static_cast<size_t>(std::max(time_col, *std::max_element(cols.begin(), cols.end()))) + 1;
+  // Every row has the header's cells: a row with more or fewer (a stray or missing comma) would
+  // put its numbers under the wrong columns.
   for (size_t i = 1; i < lines.size(); ++i) {
     const auto [line, textline] = lines[i];
     const std::vector<std::string_view> cells = splitCells(textline);
-    if (cells.size() < needed)
+    if (cells.size() != header.size())
       refuseCurve(source, "line " + std::to_string(line) + " has " + std::to_string(cells.size()) +
-                              " cells, " + std::to_string(needed) + " needed");
+                              " cells, the header " + std::to_string(header.size()));
     const double t = number(cells[time_col], line, header[time_col]);
     if (!ref.t.empty() && !(t > ref.t.back())) {
       std::ostringstream os;
