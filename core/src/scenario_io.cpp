@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "implab/kept_runs.h"
@@ -58,6 +59,13 @@ Scenario scenarioFromJson(const nlohmann::json& in) {
       values.emplace_back(it.key(), *it);
     }
   }
+  // The same key nested and dotted ({"impedance": {"kt": 45}, "impedance.kt": 30}): refused too.
+  for (size_t i = 0; i < values.size(); ++i)
+    for (size_t k = 0; k < i; ++k)
+      if (values[k].first == values[i].first)
+        throw ScenarioError(values[i].first, values[i].first +
+                                                 " is given twice (nested and dotted, or twice "
+                                                 "dotted): keep one of them");
   for (const auto& [key, value] : values) setParameter(sc, key, value);
   validate(sc);
   // The desktop program's kept runs: ignored here, but a malformed list is refused.
@@ -65,14 +73,31 @@ Scenario scenarioFromJson(const nlohmann::json& in) {
   return sc;
 }
 
-Scenario parseScenario(const std::string& text, const std::string& origin) {
-  nlohmann::json j;
+nlohmann::json parseScenarioJson(const std::string& text, const std::string& origin) {
+  // A key given twice in one object would silently take the last value (JSON leaves it open):
+  // refused, as a typo or a pasted block usually is.
+  std::vector<std::set<std::string>> keys;  // per open object
+  const nlohmann::json::parser_callback_t once = [&](int, nlohmann::json::parse_event_t event,
+                                                     nlohmann::json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    if (event == E::object_start) keys.emplace_back();
+    if (event == E::object_end) keys.pop_back();
+    if (event == E::key && !keys.back().insert(parsed.get<std::string>()).second)
+      throw ScenarioError(parsed.get<std::string>(),
+                          origin + ": \"" + parsed.get<std::string>() +
+                              "\" is given twice in one object: keep one of them");
+    return true;
+  };
   try {
-    j = nlohmann::json::parse(text);
+    return nlohmann::json::parse(text, once);
   } catch (const nlohmann::json::exception& e) {
     // parse_error, and out_of_range for numbers beyond double (found by fuzzing).
     throw ScenarioError("", origin + ": not valid JSON: " + e.what());
   }
+}
+
+Scenario parseScenario(const std::string& text, const std::string& origin) {
+  const nlohmann::json j = parseScenarioJson(text, origin);
   try {
     return scenarioFromJson(j);
   } catch (const ScenarioError& e) {

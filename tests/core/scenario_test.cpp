@@ -145,6 +145,25 @@ TEST(Scenario, MalformedJsonNamesTheOrigin) {
   EXPECT_TRUE(contains(errorOf([] { parseScenario("[1, 2]", "x"); }), "JSON object"));
 }
 
+// A key given twice would silently take the last value: refused, in one object, nested and dotted,
+// or in a record's scenario; the same key in two objects is two keys.
+TEST(Scenario, AKeyGivenTwiceIsRefused) {
+  const std::string twice = errorOf(
+      [] { parseScenario(R"({"impedance": {"kt": 45}, "impedance": {"kt": 30}})", "t.json"); });
+  EXPECT_TRUE(contains(twice, "t.json: \"impedance\" is given twice in one object")) << twice;
+  EXPECT_TRUE(
+      contains(errorOf([] { parseScenario(R"({"impedance": {"kt": 45, "kt": 30}})", "t.json"); }),
+               "\"kt\" is given twice"));
+  const std::string both =
+      errorOf([] { parseScenario(R"({"impedance": {"kt": 45}, "impedance.kt": 30})", "t.json"); });
+  EXPECT_TRUE(contains(both, "impedance.kt is given twice")) << both;
+  const Scenario ok = parseScenario(R"({"impedance": {"kt": 45}, "wall": {"ke": 500}, "kept_runs": [
+                       {"name": "a", "set": {"impedance.kt": 1}},
+                       {"name": "b", "set": {"impedance.kt": 2}}]})",
+                                    "t.json");
+  EXPECT_EQ(ok.impedance.kt(0), 45.0);
+}
+
 // Regressions from fuzzing (tests/fuzz): each once escaped as an uncaught exception.
 TEST(Scenario, FuzzFoundNumberBeyondDoubleIsRefused) {
   const std::string msg = errorOf([] { parseScenario("66666e66666 \xcctraj-6}},*\"", "fuzz"); });

@@ -16,6 +16,9 @@
 namespace implab {
 
 Scenario scenarioFromJson(const nlohmann::json& j);
+// The JSON of a scenario file or record, for every reader of one; throws ScenarioError "<origin>:
+// not valid JSON: ..." or, for a key given twice in one object, naming it.
+nlohmann::json parseScenarioJson(const std::string& text, const std::string& origin);
 Scenario parseScenario(const std::string& text, const std::string& origin);
 nlohmann::json scenarioToJson(const Scenario& sc);
 nlohmann::ordered_json orderedScenarioJson(const Scenario& sc);  // keys in table order

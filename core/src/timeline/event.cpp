@@ -245,12 +245,7 @@ ExperimentSource experimentSourceFromJson(const nlohmann::json& in) {
 ExperimentSource loadExperimentSource(const std::string& name_or_path) {
   if (isScenarioName(name_or_path)) return {builtinScenario(name_or_path), nullptr, std::nullopt};
   const std::string text = readInputFile(name_or_path, "scenario file");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw ScenarioError("", name_or_path + ": not valid JSON: " + e.what());
-  }
+  const nlohmann::json j = parseScenarioJson(text, name_or_path);
   try {
     return experimentSourceFromJson(j);
   } catch (const ScenarioError& e) {
