@@ -27,6 +27,7 @@
 #include "export.h"
 #include "implab/atomic_file.h"
 #include "implab/batch_engine.h"
+#include "implab/event.h"
 #include "implab/sweep_job.h"
 #include "sweep_map_view.h"
 
@@ -36,8 +37,10 @@ namespace {
 constexpr int kPollMs = 50;
 const char* const kNone = "(none)";
 
-bool numericKey(const ParamKey& k) {
-  return k.type == KeyType::kNumber || k.type == KeyType::kAxes;
+// The keys an axis can sweep: numeric ones that a cell's click can load into the live run (so not
+// sim.step or sim.duration; the panel's own field sets the runs' duration).
+bool axisKey(const ParamKey& k) {
+  return (k.type == KeyType::kNumber || k.type == KeyType::kAxes) && changeableDuringARun(k.key);
 }
 
 QString fmt(double v) { return QString::number(v, 'g', 5); }
@@ -142,7 +145,7 @@ SweepPanel::AxisControls SweepPanel::buildAxis(const QString& title, bool option
   a.key = new QComboBox(this);
   if (optional) a.key->addItem(kNone);
   for (const ParamKey& k : parameterKeys())
-    if (numericKey(k)) a.key->addItem(k.key);
+    if (axisKey(k)) a.key->addItem(k.key);
   a.start = new QLineEdit(this);
   a.stop = new QLineEdit(this);
   for (QLineEdit* e : {a.start, a.stop}) {

@@ -1,11 +1,11 @@
-// The sweep panel: choose two parameters (any numeric key; Kt × Ke by default), their ranges
-// (linear or log) and resolution (24 × 24), the duration and the metric; Run sweep maps the
-// metric in the background (SweepJob: cores − 1 workers at lower priority, so the live run keeps
-// real time) while cells fill in, with progress and Cancel. Hover a cell for its parameters and
-// metrics; click it to load that point into the live simulation (pointChosen, applied as the
-// sliders' changes are); the live point is marked and follows the sliders. The theory's lines
-// (in-contact ζ = 1, inner-loop radius = 1) are drawn over the map. Export as PNG, SVG or the
-// CLI's sweep CSV.
+// The sweep panel: choose two parameters (any numeric key a live change can set, so not sim.step or
+// sim.duration; Kt × Ke by default), their ranges (linear or log) and resolution (24 × 24), the
+// duration and the metric; Run sweep maps the metric in the background (SweepJob: cores − 1 workers
+// at lower priority, so the live run keeps real time) while cells fill in, with progress and
+// Cancel. Hover a cell for its parameters and metrics; click it to load that point into the live
+// simulation (pointChosen, applied as the sliders' changes are); the live point is marked and
+// follows the sliders. The theory's lines (in-contact ζ = 1, inner-loop radius = 1) are drawn over
+// the map. Export as PNG, SVG or the CLI's sweep CSV.
 #pragma once
 
 #include <QWidget>

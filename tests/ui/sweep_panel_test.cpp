@@ -155,12 +155,13 @@ TEST(SweepPanel, CancelStopsALongSweepSoon) {
   EXPECT_LT(done, 1600);
 }
 
-TEST(SweepPanel, ACancelledSweepsCsvSaysHowManyRunsItHolds) {
-  SweepPanel p;
+// A 40 × 40 Kt × Ke sweep of the paper over `duration` s, started and polled until its first rows
+// are in (or it ended).
+void startKtKeSweep(SweepPanel& p, double duration) {
   p.setLiveScenario(builtinScenario("paper"));
   setAxis(p.xControls(), "impedance.kt", "10", "1000", true, 40);
   setAxis(p.yControls(), "wall.ke", "100", "100000", true, 40);
-  p.duration()->setValue(2.0);
+  p.duration()->setValue(duration);
   ASSERT_TRUE(p.startSweep());
   ASSERT_TRUE(waitUntil(
       [&] {
@@ -168,6 +169,12 @@ TEST(SweepPanel, ACancelledSweepsCsvSaysHowManyRunsItHolds) {
         return p.runsDone() > 0 || !p.running();
       },
       kSweepWaitMs));
+}
+
+TEST(SweepPanel, ACancelledSweepsCsvSaysHowManyRunsItHolds) {
+  SweepPanel p;
+  startKtKeSweep(p, 2.0);
+  if (HasFatalFailure()) return;
   p.cancelSweep();
   ASSERT_TRUE(waitUntil([&] { return !p.running(); }, kSweepWaitMs));
   p.poll();
@@ -205,17 +212,8 @@ TEST(SweepPanel, ACancelledSweepsCsvSaysHowManyRunsItHolds) {
 
 TEST(SweepPanel, ARunningSweepsCsvHoldsTheRowsTheQuestionCounts) {
   SweepPanel p;
-  p.setLiveScenario(builtinScenario("paper"));
-  setAxis(p.xControls(), "impedance.kt", "10", "1000", true, 40);
-  setAxis(p.yControls(), "wall.ke", "100", "100000", true, 40);
-  p.duration()->setValue(15.0);
-  ASSERT_TRUE(p.startSweep());
-  ASSERT_TRUE(waitUntil(
-      [&] {
-        p.poll();
-        return p.runsDone() > 0 || !p.running();
-      },
-      kSweepWaitMs));
+  startKtKeSweep(p, 15.0);
+  if (HasFatalFailure()) return;
   ASSERT_TRUE(p.running()) << "the sweep ended before the export";
   QTemporaryDir dir;
   const QString path = dir.filePath("now.csv");
@@ -249,6 +247,19 @@ TEST(SweepPanel, ACompleteSweepExportsWithoutAQuestion) {
   EXPECT_TRUE(any.texts.isEmpty()) << any.texts.join(" | ").toStdString();
   EXPECT_EQ(p.exportCsv(dir.filePath("plain.csv")), 6);
   EXPECT_EQ(readAll(dir.filePath("asked.csv")), readAll(dir.filePath("plain.csv")));
+}
+
+// An axis offers every numeric key that a cell's click can load into the live run: not sim.step
+// or sim.duration (a live change refuses them; the panel's own field is the runs' duration).
+TEST(SweepPanel, AxesOfferTheKeysACellCanLoad) {
+  SweepPanel p;
+  for (const SweepPanel::AxisControls* a : {&p.xControls(), &p.yControls()}) {
+    EXPECT_GE(a->key->findText("impedance.kt"), 0);
+    EXPECT_GE(a->key->findText("wall.ke"), 0);
+    EXPECT_GE(a->key->findText("trajectory.x0"), 0);
+    EXPECT_LT(a->key->findText("sim.duration"), 0);
+    EXPECT_LT(a->key->findText("sim.step"), 0);
+  }
 }
 
 TEST(SweepPanel, BadRangeIsRefusedAndNothingRuns) {

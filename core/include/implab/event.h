@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -78,6 +79,10 @@ Experiment loadExperiment(const std::string& name_or_path);
 
 // ---- applying -----------------------------------------------------------------------------
 // The scenario with a kSet event's values assigned (throws ScenarioError, names the key).
+// Whether a key may change during a run (an event, a live change, a sweep cell loaded into the live
+// run): every key but sim.step (events count its steps) and sim.duration (the run's length is the
+// scenario's).
+bool changeableDuringARun(std::string_view key);
 Scenario applySet(const Scenario& sc, const Event& e);
 // Applies one event to a running simulation (live change; throws ScenarioError, changing
 // nothing, for a set that does not validate).

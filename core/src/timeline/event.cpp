@@ -114,12 +114,16 @@ void checkLiveKeys(const Event& e, const std::string& where) {
                                          (best.empty() ? "" : "did you mean '" + best + "'? ") +
                                          "see `impedance-lab-cli list`)");
     }
-    if (key == "sim.step" || key == "sim.duration")
+    if (!changeableDuringARun(key))
       refuseEvent(
           where + "." + key,
           "cannot change during a run: events count steps of the initial sim.step, and the run's "
           "length is the scenario's");
   }
+}
+
+bool changeableDuringARun(std::string_view key) {
+  return key != "sim.step" && key != "sim.duration";
 }
 
 Scenario applySet(const Scenario& sc, const Event& e) {
