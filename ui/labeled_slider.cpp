@@ -7,6 +7,7 @@
 #include <QRegularExpression>
 #include <QSignalBlocker>
 #include <QSlider>
+#include <QToolTip>
 #include <cmath>
 #include <utility>
 
@@ -91,6 +92,8 @@ LabeledSlider::LabeledSlider(const QString& name, const QString& unit, double mi
   connect(field_, &QDoubleSpinBox::editingFinished, this, [this] {
     if (pending_refusal_.isEmpty()) return;
     const QString reason = std::exchange(pending_refusal_, QString());
+    // Said at the field too, where the eye is: the panel's message line may be far below it.
+    QToolTip::showText(field_->mapToGlobal(QPoint(0, field_->height())), reason, field_, {}, 6000);
     emit refused(reason);
   });
   connect(field_, &QDoubleSpinBox::valueChanged, this, [this](double v) {

@@ -11,6 +11,7 @@
 #include <QSignalSpy>
 #include <QSlider>
 #include <QTest>
+#include <QToolTip>
 
 namespace implab::ui {
 namespace {
@@ -48,6 +49,9 @@ TEST(LabeledSlider, ATypedNumberAboveTheRangeIsRefusedAndChangesNothing) {
   EXPECT_EQ(t.refused.front(), "Kv = 50000 1/s is refused: allowed 1 to 10000 1/s");
   EXPECT_TRUE(t.applied.isEmpty());
   EXPECT_EQ(t.value, 2000.0);
+  // Said at the field as well, for a panel whose message line is out of the eye's way.
+  EXPECT_TRUE(QToolTip::isVisible());
+  EXPECT_EQ(QToolTip::text(), t.refused.front());
 }
 
 TEST(LabeledSlider, ATypedNumberBelowTheRangeIsRefusedAndChangesNothing) {
