@@ -3,6 +3,7 @@
 #include <QCheckBox>
 #include <QCoreApplication>
 #include <QDoubleSpinBox>
+#include <QGraphicsLayout>
 #include <QLabel>
 #include <QPainter>
 #include <QPixmap>
@@ -449,7 +450,16 @@ void PlotPanel::showKeptMarkers() {
           for (QLegendMarker* m : c->legend()->markers(s)) m->setVisible(true);
   }
   // Lay the legends and the plot areas out now, for this drawing (Qt would at the next event).
+  // In the window the posted layout requests alone left the markers unplaced, and so undrawn:
+  // each legend's and chart's layout is activated here.
   QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+  for (QChart* c : charts_) {
+    for (QGraphicsLayout* l : {c->legend()->layout(), c->layout()}) {
+      if (!l) continue;
+      l->invalidate();
+      l->activate();
+    }
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "implab/scenario_io.h"
+#include "kept_runs.h"
 #include "main_window.h"
 #include "window_fixture.h"
 
@@ -189,6 +190,27 @@ TEST(ExportDialog, TheOpenedScenarioFileIsNeverReplacedHoweverItIsSpelt) {
   // Figures alone under that name leave it be: tune-plots.png is another file.
   EXPECT_EQ(w->exportInteractive({dir.path(), "tune", 400, true, false, false, false}).size(), 1);
   EXPECT_EQ(bytesOf(scenario), kept);
+}
+
+// The figures of an export have no kept-runs strip: their legends name the kept runs shown (up
+// to kMaxKeptInExportLegend), in the all-plots figure and in each plot's, SVG and PNG alike.
+TEST(Export, TheFiguresLegendsNameTheKeptRuns) {
+  auto w = test::makeWindow(/*paused=*/true);
+  test::steps(*w, 2000);
+  Experiment e{builtinScenario("paper"), {}};
+  e.scenario.sim.duration = 0.2;
+  w->keptRuns()->keep(e, "keptA");
+  w->keptRuns()->keep(e, "keptB");
+  ASSERT_TRUE(test::waitUntil([&] { return w->keptRuns()->runs().size() == 2; }));
+  QApplication::processEvents();
+  QTemporaryDir dir;
+  const QStringList files = w->exportRun({dir.path(), "k", 800, false, true, true, false});
+  for (const char* name : {"k-plots.svg", "k-x.svg", "k-force.svg"}) {
+    const QByteArray svg = test::readAll(dir.filePath(name));
+    ASSERT_FALSE(svg.isEmpty()) << name;
+    EXPECT_TRUE(svg.contains("keptA")) << name;
+    EXPECT_TRUE(svg.contains("keptB")) << name;
+  }
 }
 
 }  // namespace
