@@ -193,8 +193,12 @@ void ArmView::drawGrid(QPainter& p) {
     const double sx = view_.toScreen({x, 0}).x();
     p.drawText(QPointF(sx + 3, height() - 6), QString::number(std::abs(x) < 1e-12 ? 0 : x, 'g', 3));
   }
+  // Y's labels stop above the bottom-left corner, which holds the force arrow's scale and the
+  // scale bar (drawn from height − 74 px down): a label there ran into them.
+  const double corner_top = height() - 78.0;
   for (double y = std::ceil(br.y() / major) * major; y <= tl.y(); y += major) {
     const double sy = view_.toScreen({0, y}).y();
+    if (sy - 3 > corner_top) continue;
     p.drawText(QPointF(4, sy - 3), QString::number(std::abs(y) < 1e-12 ? 0 : y, 'g', 3));
   }
   // Scale bar, bottom left.
