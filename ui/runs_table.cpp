@@ -3,6 +3,7 @@
 #include <QAbstractTableModel>
 #include <QAction>
 #include <QCheckBox>
+#include <QEvent>
 #include <QFileDialog>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -15,6 +16,7 @@
 #include <QTableView>
 #include <QToolButton>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 
 #include "app_settings.h"
@@ -166,7 +168,7 @@ class KeptRunsModel : public QAbstractTableModel {
       if (role == Qt::DisplayRole || role == Qt::EditRole || role == kSortRole) return r.name;
       if (role == Qt::DecorationRole) return r.colour;
       if (role == Qt::ToolTipRole) {
-        QString tip = tr("check to show its traces; double-click to rename");
+        QString tip = r.name + '\n' + tr("check to show its traces; double-click to rename");
         if (!r.changes.empty()) tip += '\n' + tr("changed during the run:");
         for (const ParameterChange& ch : r.changes)
           tip += QStringLiteral("\n%1 %2 → %3 at %4 s")
@@ -293,6 +295,15 @@ RunsTable::RunsTable(KeptRuns* runs, QAction* keep, QAction* auto_keep, QWidget*
   // No stretched last section: Qt sizes it from a viewport measured before the table's frame and
   // scroll bars settle, which pushed it past the edge and brought up a scroll bar by itself.
   view_->horizontalHeader()->setStretchLastSection(false);
+  // A name can be long ("Kt 90→45 @10.56 s +2 changes"): fitNameColumn keeps it from pushing
+  // the metrics out of view.
+  view_->horizontalHeader()->setSectionResizeMode(kRunColumn, QHeaderView::Fixed);
+  connect(runs_, &KeptRuns::changed, this, &RunsTable::fitNameColumn);
+  connect(view_->horizontalHeader(), &QHeaderView::sectionResized, this, [this](int section) {
+    if (section != kRunColumn) fitNameColumn();
+  });
+  view_->viewport()->installEventFilter(this);
+  fitNameColumn();
   view_->setAlternatingRowColors(true);
   root->addWidget(view_, 1);
 
@@ -305,6 +316,26 @@ RunsTable::RunsTable(KeptRuns* runs, QAction* keep, QAction* auto_keep, QWidget*
   };
   connect(runs_, &KeptRuns::pendingChanged, this, showPending);
   connect(runs_, &KeptRuns::failed, this, [this](const QString& m) { status_->setText(m); });
+}
+
+bool RunsTable::eventFilter(QObject* watched, QEvent* event) {
+  if (watched == view_->viewport() && event->type() == QEvent::Resize) fitNameColumn();
+  return QWidget::eventFilter(watched, event);
+}
+
+void RunsTable::fitNameColumn() {
+  QHeaderView* header = view_->horizontalHeader();
+  const QFontMetrics fm = view_->fontMetrics();
+  const int extra = 3 * fm.height() + 12;  // the check box, the colour swatch, the margins
+  int want = header->sectionSizeHint(kRunColumn);
+  for (const KeptRun& r : runs_->runs())
+    want = std::max(want, fm.horizontalAdvance(r.name) + extra);
+  int others = 0;
+  for (int c = 0; c < header->count(); ++c)
+    if (c != kRunColumn && !header->isSectionHidden(c)) others += header->sectionSize(c);
+  const int least = fm.horizontalAdvance(QStringLiteral("Kt=1000 Dt=20")) + extra;
+  const int width = std::min(want, std::max(least, view_->viewport()->width() - others));
+  if (header->sectionSize(kRunColumn) != width) header->resizeSection(kRunColumn, width);
 }
 
 int RunsTable::columnOf(const std::string& key) const { return model_->columnOf(key); }

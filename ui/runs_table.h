@@ -36,7 +36,14 @@ class RunsTable : public QWidget {
   void removeSelected();
   void exportCsv();  // asks for a path
 
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;  // the viewport's resizes
+
  private:
+  // The name column: as wide as its longest name, but no wider than the room the other columns
+  // leave, down to what a name of two gains needs ("Kt=1000 Dt=20"); a longer name elides, and
+  // its tooltip has it whole.
+  void fitNameColumn();
   KeptRuns* runs_;
   KeptRunsModel* model_;
   QSortFilterProxyModel* proxy_;

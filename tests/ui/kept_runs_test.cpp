@@ -287,7 +287,14 @@ TEST(KeptRunsTableLayout, EveryColumnFitsThePaneAtTheDefaultWindowSize) {
   RunsTable* t = w->runsTable();
   QHeaderView* h = t->view()->horizontalHeader();
   auto expectFits = [&](const char* what) {
-    QApplication::processEvents();
+    // Once the layout has settled: a section resized posts the view's next layout pass, which a
+    // loaded machine may not have run after one processEvents().
+    waitUntil(
+        [&] {
+          QApplication::processEvents();
+          return t->view()->horizontalScrollBar()->maximum() == 0;
+        },
+        3000);
     int total = 0;
     std::ostringstream sizes;
     for (int c = 0; c < h->count(); ++c) {
@@ -306,6 +313,20 @@ TEST(KeptRunsTableLayout, EveryColumnFitsThePaneAtTheDefaultWindowSize) {
   ASSERT_EQ(h->count(), 2 + int(KeptRuns::metricColumns().size()));
   EXPECT_EQ(t->columnOf("length_s"), RunsTable::kLengthColumn);
   expectFits("paper");
+  // A long name (a run with changes) elides, at the width a name of two gains needs, rather than
+  // push the metrics out of view by its whole length; the tooltip has it whole.
+  const QString long_name = "Kt 90→45 @10.56 s Ke 2000→5000 @11.20 s +2 changes";
+  w->keptRuns()->keep(e, long_name);
+  ASSERT_TRUE(waitUntil([&] { return w->keptRuns()->runs().size() == 2; }));
+  QApplication::processEvents();
+  const QFontMetrics fm = t->view()->fontMetrics();
+  EXPECT_LT(h->sectionSize(RunsTable::kRunColumn), fm.horizontalAdvance(long_name));
+  EXPECT_GE(h->sectionSize(RunsTable::kRunColumn), fm.horizontalAdvance("Kt=1000 Dt=20"));
+  EXPECT_TRUE(t->proxy()
+                  ->index(1, RunsTable::kRunColumn)
+                  .data(Qt::ToolTipRole)
+                  .toString()
+                  .startsWith("Kt 90→45 @10.56 s Ke 2000→5000 @11.20 s +2 changes\n"));
 }
 
 // The review's case: run past the impact, scrub back, type Kt = 45, resume, keep. The impact was
