@@ -4,6 +4,8 @@
 
 #include <pybind11/pybind11.h>
 
+#include <optional>
+
 #include "implab/event.h"
 #include "implab/scenario.h"
 
@@ -19,5 +21,8 @@ Scenario scenarioFrom(pybind11::handle source);
 // What run() accepts: the same, and a file or dict may hold an experiment's events too (a
 // scenario with "events", or a run's record), which run() replays as the CLI's `run` does.
 Experiment experimentFrom(pybind11::handle source);
+// A run's record's row interval (its "sample_s"), when the source is a record (a file or dict);
+// run() takes it when no sample is given, as the CLI's `run` does without --sample.
+std::optional<double> recordSampleOf(pybind11::handle source);
 
 }  // namespace implab::python

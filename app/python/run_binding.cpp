@@ -18,12 +18,13 @@ namespace {
 constexpr const char* kRunDoc =
     R"doc(Runs a scenario from t = 0 to sim.duration at full speed, as `impedance-lab-cli run`.
 
-run(sc, sample=0.001) -> dict
+run(sc, sample=None) -> dict
 
 sc is a Scenario, a built-in name, a JSON file path or a dict. A file or dict may hold an
 experiment's events (a scenario with "events", or a run's JSON record, the CLI's or the desktop
 program's export): they are replayed, as by the CLI's `run`. sample is the row interval in
-seconds, a positive multiple of sim.step (the CLI's --sample); rows at t = 0 and at the final
+seconds, a positive multiple of sim.step (the CLI's --sample); None is a record's own interval
+(its "sample_s", so that the rows are its CSV's), else 0.001. Rows at t = 0 and at the final
 time are always included.
 
 Returns a dict of NumPy arrays keyed by the CLI's CSV column names (columns() lists them with
@@ -42,8 +43,12 @@ simulation runs without the GIL; Ctrl+C interrupts it.
     >>> r["fx"].max(), r["status"]
     >>> r = run(Scenario({"impedance.kt": 30}), sample=0.01))doc";
 
-py::dict runScenario(py::handle source, double sample) {
+py::dict runScenario(py::handle source, py::object sample_arg) {
   const Experiment exp = experimentFrom(source);
+  if (!sample_arg.is_none() && !PyFloat_Check(sample_arg.ptr()) && !PyLong_Check(sample_arg.ptr()))
+    throw py::type_error("sample must be a number of seconds, or None");
+  const double sample =
+      sample_arg.is_none() ? recordSampleOf(source).value_or(1e-3) : py::cast<double>(sample_arg);
   const Scenario& sc = exp.scenario;
   validate(sc);
   const long stride = sampleStride(sample, sc.sim.step);
@@ -135,7 +140,7 @@ py::list describe(const Columns& columns) {
 }  // namespace
 
 void bindRun(py::module_& m) {
-  m.def("run", &runScenario, py::arg("sc"), py::arg("sample") = 1e-3, kRunDoc);
+  m.def("run", &runScenario, py::arg("sc"), py::arg("sample") = py::none(), kRunDoc);
   m.def(
       "columns", [] { return describe(csvColumns()); },
       "The columns of run()'s result and of the CLI's CSV, in order: a list of dicts with "

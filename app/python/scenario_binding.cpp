@@ -84,6 +84,13 @@ Experiment experimentFrom(py::handle source) {
   return loadExperiment(s.name_or_path);
 }
 
+std::optional<double> recordSampleOf(py::handle source) {
+  const Source s = sourceOf(source);
+  if (s.scenario) return std::nullopt;
+  if (s.json) return experimentSourceFromJson(*s.json).sample_s;
+  return loadExperimentSource(s.name_or_path).sample_s;
+}
+
 void bindScenario(py::module_& m) {
   py::class_<Scenario> cls(m, "Scenario", kScenarioDoc);
   cls.def(py::init([](py::object source) { return scenarioFrom(source); }),

@@ -104,6 +104,21 @@ def test_run_accepts_names_dicts_and_scenarios_alike():
     assert not a["contact"].any()
 
 
+def test_a_record_runs_at_the_sample_its_csv_was_written_with(cli, tmp_path):
+    # As the CLI's `run` does without --sample: the record's sample_s, so the rows are its CSV's.
+    path = tmp_path / "coarse.csv"
+    cli("run", "--duration", "0.5", "--sample", "0.01", "--csv", path, "-q")
+    for source in (path.with_suffix(".json"), str(path.with_suffix(".json")),
+                   json.loads(path.with_suffix(".json").read_text())):
+        r = il.run(source)
+        assert r["t"].size == 51
+        assert_equals_cli_csv(r, path)
+    assert il.run(path.with_suffix(".json"), sample=0.1)["t"].size == 6  # a sample given wins
+    assert il.run("paper-no-wall")["t"].size == 15001  # not a record: 0.001 s
+    with pytest.raises(TypeError):
+        il.run("paper", sample="0.01")
+
+
 def test_an_experiments_events_are_replayed_as_by_the_cli(cli, tmp_path):
     # A Kt change in contact and a reset, in a scenario file and then in the CLI's record of it:
     # run() replays both, row for row and metric for metric as the CLI's `run`.
