@@ -76,11 +76,22 @@ void checkPlotPath(const std::string& path) {
 // the record reproduces its CSV.
 Experiment buildExperiment(RunArgs& a) {
   const ExperimentSource src = loadExperimentSource(a.scenario);
-  if (!a.sample_given && src.sample_s) a.sample = *src.sample_s;
   Scenario sc = commandLineScenario(a, src.scenario);
   if (!a.impedance.empty()) setParameter(sc, "impedance.enabled", a.impedance);
   if (!a.wall.empty()) setParameter(sc, "wall.enabled", a.wall);
   validate(sc);
+  if (!a.sample_given && src.sample_s) {
+    // Named as the record's, not as a --sample the user never gave (a --step can make it misfit).
+    try {
+      sampleStride(*src.sample_s, sc.sim.step);
+    } catch (const ScenarioError&) {
+      throw ScenarioError(
+          "sample", a.scenario + ": the record's run.sample_s = " + numberText(*src.sample_s) +
+                        " s is not a positive whole multiple of sim.step = " +
+                        numberText(sc.sim.step) + " s; give --sample S");
+    }
+    a.sample = *src.sample_s;
+  }
   return {sc, eventsFromJson(src.events, sc)};
 }
 
@@ -198,8 +209,7 @@ int runCommand(RunArgs a) {
   // The record goes beside a CSV that is a file, never beside a device or a FIFO (a path that
   // cannot be written at all is refused below, when it is opened).
   std::string record_path = a.json;  // where the JSON record goes; empty: nowhere
-  if (record_path.empty() && !a.csv.empty() && a.csv != "-" && recordGoesBeside(a.csv))
-    record_path = recordPathFor(a.csv);
+  if (record_path.empty()) record_path = recordPathBeside(a.csv);
   // No output may be an input or another output, however it is spelt.
   if (!outputsApart({{scenarioFileOf(a.scenario), "--scenario"}, {a.compare, "--compare"}},
                     {{a.csv, "--csv"},
@@ -470,14 +480,6 @@ void removeTemporariesOnSignals() {
 
 std::string scenarioFileOf(const std::string& name_or_path) {
   return isScenarioName(name_or_path) ? std::string() : name_or_path;
-}
-
-bool recordGoesBeside(const std::string& path) {
-  try {
-    return resolveOutputTarget(path).kind == TargetKind::kFile;
-  } catch (const std::exception&) {
-    return false;  // the path cannot be written: refused when it is opened
-  }
 }
 
 bool outputsApart(const std::vector<NamedFile>& inputs, const std::vector<NamedFile>& outputs) {

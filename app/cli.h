@@ -40,9 +40,6 @@ bool outputPlacesWritable(std::initializer_list<std::string> paths);
 bool outputsApart(const std::vector<NamedFile>& inputs, const std::vector<NamedFile>& outputs);
 // The file a --scenario argument names, or "" for a built-in name.
 std::string scenarioFileOf(const std::string& name_or_path);
-// Whether a run's record goes beside its CSV: when the CSV is (or becomes) a regular file, not a
-// device or a FIFO; false too for a path that cannot be written (refused when it is opened).
-bool recordGoesBeside(const std::string& path);
 
 int main(int argc, char** argv);
 

@@ -168,8 +168,7 @@ int sweepCommand(const SweepArgs& a) {
     return kExitBadInput;
   }
   // The record goes beside a CSV file, never beside standard output, a device or a FIFO.
-  const std::string record_path =
-      a.out != "-" && recordGoesBeside(a.out) ? recordPathFor(a.out) : std::string();
+  const std::string record_path = recordPathBeside(a.out);
   if (!outputsApart({{scenarioFileOf(a.scenario), "--scenario"}},
                     {{a.out, "--out"},
                      {record_path, "the record beside --out", "give --out another name"},
@@ -232,11 +231,11 @@ int mergeCommand(const MergeArgs& a) {
   std::vector<NamedFile> inputs;
   for (const std::string& p : a.shards) {
     inputs.push_back({p, "a shard"});
-    inputs.push_back({recordPathFor(p), "the record of shard '" + p + "'"});
+    inputs.push_back({recordPathFor(p), "a shard's record"});
   }
   if (!outputsApart(inputs, {{a.out, "--out"},
-                             {a.out != "-" ? recordPathFor(a.out) : std::string(),
-                              "the record beside --out", "give --out another name"}}))
+                             {recordPathBeside(a.out), "the record beside --out",
+                              "give --out another name"}}))
     return kExitBadInput;
   try {
     mergeSweepShards(a.shards, a.out, IMPLAB_VERSION_LINE);

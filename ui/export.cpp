@@ -46,15 +46,9 @@ ExportFiles exportFiles(const ExportRequest& req, bool with_kept_runs) {
   if (with_kept_runs) f.runs_csv = base + "-runs.csv";
   if (req.data) {
     f.csv = base + ".csv";
-    // saveRunData's rule: a record beside a regular file only. A path the writer refuses keeps
-    // its record here; the writing then fails on the CSV with the writer's reason.
-    bool special = false;
-    try {
-      special = resolveOutputTarget(localPath(f.csv)).kind == TargetKind::kSpecial;
-    } catch (const std::exception&) {
-    }
-    if (!special)
-      f.record = QFile::decodeName(QByteArray::fromStdString(recordPathFor(localPath(f.csv))));
+    // saveRunData's rule (recordPathBeside): a record beside a regular file only. For a path the
+    // writer refuses there is none; the writing then fails on the CSV with the writer's reason.
+    f.record = QFile::decodeName(QByteArray::fromStdString(recordPathBeside(localPath(f.csv))));
   }
   return f;
 }
@@ -170,9 +164,9 @@ QStringList saveRunData(const QString& csv_path, const Scenario& sc,
   AtomicFile data(localPath(csv_path));
   data.write(csv);
   QStringList written{csv_path};
-  if (data.isFile()) {  // a record beside a regular file only, never beside a FIFO or a device
+  // A record beside a regular file only, never beside a FIFO or a device.
+  if (const std::string side = recordPathBeside(localPath(csv_path)); !side.empty()) {
     // The record first: a CSV never stands without the parameters that made it.
-    const std::string side = recordPathFor(localPath(csv_path));
     writeFileAtomically(side, record.dump(2) + "\n");
     written << QFile::decodeName(QByteArray::fromStdString(side));
   }

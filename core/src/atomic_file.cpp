@@ -269,6 +269,31 @@ void writeFileAtomically(const std::string& path, std::string_view contents) {
   f.commit();
 }
 
+namespace {
+// Where a write to p lands: its links followed as the writer follows them (a dangling link to its
+// target too), as an absolute path with its folders' links followed.
+std::filesystem::path landingOf(const std::string& p, std::error_code& ec) {
+  std::filesystem::path where = p;
+  try {
+    where = resolveOutputTarget(p).resolved;
+  } catch (const std::exception&) {  // a path the writer refuses: as it is written
+  }
+  return std::filesystem::weakly_canonical(std::filesystem::absolute(where, ec), ec);
+}
+
+// Whether two outputs go into one stream (standard output, a FIFO, a terminal): their bytes would
+// mix. "-" is standard output; /dev/null takes anything.
+bool sameStream(const std::string& a, const std::string& b) {
+  namespace fs = std::filesystem;
+  if (a.empty() || b.empty()) return false;
+  const std::string x = a == "-" ? "/dev/stdout" : a, y = b == "-" ? "/dev/stdout" : b;
+  std::error_code ec;
+  if (!fs::exists(x, ec) || !fs::exists(y, ec)) return false;
+  if (!fs::equivalent(x, y, ec) || ec) return false;
+  return !(fs::equivalent(x, "/dev/null", ec) && !ec);
+}
+}  // namespace
+
 bool sameFile(const std::string& a, const std::string& b) {
   namespace fs = std::filesystem;
   if (a.empty() || b.empty() || a == "-" || b == "-") return false;
@@ -279,8 +304,7 @@ bool sameFile(const std::string& a, const std::string& b) {
   if (there_a != there_b) return false;
   std::error_code ec;
   if (there_a) return fs::equivalent(a, b, ec) && !ec;
-  const fs::path ca = fs::weakly_canonical(fs::absolute(a, ec_a), ec_a),
-                 cb = fs::weakly_canonical(fs::absolute(b, ec_b), ec_b);
+  const fs::path ca = landingOf(a, ec_a), cb = landingOf(b, ec_b);
   return !ec_a && !ec_b && ca == cb;
 }
 
@@ -292,12 +316,18 @@ void refuseSameFiles(const std::vector<NamedFile>& inputs, const std::vector<Nam
     const NamedFile& o = outputs[i];
     for (const NamedFile& in : inputs)
       if (sameFile(o.path, in.path))
-        throw std::invalid_argument(o.what + " '" + o.path + "' is the file of " + in.what +
-                                    ": writing it would replace it; " + remedy(o));
-    for (size_t j = 0; j < i; ++j)
-      if (sameFile(o.path, outputs[j].path))
-        throw std::invalid_argument(outputs[j].what + " and " + o.what + " are both '" + o.path +
-                                    "': one would replace the other; " + remedy(o));
+        throw std::invalid_argument(o.what + " '" + o.path + "' is the file of " + in.what + " '" +
+                                    in.path + "': writing it would replace it; " + remedy(o));
+    for (size_t j = 0; j < i; ++j) {
+      const NamedFile& p = outputs[j];
+      if (sameFile(o.path, p.path))
+        throw std::invalid_argument(p.what + " '" + p.path + "' and " + o.what + " '" + o.path +
+                                    "' are the same file: one would replace the other; " +
+                                    remedy(o));
+      if (sameStream(o.path, p.path))
+        throw std::invalid_argument(p.what + " '" + p.path + "' and " + o.what + " '" + o.path +
+                                    "' go into one stream: their bytes would mix; " + remedy(o));
+    }
   }
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "implab/atomic_file.h"
 #include "implab/csv_text.h"
 
 namespace implab {
@@ -101,6 +102,16 @@ std::string recordPathFor(const std::string& csv_path) {
   std::filesystem::path p(csv_path);
   if (p.extension() == ".csv") return p.replace_extension(".json").string();
   return csv_path + ".json";
+}
+
+std::string recordPathBeside(const std::string& csv_path) {
+  if (csv_path.empty() || csv_path == "-") return {};
+  try {
+    if (resolveOutputTarget(csv_path).kind != TargetKind::kFile) return {};
+  } catch (const std::exception&) {
+    return {};
+  }
+  return recordPathFor(csv_path);
 }
 
 nlohmann::ordered_json runRecord(const Scenario& sc, bool diverged, const std::string& message,

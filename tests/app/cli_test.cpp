@@ -479,7 +479,8 @@ TEST_F(Cli, TheRowsAndTheRecordInOneFileAreRefused) {
   std::ofstream(path("x.csv")) << "mine\n";
   const Result r = run("run --duration 0.1 --csv " + path("x.csv") + " --json " + path("x.csv"));
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("--csv and --json are both"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("' are the same file: one would replace the other"), std::string::npos)
+      << r.err;
   EXPECT_EQ(read(path("x.csv")), "mine\n");
 }
 
@@ -502,7 +503,7 @@ TEST_F(Cli, AnOutputThatIsAnInputIsRefusedAndTheInputIsKept) {
       {"run --duration 0.1 --compare " + path("ref.csv") + " --csv " + path("ref.csv"),
        "is the file of --compare"},
       {"run --duration 0.1 --csv " + path("a.csv") + " --json " + dir_.string() + "/./a.csv",
-       "--csv and --json are both"},
+       "' are the same file: one would replace the other"},
       {"sweep --scenario " + tune + " --grid impedance.kt=[10,20] --out " + path("tune.csv"),
        "the record beside --out '" + tune + "' is the file of --scenario"},
       {"measure --scenario " + tune + " --out " + path("tune.csv"), "is the file of --scenario"},
@@ -526,9 +527,23 @@ TEST_F(Cli, AnOutputThatIsAnInputIsRefusedAndTheInputIsKept) {
   EXPECT_NE(m1.err.find("is the file of a shard"), std::string::npos) << m1.err;
   const Result m2 = run(shards + path("s2.json"));
   EXPECT_EQ(m2.code, 2);
-  EXPECT_NE(m2.err.find("is the file of the record of shard"), std::string::npos) << m2.err;
+  EXPECT_NE(m2.err.find("is the file of a shard's record '" + path("s2.json") + "'"),
+            std::string::npos)
+      << m2.err;
   EXPECT_EQ(read(path("s1.csv")), s1);
   EXPECT_EQ(read(path("s2.json")), r2);
+  // Two outputs into one stream would mix their bytes: refused.
+  const Result mixed = run("run -q --duration 0.1 --csv - --json /dev/stdout");
+  EXPECT_EQ(mixed.code, 2);
+  EXPECT_NE(mixed.err.find("go into one stream: their bytes would mix"), std::string::npos)
+      << mixed.err;
+  // A dangling link is where its target will be: --json onto the CSV's link target is refused.
+  fs::create_symlink("target.json", path("link.csv"));
+  const Result dangling =
+      run("run -q --duration 0.1 --csv " + path("link.csv") + " --json " + path("target.json"));
+  EXPECT_EQ(dangling.code, 2);
+  EXPECT_NE(dangling.err.find("are the same file"), std::string::npos) << dangling.err;
+  EXPECT_FALSE(fs::exists(path("target.json")));
   // Standard output and devices are no file of the user's: allowed, and no record beside them.
   EXPECT_EQ(run("run -q --duration 0.1 --csv /dev/null --json /dev/null").code, 0);
   EXPECT_EQ(run(shards + "/dev/null").code, 0);
@@ -599,6 +614,14 @@ TEST_F(Cli, ARecordReplaysAtTheSampleItsCsvWasWrittenWith) {
       run("run -q --scenario " + path("a.json") + " --sample 0.1 --csv " + path("c.csv")).code, 0);
   const std::string c = read(path("c.csv"));
   EXPECT_EQ(std::count(c.begin(), c.end(), '\n'), 4);  // 0, 0.1, 0.2 and the header
+  // A --step that the record's interval does not fit: named as the record's, not as --sample.
+  const Result misfit =
+      run("run -q --scenario " + path("a.json") + " --step 3e-4 --csv " + path("d.csv"));
+  EXPECT_EQ(misfit.code, 2);
+  EXPECT_NE(misfit.err.find("the record's run.sample_s = 0.01 s is not a positive whole multiple "
+                            "of sim.step = 3e-04 s; give --sample S"),
+            std::string::npos)
+      << misfit.err;
 }
 
 // live.policy = filter in a scenario file with an event: the run works, is deterministic (two runs

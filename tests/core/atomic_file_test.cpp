@@ -239,9 +239,9 @@ TEST_F(OutputTargets, SameFileSeesThroughSpellingsAndLinks) {
     refuseSameFiles({{a, "--scenario"}}, {{path("c.csv"), "--csv"}, {spelt, "--json"}});
     ADD_FAILURE() << "not refused";
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), "--json '" + spelt +
-                                         "' is the file of --scenario: writing it would replace "
-                                         "it; give --json another file");
+    EXPECT_EQ(std::string(e.what()), "--json '" + spelt + "' is the file of --scenario '" + a +
+                                         "': writing it would replace it; give --json another "
+                                         "file");
   }
   EXPECT_THROW(refuseSameFiles({}, {{path("c.csv"), "--csv"}, {path("c.csv"), "--json"}}),
                std::invalid_argument);

@@ -42,6 +42,11 @@ nlohmann::ordered_json metricsJson(const RunMetrics& m);
 // ending gets .json appended. Only for a CSV that is a regular file (AtomicFile::isFile): a FIFO,
 // a device or standard output never gets a record beside it.
 std::string recordPathFor(const std::string& csv_path);
+// The record beside a CSV, by that rule: recordPathFor(csv_path) when the CSV is, or becomes, a
+// regular file; "" for "-" (standard output), a FIFO, a device, or a path that cannot be written
+// (which its writer then refuses). The one test of whether a record goes beside a CSV, for every
+// writer and every check made before one writes.
+std::string recordPathBeside(const std::string& csv_path);
 
 // The JSON record of a run (beside its CSV, or where --json says): the full scenario (loadable as
 // a scenario file) and the run's status, plant, steps (all of them, across resets), the resets

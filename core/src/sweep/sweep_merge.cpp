@@ -96,6 +96,9 @@ void startShards(std::vector<Shard>& shards, std::string* header) {
   for (auto& s : shards) {
     s.in.clear();
     s.in.seekg(0);
+    if (!s.in)
+      refuseMerge("'" + s.path + "' cannot be read again from its start: a shard must be a " +
+                  "regular file (merge reads it twice: to check, then to write)");
     std::string h;
     if (!readRecord(s.in, &h)) refuseMerge("'" + s.path + "' is empty");
     if (header->empty()) *header = h;
@@ -217,7 +220,8 @@ MergeSummary mergeSweepShards(const std::vector<std::string>& paths, const std::
   o["wall_clock_s"] = wall;  // the shards' sum
   record["output"] = o;
   summary.record = record;
-  if (stream.isFile()) writeFileAtomically(recordPathFor(out), record.dump(2) + "\n");
+  if (const std::string rp = recordPathBeside(out); !rp.empty())
+    writeFileAtomically(rp, record.dump(2) + "\n");
   stream.commit();
   return summary;
 }
