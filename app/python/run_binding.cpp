@@ -1,7 +1,9 @@
 // run(): one scenario at full speed, its rows as NumPy arrays named like the CLI's CSV columns.
 #include <pybind11/numpy.h>
+#include <pybind11/stl.h>
 
 #include <atomic>
+#include <optional>
 #include <vector>
 
 #include "bindings.h"
@@ -43,12 +45,9 @@ simulation runs without the GIL; Ctrl+C interrupts it.
     >>> r["fx"].max(), r["status"]
     >>> r = run(Scenario({"impedance.kt": 30}), sample=0.01))doc";
 
-py::dict runScenario(py::handle source, py::object sample_arg) {
+py::dict runScenario(py::handle source, std::optional<double> sample_arg) {
   const Experiment exp = experimentFrom(source);
-  if (!sample_arg.is_none() && !PyFloat_Check(sample_arg.ptr()) && !PyLong_Check(sample_arg.ptr()))
-    throw py::type_error("sample must be a number of seconds, or None");
-  const double sample =
-      sample_arg.is_none() ? recordSampleOf(source).value_or(1e-3) : py::cast<double>(sample_arg);
+  const double sample = sample_arg ? *sample_arg : recordSampleOf(source).value_or(1e-3);
   const Scenario& sc = exp.scenario;
   validate(sc);
   const long stride = sampleStride(sample, sc.sim.step);

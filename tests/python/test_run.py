@@ -117,6 +117,7 @@ def test_a_record_runs_at_the_sample_its_csv_was_written_with(cli, tmp_path):
     assert il.run("paper-no-wall")["t"].size == 15001  # not a record: 0.001 s
     with pytest.raises(TypeError):
         il.run("paper", sample="0.01")
+    assert il.run("paper-no-wall", sample=np.float32(0.5))["t"].size == 31  # NumPy numbers too
 
 
 def test_an_experiments_events_are_replayed_as_by_the_cli(cli, tmp_path):
