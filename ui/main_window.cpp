@@ -216,10 +216,7 @@ void MainWindow::buildLayout() {
 
   connect(params_, &ParameterPanel::edited, this, &MainWindow::apply);
   connect(params_, &ParameterPanel::speedChanged, this, &MainWindow::setSpeed);
-  connect(params_, &ParameterPanel::ghostToggled, this, [this](bool on) {
-    runner_->setGhost(on);
-    plots_->setGhostShown(on);
-  });
+  connect(params_, &ParameterPanel::ghostToggled, this, &MainWindow::applyGhost);
   connect(params_, &ParameterPanel::paperValuesRequested, this, [this] {
     Scenario sc = builtinScenario("paper");
     const Scenario now = runner_->scenario();
@@ -605,7 +602,11 @@ void MainWindow::setDark(bool dark) {
 }
 
 void MainWindow::setGhost(bool on) {
-  params_->setGhost(on);
+  params_->setGhost(on);  // its check box, without its signal
+  applyGhost(on);
+}
+
+void MainWindow::applyGhost(bool on) {
   runner_->setGhost(on);
   plots_->setGhostShown(on);
 }

@@ -120,6 +120,7 @@ class MainWindow : public QMainWindow {
   void resizeEvent(QResizeEvent*) override;
 
  private:
+  void applyGhost(bool on);  // the ghost's run and its curves in the plots, on or off
   void buildActions();
   void buildLayout();
   void changeSpeed(int direction);

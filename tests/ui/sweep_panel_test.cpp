@@ -173,7 +173,7 @@ void startKtKeSweep(SweepPanel& p, double duration) {
 
 TEST(SweepPanel, ACancelledSweepsCsvSaysHowManyRunsItHolds) {
   SweepPanel p;
-  startKtKeSweep(p, 2.0);
+  startKtKeSweep(p, 15.0);  // past the paper's contact at 5 s, so the runs differ and take time
   if (HasFatalFailure()) return;
   p.cancelSweep();
   ASSERT_TRUE(waitUntil([&] { return !p.running(); }, kSweepWaitMs));

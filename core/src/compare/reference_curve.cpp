@@ -144,7 +144,9 @@ ReferenceCurve parseReferenceCsv(std::string_view text, const ReferenceColumnMap
     const std::vector<std::string_view> cells = splitCells(textline);
     if (cells.size() != header.size())
       refuseCurve(source, "line " + std::to_string(line) + " has " + std::to_string(cells.size()) +
-                              " cells, the header " + std::to_string(header.size()));
+                              " cells, the header " + std::to_string(header.size()) +
+                              " (a stray or missing comma?): every row needs the header's " +
+                              std::to_string(header.size()));
     const double t = number(cells[time_col], line, header[time_col]);
     if (!ref.t.empty() && !(t > ref.t.back())) {
       std::ostringstream os;
