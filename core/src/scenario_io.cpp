@@ -75,17 +75,50 @@ Scenario scenarioFromJson(const nlohmann::json& in) {
 
 nlohmann::json parseScenarioJson(const std::string& text, const std::string& origin) {
   // A key given twice in one object would silently take the last value (JSON leaves it open):
-  // refused, as a typo or a pasted block usually is.
-  std::vector<std::set<std::string>> keys;  // per open object
+  // refused, as a typo or a pasted block usually is, and named by its path (kept_runs[1].set.x).
+  struct Level {
+    bool array = false;
+    long index = -1;             // an array's current element
+    std::string key;             // an object's current key
+    std::set<std::string> keys;  // an object's keys so far
+  };
+  std::vector<Level> open;
+  auto element = [&] {  // a value or a container starts: the next element of an enclosing array
+    if (!open.empty() && open.back().array) ++open.back().index;
+  };
+  auto pathTo = [&](const std::string& key) {
+    std::string out;
+    for (size_t i = 0; i + 1 < open.size(); ++i) {
+      if (open[i].array) {
+        out.append("[").append(std::to_string(open[i].index)).append("]");
+      } else {
+        if (!out.empty()) out.append(".");
+        out.append(open[i].key);
+      }
+    }
+    if (!out.empty()) out.append(".");
+    return out.append(key);
+  };
   const nlohmann::json::parser_callback_t once = [&](int, nlohmann::json::parse_event_t event,
                                                      nlohmann::json& parsed) {
     using E = nlohmann::json::parse_event_t;
-    if (event == E::object_start) keys.emplace_back();
-    if (event == E::object_end) keys.pop_back();
-    if (event == E::key && !keys.back().insert(parsed.get<std::string>()).second)
-      throw ScenarioError(parsed.get<std::string>(),
-                          origin + ": \"" + parsed.get<std::string>() +
-                              "\" is given twice in one object: keep one of them");
+    switch (event) {
+      case E::object_start: element(), open.push_back({false, -1, {}, {}}); break;
+      case E::array_start: element(), open.push_back({true, -1, {}, {}}); break;
+      case E::object_end:
+      case E::array_end: open.pop_back(); break;
+      case E::value: element(); break;
+      case E::key: {
+        Level& l = open.back();
+        l.key = parsed.get<std::string>();
+        if (!l.keys.insert(l.key).second) {
+          const std::string path = pathTo(l.key);
+          throw ScenarioError(
+              path, origin + ": " + path + " is given twice in one object: keep one of them");
+        }
+        break;
+      }
+    }
     return true;
   };
   try {

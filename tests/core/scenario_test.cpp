@@ -150,10 +150,22 @@ TEST(Scenario, MalformedJsonNamesTheOrigin) {
 TEST(Scenario, AKeyGivenTwiceIsRefused) {
   const std::string twice = errorOf(
       [] { parseScenario(R"({"impedance": {"kt": 45}, "impedance": {"kt": 30}})", "t.json"); });
-  EXPECT_TRUE(contains(twice, "t.json: \"impedance\" is given twice in one object")) << twice;
+  EXPECT_TRUE(contains(twice, "t.json: impedance is given twice in one object")) << twice;
   EXPECT_TRUE(
       contains(errorOf([] { parseScenario(R"({"impedance": {"kt": 45, "kt": 30}})", "t.json"); }),
-               "\"kt\" is given twice"));
+               "t.json: impedance.kt is given twice"));
+  // Named by its path, through lists: the second kept run's "set" has impedance.kt twice.
+  try {
+    parseScenario(R"({"kept_runs": [{"name": "a", "set": {"wall.ke": 1}},
+                                    {"name": "b", "set": {"impedance.kt": 1, "impedance.kt": 2}}],
+                      "trajectory": {"points": [[0.1, 0], [0.2, 0]]}})",
+                  "t.json");
+    ADD_FAILURE() << "not refused";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.field(), "kept_runs[1].set.impedance.kt");
+    EXPECT_TRUE(contains(e.what(), "t.json: kept_runs[1].set.impedance.kt is given twice"))
+        << e.what();
+  }
   const std::string both =
       errorOf([] { parseScenario(R"({"impedance": {"kt": 45}, "impedance.kt": 30})", "t.json"); });
   EXPECT_TRUE(contains(both, "impedance.kt is given twice")) << both;
