@@ -357,12 +357,13 @@ int measureCommand(MeasureArgs a) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
     return kExitBadInput;
   }
+  const std::string record_path = recordPathBeside(a.out);  // "" beside a FIFO or a device
   if (!outputsApart({{scenarioFileOf(a.scenario), "--scenario"}},
                     {{a.out, "--out"},
-                     {recordPathFor(a.out), "the record beside --out", "give --out another name"},
+                     {record_path, "the record beside --out", "give --out another name"},
                      {a.plot, "--plot"}}))
     return kExitBadInput;
-  if (!outputPlacesWritable({a.out, recordPathFor(a.out), a.plot})) return kExitWriteFailed;
+  if (!outputPlacesWritable({a.out, record_path, a.plot})) return kExitWriteFailed;
   if (!a.quiet && ::isatty(STDERR_FILENO))
     a.opts.on_progress = [](double f) { std::fprintf(stderr, "\r  measuring %3.0f%%", 100.0 * f); };
   ImpedanceMeasurement m;

@@ -316,7 +316,10 @@ QStringList MeasureDialog::exportTo(const QString& csv_path) {
   const QFileInfo info(csv_path);
   const QString png = info.path() + "/" + info.completeBaseName() + ".png";
   writeBodeFigure(png, *result_);
-  return {QString::fromStdString(recordPathFor(path)), csv_path, png};
+  QStringList written{csv_path, png};
+  if (const std::string record = recordPathBeside(path); !record.empty())
+    written.prepend(QFile::decodeName(QByteArray::fromStdString(record)));
+  return written;
 }
 
 void MeasureDialog::exportDialog() {

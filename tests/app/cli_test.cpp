@@ -780,6 +780,19 @@ TEST_F(Cli, MeasureWritesBodeCsvAndTheFit) {
 #endif
 }
 
+// run_log.h's one rule, as for run's CSV: a FIFO (or a device) gets no record beside it, so
+// `--out /dev/null` never creates /dev/null.json.
+TEST_F(Cli, MeasureIntoAFifoReachesTheReaderAndGetsNoRecordBesideIt) {
+  FifoReader fifo(path("bode.csv"));
+  ASSERT_TRUE(fifo.ok()) << std::strerror(errno);
+  const Result r = run("measure --sweep 8 --tail 8 --points 20 -q --out " + path("bode.csv"));
+  const std::string got = fifo.finish();
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(got.rfind("frequency_hz,", 0), 0u) << got;
+  EXPECT_EQ(std::count(got.begin(), got.end(), '\n'), 1 + 20);  // the header, 20 frequencies
+  EXPECT_EQ(names(dir_), (std::vector<std::string>{"bode.csv", "stderr", "stdout"}));
+}
+
 TEST_F(Cli, MeasureBadOptionIsBadInputAndWritesNothing) {
   const Result r = run("measure --amplitude -2 --out " + path("bode.csv"));
   EXPECT_EQ(r.code, 2);

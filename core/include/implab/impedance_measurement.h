@@ -121,8 +121,8 @@ std::string bodeCsv(const ImpedanceMeasurement& m);
 // "fit": {"axis": "x", "m", "d", "k", "r2"} in SI units.
 nlohmann::ordered_json measurementRecord(const ImpedanceMeasurement& m,
                                          const std::string& csv_name);
-// Writes the Bode CSV to csv_path and the record beside it (recordPathFor: FILE.csv → FILE.json),
-// the record first so the CSV never stands without its settings, each through
+// Writes the Bode CSV to csv_path and the record beside it (recordPathBeside: FILE.csv → FILE.json,
+// and no record beside a FIFO, a device or standard output), the record first so the CSV never stands without its settings, each through
 // writeFileAtomically. What `impedance-lab-cli measure --out` and the GUI's Export write. Throws
 // std::runtime_error when a file cannot be written (an earlier file of that name stays).
 void writeMeasurement(const std::string& csv_path, const ImpedanceMeasurement& m);

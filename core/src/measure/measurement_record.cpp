@@ -95,7 +95,9 @@ nlohmann::ordered_json measurementRecord(const ImpedanceMeasurement& m,
 
 void writeMeasurement(const std::string& csv_path, const ImpedanceMeasurement& m) {
   const std::string name = std::filesystem::path(csv_path).filename().string();
-  writeFileAtomically(recordPathFor(csv_path), measurementRecord(m, name).dump(2) + "\n");
+  // The one rule of run_log.h: a record beside a regular file only, never beside a FIFO or device.
+  if (const std::string record = recordPathBeside(csv_path); !record.empty())
+    writeFileAtomically(record, measurementRecord(m, name).dump(2) + "\n");
   writeFileAtomically(csv_path, bodeCsv(m));
 }
 
