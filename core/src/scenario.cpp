@@ -331,35 +331,52 @@ void setParameter(Scenario& sc, std::string_view key, const nlohmann::json& v) {
              e->field(sc));
 }
 
+// A command-line value (scenario.h): JSON, with nan and inf (which JSON has no words for) taken as
+// the numbers they name, alone or as elements of a list ([1, nan]), so that they are refused as
+// numbers out of range, as Python's float('nan') is, not as words. Anything else that is not JSON
+// (plain words such as box2d or on, or 1e400, which throws out_of_range rather than a parse error:
+// found by fuzzing) is taken as text, and the key then refuses it or takes it.
+nlohmann::json commandLineValue(std::string_view text) {
+  const size_t first = text.find_first_not_of(" \t"), last = text.find_last_not_of(" \t");
+  const std::string_view trimmed =
+      first == std::string_view::npos ? std::string_view{} : text.substr(first, last - first + 1);
+  const std::string word = lowerAscii(std::string(trimmed));
+  const double inf = std::numeric_limits<double>::infinity();
+  if (word == "nan" || word == "+nan" || word == "-nan")
+    return std::numeric_limits<double>::quiet_NaN();
+  if (word == "inf" || word == "+inf" || word == "infinity" || word == "+infinity") return inf;
+  if (word == "-inf" || word == "-infinity") return -inf;
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception&) {
+  }
+  if (trimmed.size() >= 2 && trimmed.front() == '[' && trimmed.back() == ']') {
+    // Not JSON as a whole: its elements one by one, split at the commas of this level.
+    nlohmann::json list = nlohmann::json::array();
+    const std::string_view inner = trimmed.substr(1, trimmed.size() - 2);
+    int depth = 0;
+    size_t from = 0;
+    for (size_t i = 0; i <= inner.size(); ++i) {
+      const char c = i < inner.size() ? inner[i] : ',';
+      if (c == '[') ++depth;
+      if (c == ']') --depth;
+      if (c == ',' && depth == 0) {
+        list.push_back(commandLineValue(inner.substr(from, i - from)));
+        from = i + 1;
+      }
+    }
+    if (depth == 0) return list;
+  }
+  return std::string(text);
+}
+
 void applyOverride(Scenario& sc, std::string_view assignment) {
   const size_t eq = assignment.find('=');
   if (eq == std::string_view::npos || eq == 0)
     throw ScenarioError(std::string(assignment), "--set '" + std::string(assignment) +
                                                      "' is not KEY=VALUE (e.g. impedance.kt=90)");
   const std::string key(assignment.substr(0, eq));
-  const std::string text(assignment.substr(eq + 1));
-  nlohmann::json value;
-  // nan and inf, which JSON has no words for, are the numbers they name: refused as a number out
-  // of range, as Python's float('nan') is, not as the word "nan".
-  const std::string word = lowerAscii(text);
-  const double inf = std::numeric_limits<double>::infinity();
-  if (word == "nan" || word == "+nan" || word == "-nan") {
-    setParameter(sc, key, std::numeric_limits<double>::quiet_NaN());
-    return;
-  }
-  if (word == "inf" || word == "+inf" || word == "infinity" || word == "-inf" ||
-      word == "-infinity") {
-    setParameter(sc, key, word[0] == '-' ? -inf : inf);
-    return;
-  }
-  try {
-    value = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception&) {
-    // Not JSON (plain words such as box2d or on), or a number beyond double (1e400: found by
-    // fuzzing, it throws out_of_range rather than a parse error): taken as text, then refused.
-    value = text;
-  }
-  setParameter(sc, key, value);
+  setParameter(sc, key, commandLineValue(assignment.substr(eq + 1)));
 }
 
 void validate(const Scenario& sc) {

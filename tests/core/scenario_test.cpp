@@ -133,6 +133,24 @@ TEST(Scenario, OverrideParsesJsonOrWords) {
   EXPECT_TRUE(contains(errorOf([&] { applyOverride(sc, "=5"); }), "not KEY=VALUE"));
 }
 
+// nan and inf are numbers in a list too, so the refusal shows the list as typed and says that a
+// number is out of range, not that the list is no number.
+TEST(Scenario, OverrideTakesNanAndInfInsideAList) {
+  Scenario sc;
+  const Scenario before = sc;
+  std::string msg = errorOf([&] { applyOverride(sc, "impedance.kt=[1,nan]"); });
+  EXPECT_TRUE(contains(msg, "impedance.kt = [1, nan] is out of range")) << msg;
+  msg = errorOf([&] { applyOverride(sc, "impedance.kt=[ -Inf , 5]"); });
+  EXPECT_TRUE(contains(msg, "impedance.kt = [-inf, 5] is out of range")) << msg;
+  msg = errorOf([&] { applyOverride(sc, "trajectory.points=[[0.1,0],[0.2,nan]]"); });
+  EXPECT_TRUE(contains(msg, "[[0.1, 0], [0.2, nan]]")) << msg;
+  msg = errorOf([&] { applyOverride(sc, "impedance.kt=[1,abc]"); });
+  EXPECT_TRUE(contains(msg, "not a number")) << msg;
+  EXPECT_EQ(scenarioToText(sc), scenarioToText(before));  // nothing changed
+  applyOverride(sc, "impedance.kt=[ 30 , 60 ]");          // JSON as it was
+  EXPECT_EQ(sc.impedance.kt, Eigen::Vector2d(30, 60));
+}
+
 TEST(Scenario, RigidWallNeedsTheBox2DPlant) {
   Scenario sc;
   sc.wall.rigid = true;

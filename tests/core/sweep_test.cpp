@@ -74,6 +74,10 @@ TEST(SweepSpec, EveryBadSpecNamesThePart) {
   EXPECT_TRUE(has(err("wall.ke=-5:10:3"), "START: wall.ke = -5 is out of range"));
   EXPECT_TRUE(has(err("wall.ke=[10,-5]"), "value '-5': wall.ke = -5 is out of range"));
   EXPECT_TRUE(has(err("sim.plant=[analytic,mujoco]"), "value 'mujoco'"));
+  // nan and inf are numbers out of range, as in --set, not words.
+  EXPECT_TRUE(has(err("impedance.kt=[1,nan]"), "value 'nan': impedance.kt = nan is out of range"))
+      << err("impedance.kt=[1,nan]");
+  EXPECT_TRUE(has(err("wall.ke=[inf]"), "wall.ke = inf is out of range"));
 
   long k = 0, n = 0;
   for (const char* s : {"0/3", "4/3", "3", "a/b", "1/0", "-1/3", "1/3x", ""})

@@ -79,7 +79,11 @@ std::string lowerAscii(std::string_view s);
 nlohmann::json getParameter(const Scenario& sc, const ParamKey& key);
 void setParameter(Scenario& sc, std::string_view key, const nlohmann::json& value);
 
-// "key=value" as on the command line; the value is JSON when it parses as JSON, text otherwise.
+// A value as typed on the command line (--set's VALUE, a --grid list's item): JSON when it parses
+// as JSON; nan and inf, alone or as elements of a list, as the numbers they name (JSON has no
+// words for them); text otherwise, for the key to take (box2d, on) or refuse.
+nlohmann::json commandLineValue(std::string_view text);
+// "key=value" as on the command line, the value read by commandLineValue.
 void applyOverride(Scenario& sc, std::string_view assignment);
 
 // Every check in one place: each key's range, then what no single key can say (the trajectory's

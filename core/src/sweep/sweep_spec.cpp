@@ -39,9 +39,7 @@ nlohmann::json listedValue(const std::string& t) {
     if (!j.is_discarded() && j.is_number()) return j;
     return d;
   }
-  if (t == "true") return true;
-  if (t == "false") return false;
-  return t;
+  return commandLineValue(t);  // true, false, nan and inf as --set takes them; words as text
 }
 
 bool numericKey(const ParamKey& k) {
