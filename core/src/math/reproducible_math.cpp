@@ -10,7 +10,9 @@
 #include <immintrin.h>
 #define IMPLAB_ATAN2_AVX 1
 // sleef.h declares its AVX functions only where the whole file is compiled for AVX.
+#if !defined(__AVX__)
 extern "C" __m256d Sleef_cinz_atan2d4_u35avx(__m256d, __m256d);
+#endif
 #endif
 
 namespace implab {
