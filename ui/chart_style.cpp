@@ -1,14 +1,22 @@
 #include "chart_style.h"
 
 #include <QGraphicsLayout>
+#include <QHash>
+#include <QMetaObject>
 #include <QtCharts/QChart>
 #include <QtCharts/QLegend>
 #include <QtCharts/QLineSeries>
 #include <QtCharts/QValueAxis>
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <utility>
 
 namespace implab::ui {
+
+namespace {
+constexpr int kChartMargin = 4;  // the left and right margins of a chart on its own
+}
 
 QChart* makeChart(const QString& title) {
   auto* c = new QChart;
@@ -20,7 +28,7 @@ QChart* makeChart(const QString& title) {
   // Each entry a short piece of its line, dashes included: a dashed curve (the previous branch,
   // the series-spring estimate) is told from the solid one of the same colour.
   c->legend()->setMarkerShape(QLegend::MarkerShapeFromSeries);
-  c->setMargins(QMargins(4, 2, 4, 2));
+  c->setMargins(QMargins(kChartMargin, 2, kChartMargin, 2));
   c->layout()->setContentsMargins(0, 0, 0, 0);
   c->setBackgroundRoundness(0);
   c->setAnimationOptions(QChart::NoAnimation);  // animation would lag the data
@@ -89,6 +97,38 @@ void setNiceRange(QValueAxis* axis, double lo, double hi) {
     axis->setRange(lo, hi);
     axis->setTickInterval(step);
   }
+}
+
+void alignPlotAreas(const QList<QChart*>& charts) {
+  struct Column {
+    QList<QChart*> charts;
+    // What each chart's labels and axis title take left of its plot area, its margin aside, as
+    // its last layout found it (margins and plot area of one layout, so always consistent).
+    QHash<QChart*, qreal> natural;
+    bool pending = false;
+  };
+  auto column = std::make_shared<Column>();
+  column->charts = charts;
+  auto align = [column] {
+    column->pending = false;
+    qreal edge = 0;
+    for (qreal n : std::as_const(column->natural)) edge = std::max(edge, n);
+    for (QChart* c : column->charts) {
+      if (!column->natural.contains(c)) continue;  // not laid out yet: it reports when it is
+      QMargins m = c->margins();
+      const int left = kChartMargin + int(std::lround(edge - column->natural[c]));
+      if (m.left() == left) continue;  // aligned: no new layout, so no further call
+      m.setLeft(left);
+      c->setMargins(m);
+    }
+  };
+  for (QChart* c : charts)
+    QObject::connect(c, &QChart::plotAreaChanged, c, [column, c, align](const QRectF& area) {
+      column->natural[c] = area.left() - c->margins().left();
+      // Once the column's layouts are done, not from inside one (new margins lay it out again).
+      if (!std::exchange(column->pending, true))
+        QMetaObject::invokeMethod(c, align, Qt::QueuedConnection);
+    });
 }
 
 QValueAxis* axisOf(QChart* chart, Qt::Orientation o) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <QColor>
+#include <QList>
 #include <QString>
 #include <Qt>
 
@@ -26,6 +27,12 @@ QValueAxis* axisOf(QChart* chart, Qt::Orientation o);
 // The axis grown to show [lo, hi] whole, with a 5% margin, when it does not already (a previous
 // branch, a kept run or a reference drawn over the live curves).
 void widenToShow(QValueAxis* axis, double lo, double hi);
+
+// Keeps the plot areas of charts stacked in one column on the same left and right edges, so that
+// their time axes line up whatever the widths of their y labels ("0.35", "-0.05", "150"): each
+// chart's left margin takes up what its labels are narrower than the widest. Follows every later
+// change of labels or size. The charts must be equally wide (a column of views).
+void alignPlotAreas(const QList<QChart*>& charts);
 
 // Series colours, shared with the arm view's markers.
 namespace colours {

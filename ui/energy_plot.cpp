@@ -79,6 +79,7 @@ EnergyPlot::EnergyPlot(QWidget* parent) : QWidget(parent) {
   root->addWidget(views_[0], 4);
   root->addWidget(views_[1], 4);
   root->addWidget(views_[2], 3);
+  alignPlotAreas(charts_);  // one time axis under the other
   updateFlag();
   setDark(false);
 }

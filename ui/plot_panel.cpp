@@ -81,6 +81,7 @@ PlotPanel::PlotPanel(const Options& opts, QWidget* parent) : QWidget(parent), op
       if (m->series()->name() == QStringLiteral("cursor")) m->setVisible(false);
   for (QLineSeries* p : {px_, py_, pfx_, pfy_}) p->setVisible(false);
   for (QChartView* v : views_) root->addWidget(v, 1);
+  alignPlotAreas(charts_);  // one time axis under the other
   setDark(false);
 }
 

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <QApplication>
 #include <QChart>
 #include <QChartView>
 #include <QLineSeries>
@@ -81,6 +82,36 @@ TEST(PlotPanel, TheGhostsCurveGoesWithTheGhost) {
   plots.setGhostShown(true);
   EXPECT_TRUE(ghost->isVisible());
   EXPECT_FALSE(ghost->points().isEmpty());
+}
+
+// The three stacked charts share one time axis: their plot areas start and end at the same x,
+// though their y labels differ in width ("0.22", "-0.150", "150").
+TEST(PlotPanel, TheStackedChartsTimeAxesLineUp) {
+  PlotPanel plots;
+  plots.setScenario(builtinScenario("paper"));
+  std::vector<RunnerSample> run;
+  for (int i = 0; i <= 100; ++i) {
+    RunnerSample r = heldInside(i * 0.01);
+    r.main.x = Eigen::Vector2d(0.2 + 0.02 * r.main.t, -0.05 - 0.1 * r.main.t);
+    r.main.f = Eigen::Vector2d(150.0 * r.main.t, 0.0);
+    run.push_back(r);
+  }
+  plots.append(run);
+  plots.resize(700, 800);
+  plots.show();
+  plots.refresh();
+  for (int i = 0; i < 20; ++i) QApplication::processEvents();
+  const QList<QChartView*> views = plots.views();
+  ASSERT_EQ(views.size(), 3);
+  const QRectF first = views[0]->chart()->plotArea();
+  bool labels_differ = false;
+  for (QChartView* v : views) {
+    const QRectF area = v->chart()->plotArea();
+    EXPECT_NEAR(area.left(), first.left(), 1.0) << v->chart()->title().toStdString();
+    EXPECT_NEAR(area.right(), first.right(), 1.0) << v->chart()->title().toStdString();
+    labels_differ |= v->chart()->margins().left() != views[0]->chart()->margins().left();
+  }
+  EXPECT_TRUE(labels_differ) << "the test's labels should need different margins";
 }
 
 }  // namespace
