@@ -569,7 +569,9 @@ void MainWindow::showEnergyPlot() const { right_tabs_->setCurrentWidget(energy_)
 
 MeasureDialog* MainWindow::openMeasureDialog() {
   // Non-modal: the run and the window stay usable while it measures a copy of the scenario.
-  if (!measure_) measure_ = new MeasureDialog([this] { return runner_->scenario(); }, this);
+  if (!measure_)
+    measure_ = new MeasureDialog([this] { return runner_->scenario(); }, this,
+                                 [this] { return scenario_file_; });
   measure_->show();
   measure_->raise();
   measure_->activateWindow();
@@ -774,6 +776,7 @@ Replay MainWindow::videoReplay() const {
 void MainWindow::exportVideoDialog() {
   AppSettings settings;
   VideoExportDialog dlg(videoReplay(), runner_->latest().t, this);
+  dlg.setKeep(scenario_file_);
   dlg.setPath(
       settings.lastFolder() +
       QStringLiteral("/run-%1.mp4").arg(QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss")));

@@ -22,6 +22,7 @@
 
 #include "app_settings.h"
 #include "bode_figure.h"
+#include "export.h"
 #include "implab/run_log.h"
 #include "implab/scenario.h"
 
@@ -50,8 +51,9 @@ const char* const kFitRows[] = {"mass", "damping", "stiffness"};
 const char* const kFitUnits[] = {"kg", "N·s/m", "N/m"};
 }  // namespace
 
-MeasureDialog::MeasureDialog(std::function<Scenario()> current, QWidget* parent)
-    : QDialog(parent), current_(std::move(current)) {
+MeasureDialog::MeasureDialog(std::function<Scenario()> current, QWidget* parent,
+                             std::function<QString()> keep)
+    : QDialog(parent), current_(std::move(current)), keep_(std::move(keep)) {
   setWindowTitle(tr("Measure impedance"));
   auto* root = new QHBoxLayout(this);
   auto* left_widget = new QWidget(this);
@@ -309,33 +311,48 @@ void MeasureDialog::showResult() {
   plot_box_->addWidget(plot_);
 }
 
+QStringList MeasureDialog::exportFiles(const QString& csv_path) {
+  const QFileInfo info(csv_path);
+  QStringList files{csv_path, info.path() + "/" + info.completeBaseName() + ".png"};
+  const std::string record = recordPathBeside(QFile::encodeName(csv_path).toStdString());
+  if (!record.empty()) files.prepend(QFile::decodeName(QByteArray::fromStdString(record)));
+  return files;
+}
+
 QStringList MeasureDialog::exportTo(const QString& csv_path) {
   if (!result_) throw std::runtime_error("there is no measurement to export");
-  const std::string path = QFile::encodeName(csv_path).toStdString();
-  writeMeasurement(path, *result_);  // the CLI's writer: the JSON record, then the CSV
-  const QFileInfo info(csv_path);
-  const QString png = info.path() + "/" + info.completeBaseName() + ".png";
-  writeBodeFigure(png, *result_);
-  QStringList written{csv_path, png};
-  if (const std::string record = recordPathBeside(path); !record.empty())
-    written.prepend(QFile::decodeName(QByteArray::fromStdString(record)));
-  return written;
+  const QStringList files = exportFiles(csv_path);  // before writing: the CSV is then a file
+  writeMeasurement(QFile::encodeName(csv_path).toStdString(), *result_);  // the CLI's writer
+  writeBodeFigure(files.back(), *result_);
+  return files;
+}
+
+bool MeasureDialog::exportInteractive(const QString& csv_path) {
+  try {
+    QString status;
+    if (!confirmExport(this, exportFiles(csv_path), keep_ ? keep_() : QString(), &status)) {
+      status_->setText(status);
+      return false;
+    }
+    const QStringList files = exportTo(csv_path);
+    status_->setText(tr("Wrote %1").arg(files.join(", ")));
+    status_->setStyleSheet("");
+    return true;
+  } catch (const std::exception& e) {
+    QMessageBox::warning(this, tr("Export failed"), QString::fromStdString(e.what()));
+    return false;
+  }
 }
 
 void MeasureDialog::exportDialog() {
   AppSettings settings;
-  const QString path =
-      QFileDialog::getSaveFileName(this, tr("Export the measurement"),
-                                   settings.lastFolder() + "/bode.csv", tr("Bode data (*.csv)"));
+  // The dialog would ask about the CSV alone; exportInteractive asks once about every file.
+  const QString path = QFileDialog::getSaveFileName(
+      this, tr("Export the measurement"), settings.lastFolder() + "/bode.csv",
+      tr("Bode data (*.csv)"), nullptr, QFileDialog::DontConfirmOverwrite);
   if (path.isEmpty()) return;
   settings.setLastFolder(QFileInfo(path).path());
-  try {
-    const QStringList files = exportTo(path);
-    status_->setText(tr("Wrote %1").arg(files.join(", ")));
-    status_->setStyleSheet("");
-  } catch (const std::exception& e) {
-    QMessageBox::warning(this, tr("Export failed"), QString::fromStdString(e.what()));
-  }
+  exportInteractive(path);
 }
 
 }  // namespace implab::ui

@@ -32,8 +32,10 @@ namespace implab::ui {
 class MeasureDialog : public QDialog {
   Q_OBJECT
  public:
-  // `current` gives the scenario to measure, read when a measurement starts (the running values).
-  explicit MeasureDialog(std::function<Scenario()> current, QWidget* parent = nullptr);
+  // `current` gives the scenario to measure, read when a measurement starts (the running values);
+  // `keep`, the scenario file the program opened or saved, which Export never replaces.
+  explicit MeasureDialog(std::function<Scenario()> current, QWidget* parent = nullptr,
+                         std::function<QString()> keep = {});
   ~MeasureDialog() override;  // cancels a running measurement and waits for its thread
 
   // The probe's settings from the fields, and back.
@@ -47,9 +49,15 @@ class MeasureDialog : public QDialog {
   const std::optional<ImpedanceMeasurement>& result() const { return result_; }
   QString statusText() const;
   double progress() const;  // 0..1 of the running or last measurement
-  // Writes FILE.csv, FILE.json beside it and FILE.png (the Bode plot); returns the paths.
-  // Throws std::runtime_error (nothing to export, or a file cannot be written).
+  // What exportTo(csv_path) writes, in its order: FILE.json beside a regular file (the record),
+  // FILE.csv, FILE.png (the Bode plot).
+  static QStringList exportFiles(const QString& csv_path);
+  // Writes those files; returns their paths. Throws std::runtime_error (nothing to export, or a
+  // file cannot be written).
   QStringList exportTo(const QString& csv_path);
+  // Export…'s writing: asks before it replaces any of those files and refuses the scenario file
+  // (confirmExport, as File ▸ Export); the outcome in the status line. True when written.
+  bool exportInteractive(const QString& csv_path);
 
  signals:
   void finished(bool ok);  // a measurement ended: ok with a result, else cancelled or failed
@@ -63,6 +71,7 @@ class MeasureDialog : public QDialog {
   void updateEnabled();
 
   std::function<Scenario()> current_;
+  std::function<QString()> keep_;
   std::shared_ptr<Job> job_;
   std::thread thread_;
   std::optional<ImpedanceMeasurement> result_;

@@ -13,6 +13,7 @@
 #include <QSpinBox>
 #include <cmath>
 
+#include "export.h"
 #include "implab/ffmpeg_encoder.h"
 
 namespace implab::ui {
@@ -123,9 +124,11 @@ VideoSettings VideoExportDialog::settings() const {
 }
 
 void VideoExportDialog::browse() {
+  // Not asked here: Export asks, whether the name was chosen here or typed.
   const QString p = QFileDialog::getSaveFileName(
       this, tr("Export video"), path_->text(),
-      tr("MP4 video, H.264 (*.mp4);;WebM video, VP9 (*.webm);;GIF animation (*.gif)"));
+      tr("MP4 video, H.264 (*.mp4);;WebM video, VP9 (*.webm);;GIF animation (*.gif)"), nullptr,
+      QFileDialog::DontConfirmOverwrite);
   if (!p.isEmpty()) path_->setText(p);
 }
 
@@ -188,6 +191,12 @@ bool VideoExportDialog::exportVideo() {
 }
 
 void VideoExportDialog::accept() {
+  const QString path = path_->text().trimmed();
+  QString status;
+  if (!path.isEmpty() && !confirmExport(this, {path}, keep_, &status)) {
+    message_->setText(status);
+    return;
+  }
   if (exportVideo()) return QDialog::accept();
   message_->setText(cancelled_ ? tr("Cancelled: no file was written.") : error_);
 }

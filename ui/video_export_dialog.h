@@ -24,6 +24,8 @@ class VideoExportDialog : public QDialog {
   VideoExportDialog(const Replay& replay, double t_now, QWidget* parent = nullptr);
 
   void setPath(const QString& path);
+  // The scenario file the program opened or saved: Export refuses to replace it.
+  void setKeep(const QString& scenario_file) { keep_ = scenario_file; }
   void setFps(int fps);
   void setFrameSize(QSize size);
   void setVideoLayout(VideoLayout layout);
@@ -40,7 +42,9 @@ class VideoExportDialog : public QDialog {
   double lastSeconds() const { return last_seconds_; }  // [s] the last export took
 
  protected:
-  void accept() override;  // Export: renders, and closes only when the file was written
+  // Export: asks before replacing an existing file (confirmExport, as File ▸ Export), renders,
+  // and closes only when the file was written.
+  void accept() override;
 
  private:
   void browse();
@@ -48,6 +52,7 @@ class VideoExportDialog : public QDialog {
 
   Replay replay_;
   double t_now_;
+  QString keep_;
   QLineEdit* path_;
   QSpinBox *fps_, *width_, *height_;
   QComboBox* layout_;

@@ -12,6 +12,7 @@
 #include <QFile>
 #include <QImage>
 #include <QMenuBar>
+#include <QMessageBox>
 #include <QTemporaryDir>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
@@ -115,6 +116,65 @@ TEST(MeasureDialog, CancelStopsTheMeasurementAndLeavesNoResult) {
   EXPECT_LT(dlg->progress(), 0.9);
   EXPECT_FALSE(dlg->result());
   EXPECT_TRUE(dlg->statusText().startsWith("Cancelled")) << dlg->statusText().toStdString();
+}
+
+// Export… asks before replacing the record, the CSV or the figure, default No, as File ▸ Export
+// does; and it never replaces the scenario file the program opened, which the record beside a
+// CSV of the same name would be.
+TEST(MeasureDialog, ExportAsksBeforeReplacingAndKeepsTheScenarioFile) {
+  auto w = test::makeWindow(/*paused=*/true);
+  QTemporaryDir dir;
+  const QString scenario = dir.filePath("sc.json");
+  {
+    QFile f(scenario);
+    ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+    f.write(QByteArray::fromStdString(w->scenarioFileText()));
+  }
+  QString err;
+  ASSERT_TRUE(w->openScenarioFile(scenario, &err)) << err.toStdString();
+  const QByteArray scenario_bytes = readAll(scenario);
+  MeasureDialog* dlg = w->openMeasureDialog();
+  dlg->setOptions(shortProbe(0, ProbeKind::kStep));
+  dlg->start();
+  ASSERT_TRUE(waitUntil([&] { return !dlg->running(); }, 120000));
+  ASSERT_TRUE(dlg->result()) << dlg->statusText().toStdString();
+
+  // sc.csv's record is sc.json, the scenario file: refused, nothing written, whatever the answer.
+  {
+    test::AnswerMessageBoxes yes(dlg, QMessageBox::Yes);
+    EXPECT_FALSE(dlg->exportInteractive(dir.filePath("sc.csv")));
+    ASSERT_EQ(yes.texts.size(), 1);
+    EXPECT_TRUE(yes.texts.front().contains("is the scenario file"))
+        << yes.texts.front().toStdString();
+  }
+  EXPECT_EQ(readAll(scenario), scenario_bytes);
+  EXPECT_FALSE(QFile::exists(dir.filePath("sc.csv")));
+  EXPECT_FALSE(QFile::exists(dir.filePath("sc.png")));
+
+  // bode.png exists: No keeps it and writes nothing; Yes replaces it and writes all three.
+  const QString png = dir.filePath("bode.png");
+  {
+    QFile f(png);
+    ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+    f.write("mine");
+  }
+  {
+    test::AnswerMessageBoxes no(dlg, QMessageBox::No);
+    EXPECT_FALSE(dlg->exportInteractive(dir.filePath("bode.csv")));
+    ASSERT_EQ(no.texts.size(), 1);
+    EXPECT_TRUE(no.texts.front().contains("bode.png")) << no.texts.front().toStdString();
+  }
+  EXPECT_EQ(readAll(png), QByteArray("mine"));
+  EXPECT_FALSE(QFile::exists(dir.filePath("bode.csv")));
+  EXPECT_FALSE(QFile::exists(dir.filePath("bode.json")));
+  {
+    test::AnswerMessageBoxes yes(dlg, QMessageBox::Yes);
+    EXPECT_TRUE(dlg->exportInteractive(dir.filePath("bode.csv")));
+  }
+  EXPECT_TRUE(QImage(png).width() > 0);
+  EXPECT_TRUE(readAll(dir.filePath("bode.csv")).startsWith("frequency_hz,"));
+  EXPECT_TRUE(readAll(dir.filePath("bode.json")).contains("\"fit\""));
+  EXPECT_EQ(readAll(scenario), scenario_bytes);
 }
 
 TEST(MeasureDialog, BadSettingsNameTheOptionAndMeasureNothing) {

@@ -6,6 +6,8 @@
 #include <QApplication>
 #include <QDir>
 #include <QElapsedTimer>
+#include <QFile>
+#include <QMessageBox>
 #include <QProgressDialog>
 #include <QTemporaryDir>
 #include <QThread>
@@ -15,6 +17,7 @@
 #include "implab/scenario_io.h"
 #include "main_window.h"
 #include "video_export_dialog.h"
+#include "window_fixture.h"
 
 namespace implab::ui {
 namespace {
@@ -91,6 +94,42 @@ TEST(VideoExport, CancelLeavesNoFileAndNoTemporaryAndTheLiveRunGoesOn) {
   EXPECT_EQ(w->runner().commandsPosted(), commands);
   EXPECT_FALSE(w->runner().status().paused);
   EXPECT_GT(w->runner().status().t, t_before);  // it kept running meanwhile
+}
+
+// Export asks before it replaces a file, default No, as File ▸ Export does, whether the name was
+// typed or chosen; and it never replaces the scenario file the program opened or saved. Neither
+// answer needs ffmpeg: nothing is rendered.
+TEST(VideoExport, AnExistingFileIsReplacedOnlyWhenTheUserSaysSo) {
+  auto w = runningWindow(0.1);
+  QTemporaryDir dir;
+  const QString path = dir.filePath("v.gif");
+  {
+    QFile f(path);
+    ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+    f.write("dummy\n");
+  }
+  VideoExportDialog dlg(w->videoReplay(), 0.1, w.get());
+  dlg.setPath(path);
+  dlg.setFps(25);
+  dlg.setFrameSize({320, 240});
+  dlg.setRange(0.0, 0.08);
+  {
+    test::AnswerMessageBoxes no(&dlg, QMessageBox::No);
+    static_cast<QDialog&>(dlg).accept();
+    ASSERT_EQ(no.texts.size(), 1);
+    EXPECT_TRUE(no.texts.front().contains("v.gif")) << no.texts.front().toStdString();
+  }
+  EXPECT_EQ(test::readAll(path), QByteArray("dummy\n"));
+  EXPECT_EQ(dlg.result(), 0) << "the dialog stays open";
+  dlg.setKeep(path);  // the scenario file, however unlikely its name
+  {
+    test::AnswerMessageBoxes yes(&dlg, QMessageBox::Yes);
+    static_cast<QDialog&>(dlg).accept();
+    ASSERT_EQ(yes.texts.size(), 1);
+    EXPECT_TRUE(yes.texts.front().contains("is the scenario file"))
+        << yes.texts.front().toStdString();
+  }
+  EXPECT_EQ(test::readAll(path), QByteArray("dummy\n"));
 }
 
 TEST(VideoExport, RefusesAFrameRateThatDoesNotDivideTheStepRate) {
