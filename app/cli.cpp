@@ -92,7 +92,8 @@ Experiment buildExperiment(RunArgs& a) {
     }
     a.sample = *src.sample_s;
   }
-  return {sc, eventsFromJson(src.events, sc)};
+  // A record's events count steps of its own sim.step, whatever --step the replay takes.
+  return {sc, eventsFromJson(src.events, sc, src.scenario.sim.step)};
 }
 
 // --video, --fps, --size, --layout: checked before anything runs, ffmpeg found on PATH.

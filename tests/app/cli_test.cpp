@@ -793,6 +793,32 @@ TEST_F(Cli, MeasureIntoAFifoReachesTheReaderAndGetsNoRecordBesideIt) {
   EXPECT_EQ(names(dir_), (std::vector<std::string>{"bode.csv", "stderr", "stdout"}));
 }
 
+// A record's events count steps of its own sim.step: replayed with --step 5e-5, the change at
+// t = 0.5 s (step 5000 of 1e-4 s) stays at t = 0.5 s, step 10000 of the new grid.
+TEST_F(Cli, ARecordReplayedAtAnotherStepKeepsItsEventsTimes) {
+  {
+    std::ofstream f(path("tune.json"));
+    f << R"({"sim": {"duration": 1}, "events": [{"t": 0.5, "set": {"impedance.dt": 20}}]})";
+  }
+  ASSERT_EQ(run("run -q --scenario " + path("tune.json") + " --csv " + path("a.csv")).code, 0);
+  const auto rec = nlohmann::json::parse(read(path("a.json")));
+  ASSERT_EQ(rec["events"][0]["step"], 5000);
+  const Result r = run("run -q --scenario " + path("a.json") + " --step 5e-5 --csv " +
+                       path("b.csv") + " --json " + path("b.rec.json"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto replay = nlohmann::json::parse(read(path("b.rec.json")));
+  EXPECT_EQ(replay["scenario"]["sim"]["step"], 5e-5);
+  EXPECT_EQ(replay["events"][0]["step"], 10000);
+  // A time off the new grid is refused: step 5000 of 1e-4 s is not a whole number of 3e-4 s.
+  const Result off = run("run -q --scenario " + path("a.json") +
+                         " --step 3e-4 --sample 0.003 --csv " + path("c.csv"));
+  EXPECT_EQ(off.code, 2);
+  EXPECT_NE(off.err.find("events[0].step = 5000 counts steps of the file's sim.step"),
+            std::string::npos)
+      << off.err;
+  EXPECT_FALSE(fs::exists(path("c.csv")));
+}
+
 TEST_F(Cli, MeasureBadOptionIsBadInputAndWritesNothing) {
   const Result r = run("measure --amplitude -2 --out " + path("bode.csv"));
   EXPECT_EQ(r.code, 2);

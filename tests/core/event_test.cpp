@@ -35,6 +35,33 @@ void expectRefused(const std::string& text, const std::string& needle) {
   }
 }
 
+// A record's "step" counts steps of its own sim.step: replayed at another step, the event keeps its
+// time (step 60000 of 1e-4 s is t = 6 s: step 120000 of 5e-5 s, 20000 of 3e-4 s), and a time that
+// is not on the new grid is refused, naming the event, the file's step and the time.
+TEST(Events, StepIndicesKeepTheirTimeOnAnotherStep) {
+  const nlohmann::json events =
+      nlohmann::json::parse(R"([{"step": 60000, "set": {"impedance.dt": 200}}])");
+  Scenario finer = shortPaper();
+  finer.sim.step = 5e-5;
+  EXPECT_EQ(eventsFromJson(events, finer, 1e-4).at(0).step, 120000);
+  Scenario coarser = shortPaper();
+  coarser.sim.step = 2e-4;
+  EXPECT_EQ(eventsFromJson(events, coarser, 1e-4).at(0).step, 30000);
+  EXPECT_EQ(eventsFromJson(events, shortPaper(), 1e-4).at(0).step, 60000);  // the same step
+  EXPECT_EQ(eventsFromJson(events, finer).at(0).step, 60000);  // no file step: its own grid
+  try {
+    eventsFromJson(nlohmann::json::parse(R"([{"step": 60001, "reset": true}])"), coarser, 1e-4);
+    ADD_FAILURE() << "accepted";
+  } catch (const ScenarioError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("events[0].step = 60001 counts steps of the file's sim.step = 0.0001 s: "
+                     "t = 6.0001 s"),
+              std::string::npos)
+        << m;
+    EXPECT_NE(m.find("sim.step = 0.0002 s"), std::string::npos) << m;
+  }
+}
+
 TEST(Events, ParsesTheIssuesExampleAndRoundsTimeToTheNearestStep) {
   const auto ev = parse(R"([{"t": 5.0, "set": {"impedance.kt": 45, "impedance.dt": 20}},
                             {"t": 6.00004, "set": {"wall.x": 0.21}},

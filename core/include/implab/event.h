@@ -59,8 +59,12 @@ struct Experiment {
 // Validates a JSON "events" array against the experiment's initial scenario (t → k with its
 // sim.step; times within [0, sim.duration]; keys known and changeable; values valid, each set
 // leaving a valid scenario). Throws ScenarioError naming "events[i].field", the value and what is
-// allowed. Returns the events sorted by step.
-std::vector<Event> eventsFromJson(const nlohmann::json& events, const Scenario& initial);
+// allowed. Returns the events sorted by step. A "step" index counts steps of indices_step, the
+// sim.step of the file the events come from (0: initial's own); when initial's sim.step differs
+// (the CLI's --step on a record), it becomes the same time on initial's grid, or is refused when
+// that time is not on it.
+std::vector<Event> eventsFromJson(const nlohmann::json& events, const Scenario& initial,
+                                  double indices_step = 0.0);
 nlohmann::ordered_json eventToJson(const Event& e);
 nlohmann::ordered_json eventsToJson(const std::vector<Event>& events);
 

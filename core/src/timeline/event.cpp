@@ -28,7 +28,8 @@ std::string tenDigits(double v) {
   throw ScenarioError(field, field + (phrase ? " " : ": ") + message);
 }
 
-long stepOf(const nlohmann::json& j, const std::string& where, const Scenario& sc, long last) {
+long stepOf(const nlohmann::json& j, const std::string& where, const Scenario& sc, long last,
+            double indices_step) {
   const bool has_t = j.contains("t"), has_step = j.contains("step");
   if (has_t == has_step)
     refuseEvent(where,
@@ -48,7 +49,21 @@ long stepOf(const nlohmann::json& j, const std::string& where, const Scenario& s
     const nlohmann::json& s = j["step"];
     if (!s.is_number_integer())
       refuseEvent(where + ".step", "= " + s.dump() + " is not a whole step index");
-    const auto v = s.get<long long>();
+    long long v = s.get<long long>();
+    if (v >= 0 && indices_step != sc.sim.step) {
+      // An index of the file's own step (a record replayed with another --step): the same time
+      // on the new grid, which it must fall on exactly.
+      const double at = double(v) * indices_step / sc.sim.step;
+      const double whole = std::round(at);
+      if (!(std::abs(at - whole) <= 1e-9 * std::max(1.0, whole)))
+        refuseEvent(
+            where + ".step",
+            "= " + s.dump() + " counts steps of the file's sim.step = " + tenDigits(indices_step) +
+                " s: t = " + tenDigits(double(v) * indices_step) +
+                " s, which is not a whole number of steps of sim.step = " + tenDigits(sc.sim.step) +
+                " s; choose a step that divides it");
+      v = static_cast<long long>(whole);
+    }
     if (v < 0 || v > last)
       refuseEvent(where + ".step", "= " + s.dump() + " is outside the run: allowed 0 to " +
                                        std::to_string(last) + " (sim.duration / sim.step)");
@@ -132,7 +147,9 @@ Scenario applySet(const Scenario& sc, const Event& e) {
   return out;
 }
 
-std::vector<Event> eventsFromJson(const nlohmann::json& events, const Scenario& initial) {
+std::vector<Event> eventsFromJson(const nlohmann::json& events, const Scenario& initial,
+                                  double indices_step) {
+  if (!(indices_step > 0.0)) indices_step = initial.sim.step;
   std::vector<Event> out;
   if (events.is_null()) return out;
   if (!events.is_array())
@@ -153,7 +170,7 @@ std::vector<Event> eventsFromJson(const nlohmann::json& events, const Scenario& 
                     "perturbation, reset");
     }
     if (kinds != 1) refuseEvent(where, "needs exactly one of \"set\", \"perturbation\", \"reset\"");
-    const long k = stepOf(j, where, initial, last);
+    const long k = stepOf(j, where, initial, last, indices_step);
     Event e;
     if (j.contains("set")) {
       const nlohmann::json& s = j["set"];
