@@ -6,6 +6,7 @@ qt_add_library(implab_ui STATIC
   chart_style.cpp chart_style.h
   energy_plot.cpp energy_plot.h
   export.cpp export.h
+  field_shortcuts.cpp field_shortcuts.h
   figure.cpp figure.h
   frame_renderer.cpp frame_renderer.h
   flow_layout.cpp flow_layout.h

@@ -34,6 +34,7 @@
 #include "arm_view.h"
 #include "energy_plot.h"
 #include "export.h"
+#include "field_shortcuts.h"
 #include "help_overlay.h"
 #include "implab/atomic_file.h"
 #include "implab/kept_runs.h"
@@ -246,6 +247,8 @@ void MainWindow::buildLayout() {
   history_ = new ScenarioHistory([this](const Scenario& sc) { return applyLive(sc); }, this);
   history_->watchPanel(params_);
   history_->watchDrags(view_);
+  // Undo, Export, ... from a field just typed in, not the field's own Ctrl+Z or Ctrl+E.
+  (new FieldShortcuts(this))->watch(params_);
   history_dock_ = new UndoHistoryDock(history_->stack(), this);
   // Below the parameters, whose panel scrolls: on the right it took its width from the scene.
   addDockWidget(Qt::LeftDockWidgetArea, history_dock_);

@@ -15,13 +15,6 @@ namespace {
 const QKeySequence kRedoKeys[] = {QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z),
                                   QKeySequence(Qt::CTRL | Qt::Key_Y)};
 
-bool isUndoKey(const QKeyEvent* e) {
-  const QKeySequence k(e->keyCombination());
-  if (k == QKeySequence(Qt::CTRL | Qt::Key_Z)) return true;
-  for (const QKeySequence& r : kRedoKeys)
-    if (k == r) return true;
-  return false;
-}
 }  // namespace
 
 ScenarioHistory::ScenarioHistory(ScenarioCommand::Apply apply, QObject* parent)
@@ -61,14 +54,6 @@ bool ScenarioHistory::eventFilter(QObject* watched, QEvent* event) {
       break;
     case QEvent::MouseButtonRelease:
       if (!qobject_cast<QLineEdit*>(watched)) endGesture();
-      break;
-    case QEvent::ShortcutOverride:
-      // Not overridden: the window's Undo / Redo shortcut fires instead of the field's own.
-      // (A spin box hands the event to its line edit directly, so both are watched.)
-      if (isUndoKey(static_cast<QKeyEvent*>(event))) {
-        event->ignore();
-        return true;
-      }
       break;
     default: break;
   }

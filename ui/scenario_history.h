@@ -33,8 +33,8 @@ class ScenarioHistory : public QObject {
   void record(const Scenario& before, const Scenario& after, const QString& label = {});
   void clear();
 
-  // Sliders and spin boxes inside `panel` open gestures, and their fields leave the undo keys to
-  // the window.
+  // Sliders and spin boxes inside `panel` open gestures (their fields leave Ctrl+Z to the window:
+  // FieldShortcuts).
   void watchPanel(QWidget* panel);
   // A mouse press on `view` opens a gesture, its release closes it.
   void watchDrags(QWidget* view);

@@ -8,16 +8,20 @@
 
 #include <QApplication>
 #include <QCheckBox>
+#include <QClipboard>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QFile>
 #include <QImage>
+#include <QKeyEvent>
+#include <QLineEdit>
 #include <QPushButton>
 #include <QSlider>
 #include <QSvgRenderer>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QThread>
+#include <QTimer>
 #include <cmath>
 #include <functional>
 
@@ -140,6 +144,52 @@ TEST(MainWindow, ExportWritesValidPngSvgAndTheCliCsv) {
   EXPECT_GT(gui.count('\n'), 1000);
   EXPECT_TRUE(gui == cli) << "GUI " << gui.size() << " bytes, CLI " << cli.size() << " bytes";
   EXPECT_TRUE(QFile::exists(dir.path() + "/run.json"));
+}
+
+// Right after typing a value the focus is in its field, whose line edit claims Ctrl+E (end of line
+// on X11) and Ctrl+Z: the window's Export and Undo still fire; the field keeps copy and paste.
+TEST(MainWindow, TheWindowsShortcutsWorkFromAFieldJustTypedIn) {
+  auto w = makeWindow(/*paused=*/true);
+  w->show();
+  w->activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(w.get()));
+  QLineEdit* field = w->parameters()->kt()->field()->findChild<QLineEdit*>();
+  ASSERT_NE(field, nullptr);
+  field->setFocus();
+  QString opened;
+  QTimer close;  // the Export dialog is modal: note it and close it
+  QObject::connect(&close, &QTimer::timeout, [&] {
+    if (QWidget* m = QApplication::activeModalWidget()) {
+      opened = m->windowTitle();
+      m->close();
+    }
+  });
+  close.start(5);
+  field->selectAll();
+  QTest::keyClick(field, Qt::Key_E, Qt::ControlModifier);
+  close.stop();
+  EXPECT_EQ(opened, "Export");
+  // What decides it: the field does not claim the window's keys in their ShortcutOverride (as
+  // X11's key bindings would have it claim Ctrl+E, and every platform's Ctrl+Z), and claims its
+  // own copy.
+  auto claims = [&](Qt::Key key, Qt::KeyboardModifiers mods) {
+    QKeyEvent ev(QEvent::ShortcutOverride, key, mods);
+    ev.ignore();
+    QApplication::sendEvent(field, &ev);
+    return ev.isAccepted();
+  };
+  EXPECT_FALSE(claims(Qt::Key_E, Qt::ControlModifier));
+  EXPECT_FALSE(claims(Qt::Key_Z, Qt::ControlModifier));
+  EXPECT_FALSE(claims(Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier));
+  EXPECT_TRUE(claims(Qt::Key_C, Qt::ControlModifier));
+  EXPECT_TRUE(claims(Qt::Key_A, Qt::ControlModifier));
+  // Ctrl+C is the field's: it copies the selected text, and opens nothing.
+  opened.clear();
+  field->setFocus();
+  field->selectAll();
+  QTest::keyClick(field, Qt::Key_C, Qt::ControlModifier);
+  EXPECT_EQ(QApplication::clipboard()->text(), field->text());
+  EXPECT_TRUE(opened.isEmpty());
 }
 
 TEST(MainWindow, ExportToAnUnwritableFolderFailsCleanly) {
