@@ -8,6 +8,7 @@
 #include <QSignalBlocker>
 #include <QSlider>
 #include <QToolTip>
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -15,6 +16,7 @@ namespace implab::ui {
 
 namespace {
 constexpr int kSteps = 1000;
+constexpr int kHeldDecimals = 12;
 
 // QDoubleSpinBox's validator drops the keystroke that takes the number out of range: typing 50000
 // into a field whose maximum is 10000 leaves 5000 in it, which Enter then applies. This field keeps
@@ -22,9 +24,30 @@ constexpr int kSteps = 1000;
 // box goes back to its value) and the row can say why.
 // It also takes numbers in exponent form (1e6, 2.5E-3), which the spin box's own validator drops
 // the 'e' of: typing 1e9 set 19.
+// And it shows the value in force, not a rounding of it: with the row's decimals when they hold
+// it (90.00), else in as many digits as it needs (0.004 in a field of two decimals read 0.00,
+// though the model ran with 0.004). The spin box itself keeps 12 decimals, so that setValue does
+// not round a value the row cannot show; the slider rounds its own values to the row's decimals.
 class RangeField : public QDoubleSpinBox {
  public:
-  using QDoubleSpinBox::QDoubleSpinBox;
+  explicit RangeField(QWidget* parent) : QDoubleSpinBox(parent) {
+    QDoubleSpinBox::setDecimals(kHeldDecimals);
+  }
+  void setShownDecimals(int d) {
+    shown_ = d;
+    lineEdit()->setText(textFromValue(value()));
+  }
+  int shownDecimals() const { return shown_; }
+  QString textFromValue(double v) const override {
+    QString fixed = locale().toString(v, 'f', shown_);
+    if (!isGroupSeparatorShown() && std::abs(v) >= 1000.0) fixed.remove(locale().groupSeparator());
+    bool ok = false;
+    const double back = locale().toDouble(fixed, &ok);
+    if (ok && std::abs(back - v) <= 1e-12 * std::max(1.0, std::abs(v))) return fixed;
+    QString exact = locale().toString(v, 'g', 12);
+    if (!isGroupSeparatorShown()) exact.remove(locale().groupSeparator());
+    return exact;
+  }
   QValidator::State validate(QString& input, int& pos) const override {
     const QValidator::State state = QDoubleSpinBox::validate(input, pos);
     if (state != QValidator::Invalid) return state;
@@ -43,6 +66,9 @@ class RangeField : public QDoubleSpinBox {
     const double v = locale().toDouble(text.trimmed(), &ok);
     return ok ? v : QDoubleSpinBox::valueFromText(text);
   }
+
+ private:
+  int shown_ = 2;
 };
 }  // namespace
 
@@ -70,7 +96,9 @@ LabeledSlider::LabeledSlider(const QString& name, const QString& unit, double mi
   row->addWidget(unit_);
   reconfigure(name, unit, min, max, log_scale, decimals);
   connect(slider_, &QSlider::valueChanged, this, [this](int pos) {
-    const double v = fromSlider(pos);
+    // A slider's value in the row's decimals, as the field shows it.
+    const double scale = std::pow(10.0, static_cast<RangeField*>(field_)->shownDecimals());
+    const double v = std::round(fromSlider(pos) * scale) / scale;
     const QSignalBlocker block(field_);
     field_->setValue(v);
     emit valueChanged(field_->value());
@@ -111,7 +139,7 @@ void LabeledSlider::reconfigure(const QString& name, const QString& unit, double
   min_ = min;
   max_ = max;
   log_ = log_scale && min > 0.0;
-  field_->setDecimals(decimals);
+  static_cast<RangeField*>(field_)->setShownDecimals(decimals);
   field_->setSingleStep(log_ ? std::pow(10.0, std::floor(std::log10(std::max(min, 1e-12)))) * 1.0
                              : (max - min) / 100.0);
   setAcceptedRange(min, max);

@@ -12,6 +12,7 @@
 #include <QSlider>
 #include <QTest>
 #include <QToolTip>
+#include <cmath>
 
 namespace implab::ui {
 namespace {
@@ -117,6 +118,34 @@ TEST(LabeledSlider, ATypedNumberInsideTheRangeAppliesWithoutRefusal) {
   const Typed good = typeInto(row, "4000");
   EXPECT_TRUE(good.refused.isEmpty());
   EXPECT_EQ(good.value, 4000.0);
+}
+
+// The field shows the value in force: in the row's decimals when they hold it, else whole. A Kt of
+// 0.004 N/m in a field of two decimals read "0.00" while the model ran with 0.004.
+TEST(LabeledSlider, TheFieldShowsTheValueInForceNotARoundingOfIt) {
+  LabeledSlider row("Kt", "N/m", 1.0, 1e4, /*log_scale=*/true, 2);
+  row.setAcceptedRange(0.0, 1e7);
+  row.show();
+  QLineEdit* edit = row.field()->findChild<QLineEdit*>();
+  row.setValue(90.0);
+  EXPECT_EQ(edit->text(), "90.00");
+  row.setValue(0.004);  // from code: a scenario file, an undo
+  EXPECT_EQ(row.value(), 0.004);
+  EXPECT_EQ(edit->text(), "0.004");
+  const Typed t = typeInto(row, "0.0004");
+  EXPECT_EQ(t.value, 0.0004);
+  EXPECT_EQ(edit->text(), "0.0004");
+  row.setValue(12.345678);
+  EXPECT_EQ(edit->text(), "12.345678");
+  row.setValue(20000.0);
+  EXPECT_EQ(edit->text(), "20000.00");
+  // The slider's values are the row's decimals, as before: two here.
+  QSignalSpy changed(&row, &LabeledSlider::valueChanged);
+  row.slider()->setValue(437);
+  ASSERT_EQ(changed.size(), 1);
+  const double v = changed.front().at(0).toDouble();
+  EXPECT_EQ(v, std::round(v * 100.0) / 100.0) << v;
+  EXPECT_EQ(edit->text(), QString::number(v, 'f', 2));
 }
 
 }  // namespace
