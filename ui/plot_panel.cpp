@@ -48,6 +48,9 @@ PlotPanel::PlotPanel(const Options& opts, QWidget* parent) : QWidget(parent), op
   yr_ = makeSeries("Yr", kModified);
   fx_ = makeSeries("fx", kForceX, Qt::SolidLine, 2.0);
   fy_ = makeSeries("fy", kForceY);
+  // |f|, which the dashed estimate predicts: on a tilted wall fx and fy are its components, and
+  // neither reaches the estimate. Under fx, which it equals on the paper's wall.
+  fmag_ = makeSeries("|f|", QColor("#7f8c8d"), Qt::SolidLine, 1.2);
   fpred_ = makeSeries("predicted", kPredicted, Qt::DashLine);
   fpred_->setName(QString::fromUtf8("Kt·Ke/(Kt+Ke)·δref"));
   gfx_ = makeSeries("ghost fx", kGhost, Qt::DashLine, 1.6);
@@ -73,7 +76,7 @@ PlotPanel::PlotPanel(const Options& opts, QWidget* parent) : QWidget(parent), op
   if (opts_.force) {
     cursor_lines_.append(cursorLine());
     addChart(tr("Contact force (arm on wall)") + s, tr("f [N]"),
-             {fx_, fy_, fpred_, gfx_, pfx_, pfy_, cursor_lines_.back()});
+             {fmag_, fx_, fy_, fpred_, gfx_, pfx_, pfy_, cursor_lines_.back()});
     chart_kind_.append(2);
   }
   for (QChart* c : charts_)
@@ -125,6 +128,7 @@ void PlotPanel::append(const std::vector<RunnerSample>& samples) {
             float(s.f(1)),
             float(r.has_ghost ? r.ghost.f(0) : 0.0),
             float(r.has_ghost ? r.ghost.f(1) : 0.0),
+            float(s.f.norm()),
             float(k_series * std::max(0.0, delta_ref)),
             r.has_ghost};
     buffers_.push(p);
@@ -142,14 +146,15 @@ void PlotPanel::setCursor(const std::optional<Snapshot>& at) {
   if (!window_bar_) return;
   if (!at) return window_bar_->showCursor({});
   window_bar_->showCursor(tr("at t = %1 s:  X = %2 m, Y = %3 m, fx = %4 N, fy = %5 N, "
-                             "e = (%6, %7) mm")
+                             "|f| = %8 N, e = (%6, %7) mm")
                               .arg(at->t, 0, 'f', 4)
                               .arg(at->x(0), 0, 'f', 5)
                               .arg(at->x(1), 0, 'f', 5)
                               .arg(at->f(0), 0, 'f', 3)
                               .arg(at->f(1), 0, 'f', 3)
                               .arg(1e3 * at->e(0), 0, 'f', 3)
-                              .arg(1e3 * at->e(1), 0, 'f', 3));
+                              .arg(1e3 * at->e(1), 0, 'f', 3)
+                              .arg(at->f.norm(), 0, 'f', 3));
 }
 
 QString PlotPanel::cursorText() const {
@@ -293,12 +298,15 @@ void PlotPanel::fill(const std::deque<Point>& pts, double t0, double t1, int onl
   struct Track {
     QLineSeries* series;
     float Point::*field;
+    int kind;  // the chart: 0 X, 1 Y, 2 force
     QList<QPointF> out;
     double ymin = 1e300, ymax = -1e300;
   };
-  Track tracks[] = {{x_, &Point::x, {}},   {xd_, &Point::xd, {}}, {xr_, &Point::xr, {}},
-                    {y_, &Point::y, {}},   {yd_, &Point::yd, {}}, {yr_, &Point::yr, {}},
-                    {fx_, &Point::fx, {}}, {fy_, &Point::fy, {}}, {gfx_, &Point::gfx, {}}};
+  Track tracks[] = {{x_, &Point::x, 0, {}},     {xd_, &Point::xd, 0, {}},
+                    {xr_, &Point::xr, 0, {}},   {y_, &Point::y, 1, {}},
+                    {yd_, &Point::yd, 1, {}},   {yr_, &Point::yr, 1, {}},
+                    {fx_, &Point::fx, 2, {}},   {fy_, &Point::fy, 2, {}},
+                    {gfx_, &Point::gfx, 2, {}}, {fmag_, &Point::fmag, 2, {}}};
   QList<QPointF> pred;
   bool any_ghost = false;
   forEachBucket(first, pts.end(), t0, (t1 - t0) / kPlotBuckets, pointTime,
@@ -311,8 +319,8 @@ void PlotPanel::fill(const std::deque<Point>& pts, double t0, double t1, int onl
                   any_ghost = any_ghost || (ghost_shown_ && begin->ghost);
                   return true;
                 });
-  for (int i = 0; i < 9; ++i)
-    if (kind_only < 0 || kind_only == i / 3) tracks[i].series->replace(tracks[i].out);
+  for (Track& tr : tracks)
+    if (kind_only < 0 || kind_only == tr.kind) tr.series->replace(tr.out);
   if (kind_only < 0 || kind_only == 2) {
     if (!any_ghost) gfx_->clear();
     gfx_->setVisible(any_ghost);
@@ -321,12 +329,12 @@ void PlotPanel::fill(const std::deque<Point>& pts, double t0, double t1, int onl
   }
 
   // Axes: time window; Y from what is shown, with a margin and a minimum span.
-  auto range = [&](std::initializer_list<int> which, double min_span) {
+  auto range = [&](int kind, double min_span) {
     double lo = 1e300, hi = -1e300;
-    for (int i : which) {
-      if (tracks[i].series == gfx_ && !any_ghost) continue;
-      lo = std::min(lo, tracks[i].ymin);
-      hi = std::max(hi, tracks[i].ymax);
+    for (const Track& tr : tracks) {
+      if (tr.kind != kind || (tr.series == gfx_ && !any_ghost)) continue;
+      lo = std::min(lo, tr.ymin);
+      hi = std::max(hi, tr.ymax);
     }
     if (lo > hi) lo = hi = 0;
     const double span = std::max(hi - lo, min_span);
@@ -336,9 +344,7 @@ void PlotPanel::fill(const std::deque<Point>& pts, double t0, double t1, int onl
   for (int c = 0; c < charts_.size(); ++c) {
     const int kind = chart_kind_[c];
     if (kind_only >= 0 && kind != kind_only) continue;
-    auto y = kind == 0   ? range({0, 1, 2}, 0.01)
-             : kind == 1 ? range({3, 4, 5}, 0.01)
-                         : range({6, 7, 8}, 1.0);
+    auto y = range(kind, kind == 2 ? 1.0 : 0.01);
     if (kind == 2)
       for (const QPointF& q : pred) y.second = std::max(y.second, q.y() * 1.05);
     setNiceRange(axisOf(charts_[c], Qt::Horizontal), t0, t1);
@@ -540,7 +546,7 @@ void PlotPanel::raiseLiveSeries() {
     switch (chart_kind_[c]) {
       case 0: live = {x_, xd_, xr_}; break;
       case 1: live = {y_, yd_, yr_}; break;
-      default: live = {fx_, fy_, fpred_, gfx_}; break;
+      default: live = {fmag_, fx_, fy_, fpred_, gfx_}; break;
     }
     if (c < cursor_lines_.size()) live.append(cursor_lines_[c]);
     for (QLineSeries* s : live) {

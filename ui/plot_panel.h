@@ -106,6 +106,7 @@ class PlotPanel : public QWidget {
   struct Point {
     double t;
     float x, y, xd, yd, xr, yr, fx, fy, gfx, gfy;
+    float fmag;    // |f| [N]: what the series-spring estimate and the metrics measure
     float f_pred;  // Kt·Ke/(Kt+Ke)·δref with the values in force when it was recorded [N]
     bool ghost;
   };
@@ -142,7 +143,7 @@ class PlotPanel : public QWidget {
   QList<QChart*> charts_;
   QList<int> chart_kind_;  // 0 = X, 1 = Y, 2 = force, per chart
   int next_chart_ = 0;
-  QLineSeries *x_, *xd_, *xr_, *y_, *yd_, *yr_, *fx_, *fy_, *fpred_, *gfx_;
+  QLineSeries *x_, *xd_, *xr_, *y_, *yd_, *yr_, *fx_, *fy_, *fmag_, *fpred_, *gfx_;
   TimeWindowBar* window_bar_ = nullptr;  // null without controls
   std::vector<Kept> kept_;
   QWidget* kept_bar_ = nullptr;  // the kept runs' check boxes

@@ -84,6 +84,28 @@ TEST(PlotPanel, TheGhostsCurveGoesWithTheGhost) {
   EXPECT_FALSE(ghost->points().isEmpty());
 }
 
+// The force chart draws |f| too, which the dashed series-spring estimate predicts: on a tilted
+// wall fx and fy are its components, and neither of them reaches the estimate.
+TEST(PlotPanel, TheForceChartDrawsTheMagnitudeTheEstimatePredicts) {
+  PlotPanel plots;
+  plots.setScenario(builtinScenario("paper"));
+  std::vector<RunnerSample> run;
+  for (int i = 0; i <= 100; ++i) {
+    RunnerSample r = heldInside(i * 0.01);
+    r.main.f = Eigen::Vector2d(3.0, -4.0);  // |f| = 5 N
+    run.push_back(r);
+  }
+  plots.append(run);
+  plots.refresh();
+  QLineSeries* magnitude = nullptr;
+  for (QChartView* v : plots.views())
+    for (QAbstractSeries* s : v->chart()->series())
+      if (s->name() == QStringLiteral("|f|")) magnitude = static_cast<QLineSeries*>(s);
+  ASSERT_NE(magnitude, nullptr);
+  ASSERT_FALSE(magnitude->points().isEmpty());
+  for (const QPointF& p : magnitude->points()) EXPECT_NEAR(p.y(), 5.0, 1e-6) << "t = " << p.x();
+}
+
 // The three stacked charts share one time axis: their plot areas start and end at the same x,
 // though their y labels differ in width ("0.22", "-0.150", "150").
 TEST(PlotPanel, TheStackedChartsTimeAxesLineUp) {
