@@ -354,7 +354,7 @@ void ArmView::drawLegend(QPainter& p) {
   row(0, pal_.desired, tr("desired Pd"), 0);
   row(1, pal_.modified, tr("modified Pr = Pd − e"), 1);
   row(2, pal_.effector, tr("end effector X"), 2);
-  row(3, pal_.force, tr("force of the arm on the wall"), 3);
+  row(3, pal_.force, tr("force of the end effector"), 3);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -75,7 +75,8 @@ PlotPanel::PlotPanel(const Options& opts, QWidget* parent) : QWidget(parent), op
   }
   if (opts_.force) {
     cursor_lines_.append(cursorLine());
-    addChart(tr("Contact force (arm on wall)") + s, tr("f [N]"),
+    // The sensed force: the wall's, and the Ctrl+drag spring's while it pulls.
+    addChart(tr("End-effector force (on its surroundings)") + s, tr("f [N]"),
              {fmag_, fx_, fy_, fpred_, gfx_, pfx_, pfy_, cursor_lines_.back()});
     chart_kind_.append(2);
   }

@@ -54,7 +54,7 @@ ReferenceMappingDialog::ReferenceMappingDialog(const QString& file, const QStrin
   auto* root = new QVBoxLayout(this);
   auto* intro = new QLabel(tr("<b>%1</b>: its header does not name the columns t (or time), x, y, "
                               "fx, fy. Choose which column holds what; x, y are the end "
-                              "effector's position, fx, fy the force of the arm on the wall.")
+                              "effector's position, fx, fy the force of the end effector.")
                                .arg(file.toHtmlEscaped()),
                            this);
   intro->setWordWrap(true);
