@@ -22,7 +22,7 @@ namespace {
 constexpr const char* kSweepDoc =
     R"doc(Runs a sweep of a scenario, as `impedance-lab-cli sweep`, and returns its rows as columns.
 
-sweep(sc, grid, random=None, seed=0, jobs=None, begin=0, end=None) -> dict
+sweep(sc, grid, random=None, seed=None, jobs=None, begin=0, end=None) -> dict
 
 sc      the base scenario: a Scenario, a built-in name, a JSON file path or a dict
 grid    {key: spec}: each swept parameter key (any numeric key of parameters(), or any key with
@@ -33,7 +33,7 @@ grid    {key: spec}: each swept parameter key (any numeric key of parameters(), 
         Several keys make the product; the last one varies fastest (dict order).
 random  N: N points drawn from the grids' ranges (log-uniform for log grids) instead of the
         product, with the CLI's generator, so the same points on every platform
-seed    the seed of those draws (--seed)
+seed    the seed of those draws (--seed; only with random, default 0)
 jobs    worker threads (--jobs); None: every core. The result does not depend on it.
 begin, end
         only the runs with index in [begin, end) (end None: to the last), e.g. one chunk of a
@@ -59,7 +59,7 @@ The runs go without the GIL; Ctrl+C stops them.
 
 constexpr const char* kSweepSizeDoc = R"doc(Checks a sweep's spec and returns its number of runs.
 
-sweep_size(sc, grid, random=None, seed=0) -> int
+sweep_size(sc, grid, random=None, seed=None) -> int
 
 The arguments as sweep()'s. A bad spec raises ScenarioError (a ValueError) with the CLI's
 message. Nothing runs.)doc";
@@ -112,6 +112,12 @@ SweepSpec sweepSpec(py::handle sc, py::handle grid, py::handle random, py::handl
     if (!PyIndex_Check(random.ptr())) throw py::type_error("random must be a whole number");
     spec.random = py::cast<long>(py::reinterpret_steal<py::object>(PyNumber_Index(random.ptr())));
   }
+  if (seed.is_none()) {  // 0, as the CLI's default
+    validateSweep(spec);
+    return spec;
+  }
+  // As the CLI's --seed without --random.
+  if (random.is_none()) throw ScenarioError("seed", "seed is only for random=N");
   if (!PyIndex_Check(seed.ptr())) throw py::type_error("seed must be a whole number");
   const py::object s = py::reinterpret_steal<py::object>(PyNumber_Index(seed.ptr()));
   const unsigned long long value = PyLong_AsUnsignedLongLong(s.ptr());
@@ -183,14 +189,14 @@ py::dict runSweepToDict(py::handle sc, py::handle grid, py::handle random, py::h
 
 void bindSweep(py::module_& m) {
   m.def("sweep", &runSweepToDict, py::arg("sc"), py::arg("grid"), py::arg("random") = py::none(),
-        py::arg("seed") = 0, py::arg("jobs") = py::none(), py::kw_only(), py::arg("begin") = 0,
+        py::arg("seed") = py::none(), py::arg("jobs") = py::none(), py::kw_only(), py::arg("begin") = 0,
         py::arg("end") = py::none(), kSweepDoc);
   m.def(
       "sweep_size",
       [](py::handle sc, py::handle grid, py::handle random, py::handle seed) {
         return sweepRunCount(sweepSpec(sc, grid, random, seed));
       },
-      py::arg("sc"), py::arg("grid"), py::arg("random") = py::none(), py::arg("seed") = 0,
+      py::arg("sc"), py::arg("grid"), py::arg("random") = py::none(), py::arg("seed") = py::none(),
       kSweepSizeDoc);
 }
 

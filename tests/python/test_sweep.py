@@ -135,7 +135,12 @@ def test_bad_arguments_raise():
     with pytest.raises(ValueError):
         il.sweep("paper", {"wall.ke": "1:2:2"}, random=0)
     with pytest.raises(ValueError):
-        il.sweep("paper", {"wall.ke": "1:2:2"}, seed=-1)
+        il.sweep("paper", {"wall.ke": "1:2:2"}, random=3, seed=-1)
+    # As the CLI's --seed without --random: a seed that would change nothing is refused.
+    with pytest.raises(il.ScenarioError, match=r"seed is only for random=N"):
+        il.sweep("paper", {"wall.ke": "1:2:2"}, seed=5)
+    with pytest.raises(il.ScenarioError, match=r"seed is only for random=N"):
+        il.sweep_size("paper", {"wall.ke": "1:2:2"}, seed=0)
     with pytest.raises(ValueError):
         il.sweep("paper", {"wall.ke": "1:2:2"}, jobs=0)
     with pytest.raises(il.ScenarioError, match=r"jobs = 1\.5 must be a whole number"):

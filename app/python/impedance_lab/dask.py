@@ -77,7 +77,7 @@ def chunk_bounds(begin, end, chunk_runs):
     return [(b, min(b + chunk_runs, end)) for b in range(begin, end, chunk_runs)]
 
 
-def sweep(client, sc, grid, random=None, seed=0, chunk_runs=None, retries=3):
+def sweep(client, sc, grid, random=None, seed=None, chunk_runs=None, retries=3):
     """Runs impedance_lab.sweep(sc, grid, random, seed) on a Dask cluster; returns the same dict.
 
     client      a distributed.Client (Client("tcp://scheduler:8786"), or a LocalCluster's)
