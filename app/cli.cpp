@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -590,8 +591,22 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   measure->add_option("--f0", ma.opts.f0, "Chirp start frequency [Hz]")->capture_default_str();
   measure->add_option("--f1", ma.opts.f1, "Chirp end frequency [Hz]")->capture_default_str();
-  measure->add_option("--tail", ma.opts.tail,
-                      "Record after the sweep or step [s]; default 8 decay times 2Mt/Dt");
+  // Without --tail the record's tail is automatic (a negative tail inside); a negative --tail
+  // given is refused, not taken as that.
+  measure
+      ->add_option("--tail", ma.opts.tail,
+                   "Record after the sweep or step [s], 0 to 600; default 8 decay times 2Mt/Dt")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            if (end == text.c_str() || *end != '\0') return {};  // not a number: CLI11 says so
+            if (v >= 0.0 && v <= 600.0) return {};
+            return text +
+                   " s is out of range: allowed 0 to 600 s (leave it out for 8 decay times "
+                   "2Mt/Dt)";
+          },
+          "0..600"));
   measure->add_option("--points", ma.opts.points, "Frequencies in the Bode data")
       ->capture_default_str();
   measure->add_option("--out", ma.out, "Bode data FILE.csv (the fit and probe to FILE.json)")

@@ -824,6 +824,12 @@ TEST_F(Cli, MeasureBadOptionIsBadInputAndWritesNothing) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("amplitude = -2"), std::string::npos) << r.err;
   EXPECT_TRUE(nothingWritten());
+  // A negative tail given is refused, not taken as the automatic tail its absence means.
+  const Result tail = run("measure --tail -100 --out " + path("bode.csv"));
+  EXPECT_EQ(tail.code, 2);
+  EXPECT_NE(tail.err.find("--tail: -100 s is out of range: allowed 0 to 600 s"), std::string::npos)
+      << tail.err;
+  EXPECT_TRUE(nothingWritten());
 }
 
 TEST_F(Cli, HelpExitsZero) {
