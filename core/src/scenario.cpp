@@ -160,7 +160,10 @@ std::string shownValue(const nlohmann::json& v) {
   }
   if (v.is_array()) {
     std::string out = "[";
-    for (size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + shownValue(v[i]);
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (i) out += ", ";
+      out += shownValue(v[i]);
+    }
     return out + "]";
   }
   // Replace, not throw, on invalid UTF-8: the value may be any bytes a user typed (found by

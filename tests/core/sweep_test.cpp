@@ -9,6 +9,8 @@
 #include <atomic>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <set>
 #include <string>
 
@@ -50,6 +52,31 @@ TEST(SweepSpec, ParsesTheThreeForms) {
   EXPECT_EQ(nums.value(0).get<double>(), 100.0);
   EXPECT_EQ(nums.value(1).get<double>(), 2500.0);
   EXPECT_EQ(nums.value(2).get<double>(), 7.0);
+}
+
+// Grid points as a user types them: the decades of a log grid and the tenths of a linear one
+// exactly (10, not 9.999999999999998; 0.1, not 0.09999999999999998; 0, not 5.6e-17), and every
+// point within 1e-14 of its closed form, to at most 15 significant digits.
+TEST(SweepSpec, GridPointsAreTheRoundValuesTyped) {
+  auto values = [](const char* spec) {
+    const SweepAxis a = parseGridSpec(spec);
+    std::vector<double> out;
+    for (long i = 0; i < a.size(); ++i) out.push_back(a.value(i).get<double>());
+    return out;
+  };
+  EXPECT_EQ(values("impedance.kt=log:1:1000:4"), (std::vector<double>{1, 10, 100, 1000}));
+  EXPECT_EQ(values("wall.ke=log:100:100000:4"), (std::vector<double>{100, 1000, 10000, 100000}));
+  EXPECT_EQ(values("wall.x=-0.3:0.3:7"),
+            (std::vector<double>{-0.3, -0.2, -0.1, 0.0, 0.1, 0.2, 0.3}));
+  EXPECT_EQ(values("wall.x=-1:0.2:7"), (std::vector<double>{-1, -0.8, -0.6, -0.4, -0.2, 0, 0.2}));
+  const std::vector<double> kt = values("impedance.kt=log:10:1000:50");
+  for (size_t i = 0; i < kt.size(); ++i) {
+    const double exact = 10.0 * std::pow(100.0, double(i) / 49.0);
+    EXPECT_NEAR(kt[i], exact, 1e-14 * exact) << i;
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.15g", kt[i]);
+    EXPECT_EQ(std::strtod(buf, nullptr), kt[i]) << "more than 15 significant digits: " << i;
+  }
 }
 
 TEST(SweepSpec, EveryBadSpecNamesThePart) {

@@ -1,4 +1,5 @@
 // The sweep's specification: --grid specs, the run index → point mapping, the portable PRNG.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -63,13 +64,30 @@ long SweepAxis::size() const {
   return kind == AxisKind::kList ? static_cast<long>(values.size()) : count;
 }
 
+// A grid point as a user would type it: to 15 significant digits, so that the round values of a
+// grid come out as typed (log:1:1000:4 gives 10 and 100, not 9.999999999999998 and
+// 99.99999999999997; -0.3:0.3:7 gives 0.1, not 0.09999999999999998), and a point that is zero
+// but for rounding (below 1e-12 of the range's ends) is 0. A row's value then reproduces its run
+// when typed into --set. Decimal text both ways, so the same on every platform.
+namespace {
+double typedGridPoint(double v, double scale) {
+  if (std::abs(v) < 1e-12 * scale) return 0.0;
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 15);
+  double out = v;
+  std::from_chars(buf, r.ptr, out);
+  return out;
+}
+}  // namespace
+
 nlohmann::json SweepAxis::value(long i) const {
   if (kind == AxisKind::kList) return values.at(static_cast<size_t>(i));
   if (count == 1 || i == 0) return start;
   if (i == count - 1) return stop;  // the end exact, not start + (stop − start)·1
   const double f = static_cast<double>(i) / static_cast<double>(count - 1);
-  if (kind == AxisKind::kLinear) return start + (stop - start) * f;
-  return start * std::pow(stop / start, f);
+  const double scale = std::max(std::abs(start), std::abs(stop));
+  if (kind == AxisKind::kLinear) return typedGridPoint(start + (stop - start) * f, scale);
+  return typedGridPoint(start * std::pow(stop / start, f), scale);
 }
 
 nlohmann::json SweepAxis::draw(double u) const {
