@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -495,6 +496,27 @@ bool outputsApart(const std::vector<NamedFile>& inputs, const std::vector<NamedF
   return true;
 }
 
+CLI::Validator wholeNumberIn(long lo, long hi, const std::string& range_text) {
+  return CLI::Validator(
+      [lo, hi, range_text](std::string& text) -> std::string {
+        long v = 0;
+        const char* end = text.data() + text.size();
+        const auto r = std::from_chars(text.data(), end, v);
+        if (r.ec == std::errc() && r.ptr == end && v >= lo && v <= hi) return {};
+        const bool digits = r.ec != std::errc::invalid_argument && r.ptr == end;
+        // 1e10 is whole too: out of range, or to be written in digits.
+        char* stop = nullptr;
+        const double d = std::strtod(text.c_str(), &stop);
+        const bool whole = digits || (stop != text.c_str() && *stop == '\0' && std::isfinite(d) &&
+                                      d == std::floor(d));
+        if (whole && !digits && d >= double(lo) && d <= double(hi))
+          return text + " must be written in digits: allowed " + range_text;
+        return text + (whole ? " is out of range" : " is not a whole number") + ": allowed " +
+               range_text;
+      },
+      "");
+}
+
 bool outputPlacesWritable(std::initializer_list<std::string> paths) {
   try {
     for (const std::string& p : paths)
@@ -559,6 +581,9 @@ int main(int argc, char** argv) {
       "--video", ra.video,
       "Render the run to FILE.mp4 (H.264), FILE.webm (VP9) or FILE.gif, with ffmpeg");
   run->add_option("--fps", ra.fps, "Video frame rate [frames/s]; must divide the step rate")
+      ->check(wholeNumberIn(
+          kMinVideoFps, kMaxVideoFps,
+          std::to_string(kMinVideoFps) + " to " + std::to_string(kMaxVideoFps) + " frames/s"))
       ->capture_default_str()
       ->needs(video);
   run->add_option("--size", ra.size, "Video frame size WIDTHxHEIGHT [px]")
@@ -608,6 +633,7 @@ int main(int argc, char** argv) {
           },
           "0..600"));
   measure->add_option("--points", ma.opts.points, "Frequencies in the Bode data")
+      ->check(wholeNumberIn(2, 10000, "2 to 10000"))
       ->capture_default_str();
   measure->add_option("--out", ma.out, "Bode data FILE.csv (the fit and probe to FILE.json)")
       ->required();

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <initializer_list>
 #include <optional>
 #include <string>
@@ -38,6 +39,10 @@ bool outputPlacesWritable(std::initializer_list<std::string> paths);
 // Whether no output is an input or another output (refuseSameFiles: however each is spelt):
 // false after printing why. Checked before anything is opened; exit 2.
 bool outputsApart(const std::vector<NamedFile>& inputs, const std::vector<NamedFile>& outputs);
+// The check of an option that takes a whole number from lo to hi: "--random 1.5" is refused as
+// "--random: 1.5 is not a whole number: allowed 1 to 2^40" (range_text), where CLI11 alone said
+// only "Could not convert". A number in range passes on to the option's own conversion.
+CLI::Validator wholeNumberIn(long lo, long hi, const std::string& range_text);
 // The file a --scenario argument names, or "" for a built-in name.
 std::string scenarioFileOf(const std::string& name_or_path);
 

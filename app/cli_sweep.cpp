@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <thread>
 
@@ -72,8 +73,6 @@ SweepSpec buildSpec(const SweepArgs& a) {
     }
   }
   if (!a.shard.empty()) parseShard(a.shard, &spec.shard_k, &spec.shard_n);
-  if (a.jobs && *a.jobs < 1)
-    throw ScenarioError("jobs", "--jobs = " + std::to_string(*a.jobs) + " must be at least 1");
   if (a.out.empty()) throw ScenarioError("out", "--out FILE.csv or --out - is required");
   validateSweep(spec);
   checkPlot(a, spec);
@@ -139,9 +138,11 @@ CLI::App* addSweepCommand(CLI::App& app, SweepArgs* a) {
                 "several make the product, the last varying fastest")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  c->add_option("--random", a->random, "N random points drawn from the grids' ranges instead");
+  c->add_option("--random", a->random, "N random points drawn from the grids' ranges instead")
+      ->check(wholeNumberIn(1, 1L << 40, "1 to 2^40"));
   c->add_option("--seed", a->seed, "Seed of --random (a whole number; default 0)");
-  c->add_option("--jobs", a->jobs, "Worker threads (default: the hardware threads)");
+  c->add_option("--jobs", a->jobs, "Worker threads (default: the hardware threads)")
+      ->check(wholeNumberIn(1, std::numeric_limits<int>::max(), "1 or more"));
   c->add_option("--shard", a->shard, "K/N: run only the rows with run % N == K - 1");
   c->add_flag("--quiet,-q", a->quiet, "No progress and no summary (errors are still printed)");
   c->add_option("--out", a->out, "Output FILE.csv (its record beside it as FILE.json) or -");

@@ -819,6 +819,25 @@ TEST_F(Cli, ARecordReplayedAtAnotherStepKeepsItsEventsTimes) {
   EXPECT_FALSE(fs::exists(path("c.csv")));
 }
 
+// An option of whole numbers refuses a fraction or a number out of its range naming the range,
+// where CLI11 alone said "Could not convert: --random = 1.5".
+TEST_F(Cli, WholeNumberOptionsNameTheirRange) {
+  const std::pair<std::string, std::string> cases[] = {
+      {"sweep --grid wall.ke=1:2:3 --random 1.5",
+       "--random: 1.5 is not a whole number: allowed 1 to 2^40"},
+      {"sweep --grid wall.ke=1:2:3 --random 1e3", "--random: 1e3 must be written in digits"},
+      {"sweep --grid wall.ke=1:2:3 --jobs 2.5",
+       "--jobs: 2.5 is not a whole number: allowed 1 or more"},
+      {"measure --points 1", "--points: 1 is out of range: allowed 2 to 10000"},
+  };
+  for (const auto& [args, message] : cases) {
+    const Result r = run(args + " --out " + path("o.csv"));
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+    EXPECT_TRUE(nothingWritten()) << args;
+  }
+}
+
 TEST_F(Cli, MeasureBadOptionIsBadInputAndWritesNothing) {
   const Result r = run("measure --amplitude -2 --out " + path("bode.csv"));
   EXPECT_EQ(r.code, 2);
@@ -1018,8 +1037,8 @@ TEST_F(Cli, SweepBadSpecsAreExitTwoAndWriteNothing) {
       {"--grid wall.ke=1:2:3 --shard 4/3", "--shard = '4/3' must be K/N"},
       {"--grid wall.ke=1:2:3 --shard x", "--shard = 'x'"},
       {"--grid wall.ke=1:2:3 --seed 4", "--seed is only for --random"},
-      {"--grid wall.ke=1:2:3 --random 0", "--random = 0 must be at least 1"},
-      {"--grid wall.ke=1:2:3 --jobs 0", "--jobs = 0 must be at least 1"},
+      {"--grid wall.ke=1:2:3 --random 0", "--random: 0 is out of range: allowed 1 to 2^40"},
+      {"--grid wall.ke=1:2:3 --jobs 0", "--jobs: 0 is out of range: allowed 1 or more"},
       {"--set wall.ke=-1 --grid impedance.kt=1:2:3", "wall.ke = -1 is out of range"},
       {"-q", "at least one --grid"},
   };
