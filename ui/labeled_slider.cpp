@@ -79,6 +79,7 @@ LabeledSlider::LabeledSlider(const QString& name, const QString& unit, double mi
       slider_(new QSlider(Qt::Horizontal, this)),
       field_(new RangeField(this)),
       unit_(new QLabel(unit, this)),
+      note_(new QLabel(this)),
       min_(min),
       max_(max),
       log_(log_scale) {
@@ -94,6 +95,9 @@ LabeledSlider::LabeledSlider(const QString& name, const QString& unit, double mi
   row->addWidget(slider_, 1);
   row->addWidget(field_);
   row->addWidget(unit_);
+  note_->setStyleSheet(QStringLiteral("color: #b9770e;"));  // amber: there is more than the field
+  note_->hide();
+  row->addWidget(note_);
   reconfigure(name, unit, min, max, log_scale, decimals);
   connect(slider_, &QSlider::valueChanged, this, [this](int pos) {
     // A slider's value in the row's decimals, as the field shows it.
@@ -160,6 +164,14 @@ void LabeledSlider::setAcceptedRange(double lo, double hi) {
 void LabeledSlider::setExtraWidget(QWidget* w) {
   static_cast<QHBoxLayout*>(layout())->addWidget(w);
 }
+
+void LabeledSlider::setNote(const QString& note, const QString& tooltip) {
+  note_->setText(note);
+  note_->setToolTip(tooltip);
+  note_->setVisible(!note.isEmpty());
+}
+
+QString LabeledSlider::note() const { return note_->text(); }
 
 double LabeledSlider::value() const { return field_->value(); }
 

@@ -28,6 +28,10 @@ class LabeledSlider : public QWidget {
   QSlider* slider() const { return slider_; }
   QDoubleSpinBox* field() const { return field_; }
   void setExtraWidget(QWidget* w);  // e.g. a 'critical' button after the unit
+  // A short note after the unit, with its tooltip (a per-axis value the field does not show:
+  // "y 30"); empty: none.
+  void setNote(const QString& note, const QString& tooltip = {});
+  QString note() const;
 
  signals:
   void valueChanged(double value);
@@ -44,6 +48,7 @@ class LabeledSlider : public QWidget {
   QSlider* slider_;
   QDoubleSpinBox* field_;
   QLabel* unit_;
+  QLabel* note_;
   double min_, max_;  // the slider's span; the field's own range is what it accepts
   bool log_;
   QString pending_refusal_;  // an out-of-range number typed and not yet committed

@@ -193,9 +193,30 @@ void ParameterPanel::showDampingAsRatio(bool ratio) {
   refreshDamping();
 }
 
+namespace {
+// The filter's rows show X's value: a scenario with another Y says so at the row, as a note with
+// Y's value in the row's unit (a change in the row sets both axes).
+void noteAxisY(LabeledSlider* row, double x, double y, const QString& unit) {
+  if (x == y) return row->setNote({});
+  row->setNote(
+      QObject::tr("y %1").arg(y, 0, 'g', 6),
+      QObject::tr("Per axis: X %1, Y %2 %3. The field shows X; a change here sets both axes.")
+          .arg(x, 0, 'g', 6)
+          .arg(y, 0, 'g', 6)
+          .arg(unit));
+}
+}  // namespace
+
 void ParameterPanel::refreshDamping() {
   const double mt = sc_.impedance.mt(0), kt = sc_.impedance.kt(0), dt = sc_.impedance.dt(0);
   dt_->setValue(damping_as_ratio_ ? dampingRatio(mt, dt, kt) : dt);
+  const Eigen::Vector2d& m = sc_.impedance.mt;
+  const Eigen::Vector2d& k = sc_.impedance.kt;
+  const Eigen::Vector2d& d = sc_.impedance.dt;
+  if (damping_as_ratio_)
+    noteAxisY(dt_, dampingRatio(m(0), d(0), k(0)), dampingRatio(m(1), d(1), k(1)), "");
+  else
+    noteAxisY(dt_, d(0), d(1), QString::fromUtf8("N·s/m"));
   kv_->setValue(damping_as_ratio_ ? dampingRatio(1.0, sc_.control.kv, sc_.control.kp)
                                   : sc_.control.kv);
 }
@@ -204,6 +225,8 @@ void ParameterPanel::setScenario(const Scenario& sc) {
   sc_ = sc;
   mt_->setValue(sc.impedance.mt(0));
   kt_->setValue(sc.impedance.kt(0));
+  noteAxisY(mt_, sc.impedance.mt(0), sc.impedance.mt(1), "kg");
+  noteAxisY(kt_, sc.impedance.kt(0), sc.impedance.kt(1), "N/m");
   ke_->setValue(sc.wall.ke);
   be_->setValue(sc.wall.be);
   kp_->setValue(sc.control.kp);

@@ -79,6 +79,9 @@ TEST(MainWindow, EditingOneControlKeepsValuesTheOthersCannotShow) {
   EXPECT_EQ(now.wall.x, 1.0);
   EXPECT_EQ(now.impedance.kt, Eigen::Vector2d(50, 80));
   EXPECT_EQ(now.wall.be, 0.0);
+  // The Kt row shows X and says that Y differs; the Mt row has nothing to say.
+  EXPECT_EQ(w->parameters()->kt()->note(), "y 80");
+  EXPECT_TRUE(w->parameters()->findChildren<LabeledSlider*>().front()->note().isEmpty());
 }
 
 TEST(MainWindow, CriticalButtonsSetCriticalDamping) {
