@@ -70,6 +70,9 @@ void ParameterPanel::build() {
 
   auto* run = new QGroupBox(tr("Simulation"), this);
   auto* rl = new QVBoxLayout(run);
+  // Rows close together: the panel, the stability figures and the passivity verdict below them
+  // fit a 1000-pixel-high window without scrolling.
+  for (QVBoxLayout* l : {fl, wl, il, rl}) l->setSpacing(2);
   auto* plant_row = new QHBoxLayout;
   plant_row->addWidget(new QLabel(tr("Plant"), run));
   plant_ = new QComboBox(run);
