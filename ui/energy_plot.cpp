@@ -1,10 +1,12 @@
 #include "energy_plot.h"
 
 #include <QCheckBox>
+#include <QCoreApplication>
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPainter>
+#include <QScopeGuard>
 #include <QVBoxLayout>
 #include <QtCharts/QAreaSeries>
 #include <QtCharts/QChart>
@@ -190,7 +192,9 @@ void EnergyPlot::branchAt(double t) {
       p->clear();  // until the next refresh draws this branch (none while zoomed)
       p->setVisible(true);
     }
-    for (QLineSeries* p : previous_legend_) p->setVisible(true);
+    // Named beside the window's controls, not in the one-row legends, where it cut the
+    // curves' names short ("dissipated i…" twice).
+    window_bar_->setNote(tr("dashed: the previous branch"));
     hidePreviousMarkers();  // a series shown shows its marker again
   }
   // The flag belongs to the future just abandoned if it came after t.
@@ -204,10 +208,11 @@ void EnergyPlot::clearPreviousBranch() {
     p->clear();
     p->setVisible(false);
   }
-  for (QLineSeries* p : previous_legend_) p->setVisible(false);
+  window_bar_->setNote({});
 }
 
 QString EnergyPlot::cursorText() const { return window_bar_->cursorText(); }
+QString EnergyPlot::legendNote() const { return window_bar_->note(); }
 
 void EnergyPlot::setCursor(const std::optional<Snapshot>& at) {
   cursor_ = at;
@@ -379,6 +384,13 @@ void EnergyPlot::fill(const std::deque<Point>& pts, double t0, double t1, int on
 }
 
 void EnergyPlot::renderTo(QPainter* painter, const QRectF& target) {
+  // A figure has no window bar: its legends name the previous branch while it draws.
+  const bool previous = !window_bar_->note().isEmpty();
+  for (QLineSeries* p : previous_legend_) p->setVisible(previous);
+  if (previous) QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+  const auto hide = qScopeGuard([&] {
+    for (QLineSeries* p : previous_legend_) p->setVisible(false);
+  });
   const int n = views_.size();
   const double h = target.height() / std::max(1, n);
   for (int i = 0; i < n; ++i) {

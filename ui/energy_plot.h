@@ -68,7 +68,10 @@ class EnergyPlot : public QWidget {
   QLineSeries* previousSeries(Curve c) const { return previous_series_[int(c)]; }
   void setCursor(const std::optional<Snapshot>& at);
   QString cursorText() const;  // the read-out at the cursor; empty without one
-  void refresh();              // every chart
+  // What the window bar says of the curves the legends do not name ("dashed: the previous
+  // branch"); empty when nothing.
+  QString legendNote() const;
+  void refresh();  // every chart
   // One chart per call, in turn (as the plot panel's): each updates at a third of the frame rate
   // and a frame stays cheap. Returns the chart's view.
   QChartView* refreshNext();

@@ -54,9 +54,11 @@ PlotPanel::PlotPanel(const Options& opts, QWidget* parent) : QWidget(parent), op
   fpred_ = makeSeries("predicted", kPredicted, Qt::DashLine);
   fpred_->setName(QString::fromUtf8("Kt·Ke/(Kt+Ke)·δref"));
   gfx_ = makeSeries("ghost fx", kGhost, Qt::DashLine, 1.6);
-  px_ = makeSeries(tr("X, previous branch"), kActual, Qt::DashLine, 1.4);
-  py_ = makeSeries(tr("Y, previous branch"), kActual, Qt::DashLine, 1.4);
-  pfx_ = makeSeries(tr("fx, previous branch"), kForceX, Qt::DashLine, 1.4);
+  // One legend entry per chart for the previous branch, where a figure names it (the window's
+  // bar does): fy's dashed curve goes without one, which would crowd the force legend out.
+  px_ = makeSeries(tr("previous branch"), kActual, Qt::DashLine, 1.4);
+  py_ = makeSeries(tr("previous branch"), kActual, Qt::DashLine, 1.4);
+  pfx_ = makeSeries(tr("previous branch"), kForceX, Qt::DashLine, 1.4);
   pfy_ = makeSeries(tr("fy, previous branch"), kForceY, Qt::DashLine, 1.4);
   auto cursorLine = [] {
     QLineSeries* c = makeSeries(QStringLiteral("cursor"), QColor("#f5b041"), Qt::SolidLine, 1.5);
@@ -161,6 +163,7 @@ void PlotPanel::setCursor(const std::optional<Snapshot>& at) {
 QString PlotPanel::cursorText() const {
   return window_bar_ ? window_bar_->cursorText() : QString();
 }
+QString PlotPanel::legendNote() const { return window_bar_ ? window_bar_->note() : QString(); }
 
 void PlotPanel::branchAt(double t) {
   if (!buffers_.branchAt(t)) return;  // nothing after the branch point: keep the previous one
@@ -168,6 +171,9 @@ void PlotPanel::branchAt(double t) {
     p->clear();  // until the next refresh draws this branch (none while zoomed)
     p->setVisible(true);
   }
+  // Named beside the window's controls: in the one-row legends its two entries cut the others'.
+  if (window_bar_) window_bar_->setNote(tr("dashed: the previous branch"));
+  hideMarkers();  // a series shown shows its marker again
 }
 
 void PlotPanel::clearPreviousBranch() {
@@ -176,6 +182,7 @@ void PlotPanel::clearPreviousBranch() {
     p->clear();
     p->setVisible(false);
   }
+  if (window_bar_) window_bar_->setNote({});
 }
 
 void PlotPanel::setPaused(bool paused) {
@@ -445,18 +452,29 @@ void PlotPanel::drawForExport(const std::function<void()>& draw) {
 }
 
 void PlotPanel::showKeptMarkers() {
+  // An export has no window bar to name the previous branch: its legends do, in the export's
+  // wider charts.
+  bool any = false;
+  for (QLineSeries* p : {px_, py_, pfx_}) {
+    if (!p->isVisible() || !p->chart()) continue;
+    for (QLegendMarker* m : p->chart()->legend()->markers(p)) m->setVisible(true);
+    any = true;
+  }
   // A legend is one row, and Qt drops every name in it when the markers do not fit: beyond a few
   // kept runs the export names only the live curves, as the window does.
   const auto shown = std::count_if(kept_.begin(), kept_.end(), [](const Kept& k) {
     return !k.series.isEmpty() && k.series.front()->isVisible();
   });
-  if (shown == 0 || shown > kMaxKeptInExportLegend) return;
-  for (QChart* c : charts_) {
-    for (const Kept& k : kept_)
-      for (QLineSeries* s : k.series)
-        if (s->chart() == c && s->isVisible())
-          for (QLegendMarker* m : c->legend()->markers(s)) m->setVisible(true);
+  if (shown > 0 && shown <= kMaxKeptInExportLegend) {
+    any = true;
+    for (QChart* c : charts_) {
+      for (const Kept& k : kept_)
+        for (QLineSeries* s : k.series)
+          if (s->chart() == c && s->isVisible())
+            for (QLegendMarker* m : c->legend()->markers(s)) m->setVisible(true);
+    }
   }
+  if (!any) return;
   // Lay the legends and the plot areas out now, for this drawing (Qt would at the next event).
   // In the window the posted layout requests alone left the markers unplaced, and so undrawn:
   // each legend's and chart's layout is activated here.
@@ -570,7 +588,9 @@ void PlotPanel::hideMarkers() {
       const bool kept = std::any_of(kept_.begin(), kept_.end(), [&](const Kept& k) {
         return k.series.contains(qobject_cast<QLineSeries*>(m->series()));
       });
-      if (m->series()->name() == QStringLiteral("cursor") || (kept && opts_.controls))
+      const bool previous =
+          m->series() == px_ || m->series() == py_ || m->series() == pfx_ || m->series() == pfy_;
+      if (m->series()->name() == QStringLiteral("cursor") || ((kept || previous) && opts_.controls))
         m->setVisible(false);
     }
   }

@@ -58,6 +58,9 @@ class PlotPanel : public QWidget {
   // The scrubbed position (nullopt: none, the plots follow the latest data).
   void setCursor(const std::optional<Snapshot>& at);
   QString cursorText() const;  // the read-out at the cursor; empty without one
+  // What the window bar says of the curves the legends do not name ("dashed: the previous
+  // branch"); empty when nothing.
+  QString legendNote() const;
   // A branch at time t: the points after it become the previous branch (replacing any).
   void branchAt(double t);
   void clearPreviousBranch();

@@ -24,6 +24,10 @@ TimeWindowBar::TimeWindowBar(double window_s, double max_s, QWidget* parent) : Q
   bar->addWidget(window_box_);
   whole_box_ = new QCheckBox(tr("whole run"), this);
   bar->addWidget(whole_box_);
+  note_ = new QLabel(this);
+  note_->setStyleSheet("color: #566573; font-style: italic;");
+  note_->hide();
+  bar->addWidget(note_);
   // Beside the controls, how to zoom (while paused) or that pausing allows it; under them, the
   // timeline cursor's read-out when scrubbed. Neither line ever widens the tab, and the read-out's
   // line keeps its height when empty, so the plots keep their size as the cursor comes and goes.
@@ -68,5 +72,12 @@ void TimeWindowBar::showCursor(const QString& text) {
 }
 
 QString TimeWindowBar::cursorText() const { return cursor_label_->text(); }
+
+void TimeWindowBar::setNote(const QString& text) {
+  note_->setText(text);
+  note_->setVisible(!text.isEmpty());
+}
+
+QString TimeWindowBar::note() const { return note_->text(); }
 
 }  // namespace implab::ui

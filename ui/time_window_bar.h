@@ -22,6 +22,10 @@ class TimeWindowBar : public QWidget {
   // The values at the timeline's cursor, in the line under the bar; empty when not scrubbed.
   void showCursor(const QString& text);
   QString cursorText() const;  // empty when none
+  // A legend note beside the controls, for what the charts' one-row legends have no room for
+  // ("dashed: the previous branch"); empty: none.
+  void setNote(const QString& text);
+  QString note() const;
 
  signals:
   void windowEdited(double seconds);
@@ -31,6 +35,7 @@ class TimeWindowBar : public QWidget {
   QDoubleSpinBox* window_box_;
   QCheckBox* whole_box_;
   QLabel* info_;
+  QLabel* note_;
   QLabel* cursor_label_;
 };
 

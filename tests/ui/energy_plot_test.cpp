@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <QTemporaryDir>
 #include <QtCharts/QAreaSeries>
 #include <QtCharts/QChart>
 #include <QtCharts/QChartView>
@@ -19,6 +20,7 @@
 #include "labeled_slider.h"
 #include "main_window.h"
 #include "parameter_panel.h"
+#include "plot_panel.h"
 #include "stability_panel.h"
 #include "timeline_bar.h"
 #include "window_fixture.h"
@@ -113,17 +115,25 @@ TEST(EnergyPlot, ABranchKeepsThePreviousBranchUntilCleared) {
   settle(*w);
   EnergyPlot* plot = w->energyPlot();
   ASSERT_TRUE(plot->hasPreviousBranch());
-  // One legend entry per chart says "previous branch"; the nine dashed curves have none of their
-  // own (their names would crowd out the live ones).
-  for (QChartView* v : plot->views()) {
-    int entries = 0;
-    for (QLegendMarker* m : v->chart()->legend()->markers()) {
-      if (!m->isVisible()) continue;
-      EXPECT_FALSE(m->label().endsWith(QStringLiteral(", previous branch")))
-          << m->label().toStdString();
-      entries += m->label() == QStringLiteral("previous branch");
-    }
-    EXPECT_EQ(entries, 1);
+  // The window bar names the previous branch; no legend entry does (in the one-row legends its
+  // names crowded the live curves' out: "dissipated i…" twice), and so do both plots.
+  EXPECT_EQ(plot->legendNote(), "dashed: the previous branch");
+  EXPECT_EQ(w->plots()->legendNote(), "dashed: the previous branch");
+  for (QChartView* v : plot->views())
+    for (QLegendMarker* m : v->chart()->legend()->markers())
+      EXPECT_FALSE(m->isVisible() && m->label().contains("previous")) << m->label().toStdString();
+  for (QChartView* v : w->plots()->views())
+    for (QLegendMarker* m : v->chart()->legend()->markers())
+      EXPECT_FALSE(m->isVisible() && m->label().contains("previous")) << m->label().toStdString();
+  {  // An exported figure has no window bar: its legends name the previous branch.
+    QTemporaryDir dir;
+    w->exportRun({dir.path(), "b", 1600, false, true, false, false});
+    const QByteArray svg = test::readAll(dir.filePath("b-plots.svg"));
+    EXPECT_EQ(svg.count(">previous branch<"), 3);  // X, Y and the force chart each name it once
+    EXPECT_TRUE(svg.contains(">fx<"));             // and the force legend still names the rest
+    for (QChartView* v : w->plots()->views())      // and the window's legends are as they were
+      for (QLegendMarker* m : v->chart()->legend()->markers())
+        EXPECT_FALSE(m->isVisible() && m->label().contains("previous")) << m->label().toStdString();
   }
   steps(*w, 10000);  // the new branch to 7 s
   plot->refresh();
@@ -152,6 +162,8 @@ TEST(EnergyPlot, ABranchKeepsThePreviousBranchUntilCleared) {
   }
   emit w->timelineBar()->clearBranchRequested();
   EXPECT_FALSE(plot->hasPreviousBranch());
+  EXPECT_TRUE(plot->legendNote().isEmpty());
+  EXPECT_TRUE(w->plots()->legendNote().isEmpty());
   EXPECT_TRUE(plot->previousSeries(Curve::kTargetSpring)->points().isEmpty());
   EXPECT_FALSE(plot->previousSeries(Curve::kTargetSpring)->isVisible());
 }
