@@ -674,10 +674,17 @@ QStringList MainWindow::exportRun(const ExportRequest& req) {
   const int w = req.png_width;
   // All plots: the time plots stacked on the left, the XY path (equal scales) on the right.
   const QSize all_size(w, int(w * 0.6));
+  // The XY path at the charts' scale, one type size across the figure, and beside them: the
+  // charts keep their aspect and may take less than their 62 %, and the XY path the rest.
   auto paintAll = [this](QPainter* p, const QRectF& r) {
-    const double split = std::round(r.width() * 0.62);
-    plots_->renderTo(p, QRectF(r.x(), r.y(), split, r.height()));
-    xy_->renderTo(p, QRectF(r.x() + split, r.y(), r.width() - split, r.height()));
+    const int n = int(plots_->views().size());
+    QRectF left(r.x(), r.y(), std::round(r.width() * 0.62), r.height());
+    const double scale = plots_->renderScale(left, n);
+    if (!plots_->views().isEmpty())
+      left.setWidth(
+          std::min(left.width(), std::ceil(scale * plots_->views().front()->viewport()->width())));
+    plots_->renderTo(p, left);
+    xy_->renderTo(p, QRectF(left.right(), r.y(), r.right() - left.right(), r.height()), scale);
   };
   if (!files.plots_png.isEmpty()) {
     savePng(files.plots_png, all_size, paintAll);
@@ -695,7 +702,11 @@ QStringList MainWindow::exportRun(const ExportRequest& req) {
       saveSvg(files.each[size_t(i)].svg, QSize(1200, 400), req.name, paint);
       written << files.each[size_t(i)].png << files.each[size_t(i)].svg;
     }
-    auto paint_xy = [this](QPainter* p, const QRectF& r) { xy_->renderTo(p, r); };
+    // At the scale of the single charts' figures (w × w/3), for the same type size.
+    const double xy_scale = plots_->renderScale(QRectF(0, 0, w, w / 3.0), 1);
+    auto paint_xy = [this, xy_scale, w](QPainter* p, const QRectF& r) {
+      xy_->renderTo(p, r, xy_scale * r.width() / w);
+    };
     savePng(files.each[3].png, QSize(w, int(w * 0.8)), paint_xy);
     saveSvg(files.each[3].svg, QSize(1000, 800), req.name, paint_xy);
     written << files.each[3].png << files.each[3].svg;

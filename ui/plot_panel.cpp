@@ -439,6 +439,15 @@ void PlotPanel::renderTo(QPainter* painter, const QRectF& target) {
   });
 }
 
+double PlotPanel::renderScale(const QRectF& target, int charts) const {
+  if (views_.isEmpty()) return 1.0;
+  const QRect view = views_.front()->viewport()->rect();
+  if (view.width() <= 0 || view.height() <= 0) return 1.0;
+  // QGraphicsView::render keeps the aspect ratio: the smaller of the two scales.
+  return std::min(target.width() / view.width(),
+                  target.height() / std::max(1, charts) / view.height());
+}
+
 void PlotPanel::renderChartTo(int chart, QPainter* painter, const QRectF& target) {
   if (chart < 0 || chart >= views_.size()) return;
   drawForExport([&] { views_[chart]->render(painter, target, views_[chart]->viewport()->rect()); });

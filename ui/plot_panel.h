@@ -84,6 +84,9 @@ class PlotPanel : public QWidget {
   // An export has no kept runs' strip: while it draws, the legends name the kept runs.
   void renderTo(QPainter* painter, const QRectF& target);
   void renderChartTo(int chart, QPainter* painter, const QRectF& target);
+  // The scale renderTo (charts > 1: renderChartTo) draws the charts' fonts at in `target`, each
+  // view scaled whole: what a figure drawn beside them (the XY path) takes, for one type size.
+  double renderScale(const QRectF& target, int charts) const;
   QList<QChartView*> views() const { return views_; }
   size_t bufferedPoints() const { return buffers_.recent.size() + buffers_.whole.size(); }
 

@@ -329,8 +329,13 @@ void XyPathPlot::updateLayer(const QRectF& area, const ViewTransform& v, qreal d
   l.drawn = kept_.size();
 }
 
-void XyPathPlot::renderTo(QPainter* painter, const QRectF& target) const {
-  paint(*painter, target, /*layer=*/false);
+void XyPathPlot::renderTo(QPainter* painter, const QRectF& target, double scale) const {
+  if (!(scale > 0.0) || scale == 1.0) return paint(*painter, target, /*layer=*/false);
+  painter->save();
+  painter->translate(target.topLeft());
+  painter->scale(scale, scale);
+  paint(*painter, QRectF(0, 0, target.width() / scale, target.height() / scale), false);
+  painter->restore();
 }
 
 void XyPathPlot::paint(QPainter& p, const QRectF& target, bool layer) const {

@@ -47,8 +47,9 @@ class XyPathPlot : public QWidget {
   void setDark(bool dark);
   void setWholeWorkspace(bool on);
 
-  // The plot drawn into any painter over a rectangle (the widget, PNG or SVG export).
-  void renderTo(QPainter* painter, const QRectF& target) const;
+  // The plot drawn into any painter over a rectangle (the widget, PNG or SVG export), its text and
+  // lines `scale` times their size on screen (a figure's charts beside it are drawn scaled).
+  void renderTo(QPainter* painter, const QRectF& target, double scale = 1.0) const;
 
   // ---- What is drawn, in metres (for tests and the export) ----
   QList<QPointF> path(Track which) const;  // kept samples in time order, then the latest
