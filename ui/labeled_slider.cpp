@@ -16,7 +16,9 @@ namespace implab::ui {
 
 namespace {
 constexpr int kSteps = 1000;
-constexpr int kHeldDecimals = 12;
+constexpr int kHeldDecimals = 17;
+constexpr int kMaxShownDecimals = 12;
+constexpr double kShownTolerance = 5e-4;  // a field's text within 0.05 % of its value
 
 // QDoubleSpinBox's validator drops the keystroke that takes the number out of range: typing 50000
 // into a field whose maximum is 10000 leaves 5000 in it, which Enter then applies. This field keeps
@@ -24,10 +26,12 @@ constexpr int kHeldDecimals = 12;
 // box goes back to its value) and the row can say why.
 // It also takes numbers in exponent form (1e6, 2.5E-3), which the spin box's own validator drops
 // the 'e' of: typing 1e9 set 19.
-// And it shows the value in force, not a rounding of it: with the row's decimals when they hold
-// it (90.00), else in as many digits as it needs (0.004 in a field of two decimals read 0.00,
-// though the model ran with 0.004). The spin box itself keeps 12 decimals, so that setValue does
-// not round a value the row cannot show; the slider rounds its own values to the row's decimals.
+// And it shows the value in force, not a rounding that misstates it: with the row's decimals
+// when they hold it to 0.05 % (90.00, 126.491 for 126.491106...), else with as many more decimals
+// as that takes (0.004 in a field of two decimals read 0.00, though the model ran with 0.004).
+// The spin box holds 17 decimals, so that setValue does not round what the row cannot show, and
+// Enter on a field left as shown keeps the value held: only a typed number changes it. The
+// slider rounds its own values to the row's decimals.
 class RangeField : public QDoubleSpinBox {
  public:
   explicit RangeField(QWidget* parent) : QDoubleSpinBox(parent) {
@@ -39,14 +43,14 @@ class RangeField : public QDoubleSpinBox {
   }
   int shownDecimals() const { return shown_; }
   QString textFromValue(double v) const override {
-    QString fixed = locale().toString(v, 'f', shown_);
-    if (!isGroupSeparatorShown() && std::abs(v) >= 1000.0) fixed.remove(locale().groupSeparator());
-    bool ok = false;
-    const double back = locale().toDouble(fixed, &ok);
-    if (ok && std::abs(back - v) <= 1e-12 * std::max(1.0, std::abs(v))) return fixed;
-    QString exact = locale().toString(v, 'g', 12);
-    if (!isGroupSeparatorShown()) exact.remove(locale().groupSeparator());
-    return exact;
+    for (int d = shown_;; ++d) {
+      QString fixed = locale().toString(v, 'f', d);
+      if (!isGroupSeparatorShown() && std::abs(v) >= 1000.0)
+        fixed.remove(locale().groupSeparator());
+      const double back = locale().toDouble(fixed);
+      if (std::abs(back - v) <= kShownTolerance * std::abs(v) || d >= kMaxShownDecimals)
+        return fixed;
+    }
   }
   QValidator::State validate(QString& input, int& pos) const override {
     const QValidator::State state = QDoubleSpinBox::validate(input, pos);
@@ -62,6 +66,7 @@ class RangeField : public QDoubleSpinBox {
     return partial.match(t).hasMatch() ? QValidator::Intermediate : state;
   }
   double valueFromText(const QString& text) const override {
+    if (text == textFromValue(value())) return value();  // as shown: the value held, unrounded
     bool ok = false;
     const double v = locale().toDouble(text.trimmed(), &ok);
     return ok ? v : QDoubleSpinBox::valueFromText(text);

@@ -120,8 +120,9 @@ TEST(LabeledSlider, ATypedNumberInsideTheRangeAppliesWithoutRefusal) {
   EXPECT_EQ(good.value, 4000.0);
 }
 
-// The field shows the value in force: in the row's decimals when they hold it, else whole. A Kt of
-// 0.004 N/m in a field of two decimals read "0.00" while the model ran with 0.004.
+// The field shows the value in force: in the row's decimals when they hold it to 0.05 %, else
+// with more. A Kt of 0.004 N/m in a field of two decimals read "0.00" while the model ran with
+// 0.004. Enter on a field left as shown keeps the value held, unrounded.
 TEST(LabeledSlider, TheFieldShowsTheValueInForceNotARoundingOfIt) {
   LabeledSlider row("Kt", "N/m", 1.0, 1e4, /*log_scale=*/true, 2);
   row.setAcceptedRange(0.0, 1e7);
@@ -135,10 +136,19 @@ TEST(LabeledSlider, TheFieldShowsTheValueInForceNotARoundingOfIt) {
   const Typed t = typeInto(row, "0.0004");
   EXPECT_EQ(t.value, 0.0004);
   EXPECT_EQ(edit->text(), "0.0004");
-  row.setValue(12.345678);
-  EXPECT_EQ(edit->text(), "12.345678");
   row.setValue(20000.0);
   EXPECT_EQ(edit->text(), "20000.00");
+  // A critical Dt, 2·√(Mt·Kt) = 126.491106406735...: shown to the row's decimals (0.0004 % off),
+  // held whole, and Enter on the unedited field changes nothing and emits nothing.
+  const double critical = 2.0 * std::sqrt(2.0 * 2000.0);
+  row.setValue(critical);
+  EXPECT_EQ(edit->text(), "126.49");
+  EXPECT_EQ(row.value(), critical);
+  QSignalSpy edited(&row, &LabeledSlider::valueChanged);
+  row.field()->setFocus();
+  QTest::keyClick(row.field(), Qt::Key_Return);
+  EXPECT_TRUE(edited.isEmpty());
+  EXPECT_EQ(row.value(), critical);
   // The slider's values are the row's decimals, as before: two here.
   QSignalSpy changed(&row, &LabeledSlider::valueChanged);
   row.slider()->setValue(437);
