@@ -14,6 +14,7 @@ namespace implab::ui {
 namespace {
 constexpr size_t kTrailPoints = 400;    // about 2 s of trail at the frame rate
 constexpr double kHandleOffset = 0.06;  // rotate handle: this far along the face [m]
+constexpr double kHandleClear = 0.035;  // the end effector nearer than this moves it [m]
 constexpr double kWallExtent = 3.0;     // the drawn half-plane reaches this far [m]
 constexpr double kPickPixels = 8.0;
 
@@ -51,6 +52,16 @@ void ArmView::setScenario(const Scenario& sc) {
 void ArmView::setFrame(const Snapshot& s, const std::optional<Snapshot>& ghost) {
   snap_ = s;
   ghost_ = ghost;
+  if (drag_ != Drag::kRotate) {  // the handle under the mouse stays where it is
+    const Eigen::Vector2d n = wallNormal(sc_.wall.normal_deg);
+    const Eigen::Vector2d face(sc_.wall.x, sc_.wall.y), along(n(1), -n(0));
+    const Eigen::Vector2d here = face + kHandleOffset * handle_side_ * along;
+    const Eigen::Vector2d there = face - kHandleOffset * handle_side_ * along;
+    if ((s.x - here).norm() < kHandleClear && (s.x - there).norm() > (s.x - here).norm()) {
+      handle_side_ = -handle_side_;
+      invalidateBackground();
+    }
+  }
   update();
 }
 
@@ -93,7 +104,7 @@ QPointF ArmView::wallFaceOnScreen() const { return view_.toScreen({sc_.wall.x, s
 
 QPointF ArmView::rotateHandleOnScreen() const {
   const Eigen::Vector2d n = wallNormal(sc_.wall.normal_deg);
-  const Eigen::Vector2d handle_dir(n(1), -n(0));  // the normal turned by −90°
+  const Eigen::Vector2d handle_dir = handle_side_ * Eigen::Vector2d(n(1), -n(0));  // normal ∓ 90°
   return view_.toScreen(qp(Eigen::Vector2d(sc_.wall.x, sc_.wall.y) + kHandleOffset * handle_dir));
 }
 
@@ -410,9 +421,10 @@ void ArmView::mouseMoveEvent(QMouseEvent* e) {
       return;
     }
     case Drag::kRotate: {
-      // The handle lies along the face at the normal − 90°: the normal is the mouse's angle + 90°.
+      // The handle lies along the face at the normal ∓ 90°: the normal is the mouse's angle ± 90°.
       const QPointF w = view_.toWorld(now);
-      const double deg = std::atan2(w.y() - sc_.wall.y, w.x() - sc_.wall.x) * 180.0 / M_PI + 90.0;
+      const double deg =
+          std::atan2(w.y() - sc_.wall.y, w.x() - sc_.wall.x) * 180.0 / M_PI + 90.0 * handle_side_;
       emit wallRotated(std::remainder(deg, 360.0));
       return;
     }

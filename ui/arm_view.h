@@ -92,6 +92,10 @@ class ArmView : public QWidget {
   double force_scale_ = 1.0;
 
   Drag drag_ = Drag::kNone;
+  // Which way along the face the rotate handle lies from the face point: +1 at the normal − 90°,
+  // −1 at + 90°. It changes sides when the end effector comes within kHandleClear of it (not
+  // while it is dragged), so that the handle and its label never sit on the contact.
+  double handle_side_ = 1.0;
   QPointF press_screen_;
   QPointF press_center_;
   QPointF press_wall_;  // world

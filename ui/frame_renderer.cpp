@@ -88,8 +88,9 @@ const QImage& FrameRenderer::render() {
     plot_panel_->append(pending_);
     pending_.clear();
     plot_panel_->refresh();
-    // The charts lay out their axes on a posted request; take it now, not at the next event loop.
-    QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+    // The charts lay out their axes (and align them) on posted events: now, not at the next
+    // event loop, which a video rendered headless has not.
+    plot_panel_->settleLayout();
   }
   arm_->setFrame(last_, std::nullopt);
 

@@ -44,6 +44,8 @@ class FrameRenderer {
   void add(const Snapshot& s);
   // The frame of the latest snapshot added: QImage::Format_RGB32, the frame's size.
   const QImage& render();
+  // The plots of the scene+plots layout (nullptr in the others), for tests.
+  const PlotPanel* plotPanel() const { return plot_panel_; }
 
  private:
   void drawHeader(QPainter& p);

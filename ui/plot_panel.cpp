@@ -453,7 +453,16 @@ void PlotPanel::renderChartTo(int chart, QPainter* painter, const QRectF& target
   drawForExport([&] { views_[chart]->render(painter, target, views_[chart]->viewport()->rect()); });
 }
 
+void PlotPanel::settleLayout() {
+  for (int round = 0; round < 2; ++round) {  // the layout, the alignment, the layout it asks
+    QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+    for (QChart* c : charts_) QCoreApplication::sendPostedEvents(c, QEvent::MetaCall);
+  }
+  QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+}
+
 void PlotPanel::drawForExport(const std::function<void()>& draw) {
+  settleLayout();
   showKeptMarkers();
   draw();
   hideMarkers();

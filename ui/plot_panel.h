@@ -87,6 +87,9 @@ class PlotPanel : public QWidget {
   // The scale renderTo (charts > 1: renderChartTo) draws the charts' fonts at in `target`, each
   // view scaled whole: what a figure drawn beside them (the XY path) takes, for one type size.
   double renderScale(const QRectF& target, int charts) const;
+  // Lays the charts out now, their aligned plot areas included (alignPlotAreas' queued step), as
+  // the event loop would: for a drawing made outside it (a video frame, an export).
+  void settleLayout();
   QList<QChartView*> views() const { return views_; }
   size_t bufferedPoints() const { return buffers_.recent.size() + buffers_.whole.size(); }
 

@@ -4,11 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <QChart>
+#include <QChartView>
 #include <QImage>
 #include <cmath>
 
 #include "implab/scenario_io.h"
 #include "implab/simulator.h"
+#include "plot_panel.h"
 
 namespace implab::ui {
 namespace {
@@ -108,6 +111,24 @@ TEST(FrameRenderer, ThePlotsGrowAcrossTheVideosTimeAxis) {
   EXPECT_GT(at2, 640);
   EXPECT_GT(at4 - at2, 50) << at2 << " → " << at4;
   EXPECT_LT(at4 - at2, 120) << at2 << " → " << at4;
+}
+
+// A frame's stacked charts share one time axis, as in the window (alignPlotAreas): a video is
+// drawn with no event loop, where the alignment's queued step never came and the plot areas
+// started some 10 px apart.
+TEST(FrameRenderer, TheStackedChartsTimeAxesLineUp) {
+  const Scenario sc = builtinScenario("paper");
+  FrameRenderer r(sc, {1280, 720}, VideoLayout::kScenePlots, 0.0, sc.sim.duration);
+  Simulator sim(sc);
+  r.add(sim.snapshot());
+  runTo(r, sim, 6.0);  // in contact: the force axis's labels ("0", "2") differ from X's ("0.20")
+  r.render();
+  ASSERT_NE(r.plotPanel(), nullptr);
+  const QList<QChartView*> views = r.plotPanel()->views();
+  ASSERT_EQ(views.size(), 3);
+  for (QChartView* v : views)
+    EXPECT_NEAR(v->chart()->plotArea().left(), views[0]->chart()->plotArea().left(), 1.0)
+        << v->chart()->title().toStdString();
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <QImage>
 #include <QKeyEvent>
 #include <QLineEdit>
+#include <QLineF>
 #include <QPushButton>
 #include <QSlider>
 #include <QSvgRenderer>
@@ -30,6 +31,7 @@
 #include "labeled_slider.h"
 #include "parameter_panel.h"
 #include "stability_panel.h"
+#include "view_transform.h"
 #include "window_fixture.h"
 
 namespace implab::ui {
@@ -109,6 +111,33 @@ TEST(MainWindow, DraggingTheWallMovesItByTheDraggedDistance) {
   EXPECT_NEAR(sc.wall.x, x0 - 50.0 / scale, 1e-9);
   EXPECT_EQ(sc.wall.y, 0.0);
   EXPECT_EQ(sc.wall.normal_deg, 180.0);
+}
+
+// The wall's rotate handle keeps off the end effector: an end effector within 3.5 cm of it sends
+// it to the other side of the face point, and the drag there turns the wall the same way (the
+// normal at the mouse's angle + 90° on that side). Here the paper's wall (normal 180°), the
+// handle 6 cm above the face point, the end effector 1 cm under the handle.
+TEST(MainWindow, TheWallsRotateHandleKeepsOffTheEndEffector) {
+  auto w = makeWindow(true);
+  ArmView* view = w->armView();
+  const ViewTransform& v = view->transform();
+  const QPointF above = v.toScreen(QPointF(0.2, 0.06));
+  EXPECT_LT(QLineF(view->rotateHandleOnScreen(), above).length(), 0.5);
+  Snapshot s = w->runner().latest();
+  s.x = Eigen::Vector2d(0.2, 0.05);
+  view->setFrame(s, std::nullopt);
+  const QPointF below = v.toScreen(QPointF(0.2, -0.06));
+  EXPECT_LT(QLineF(view->rotateHandleOnScreen(), below).length(), 0.5);
+  view->setFrame(s, std::nullopt);  // it stays: the end effector is 11 cm from it now
+  EXPECT_LT(QLineF(view->rotateHandleOnScreen(), below).length(), 0.5);
+  // Dragged round to the lower left (225° from the face point): the normal is 225° − 90° = 135°.
+  const QPoint start = view->rotateHandleOnScreen().toPoint();
+  const QPoint end = v.toScreen(QPointF(0.2 - 0.05, -0.05)).toPoint();
+  QTest::mousePress(view, Qt::LeftButton, Qt::NoModifier, start);
+  QTest::mouseMove(view, end);
+  QTest::mouseRelease(view, Qt::LeftButton, Qt::NoModifier, end);
+  settle(*w);
+  EXPECT_NEAR(w->runner().appliedScenario().wall.normal_deg, 135.0, 1.5);
 }
 
 TEST(MainWindow, TogglingTheWallRemovesTheContact) {
