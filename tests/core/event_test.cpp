@@ -60,6 +60,25 @@ TEST(Events, StepIndicesKeepTheirTimeOnAnotherStep) {
         << m;
     EXPECT_NE(m.find("sim.step = 0.0002 s"), std::string::npos) << m;
   }
+  // Half a step off the grid is refused however large the index (a relative tolerance let
+  // 4999999999 steps of 2e-4 s through at 4e-4 s), and an index beyond the run names the time.
+  Scenario long_run = shortPaper(1e6);
+  long_run.sim.step = 4e-4;
+  EXPECT_THROW(eventsFromJson(nlohmann::json::parse(R"([{"step": 4999999999, "reset": true}])"),
+                              long_run, 2e-4),
+               ScenarioError);
+  EXPECT_EQ(eventsFromJson(nlohmann::json::parse(R"([{"step": 4999999998, "reset": true}])"),
+                           long_run, 2e-4)
+                .at(0)
+                .step,
+            2499999999);
+  try {
+    eventsFromJson(nlohmann::json::parse(R"([{"step": 90000, "reset": true}])"), finer, 1e-4);
+    ADD_FAILURE() << "accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("t = 9 s, which is outside the run"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Events, ParsesTheIssuesExampleAndRoundsTimeToTheNearestStep) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "implab/run.h"
@@ -52,16 +53,23 @@ long stepOf(const nlohmann::json& j, const std::string& where, const Scenario& s
     long long v = s.get<long long>();
     if (v >= 0 && indices_step != sc.sim.step) {
       // An index of the file's own step (a record replayed with another --step): the same time
-      // on the new grid, which it must fall on exactly.
+      // on the new grid, which it must fall on, to a millionth of a step (and the rounding of
+      // the product, a few ulps of it).
       const double at = double(v) * indices_step / sc.sim.step;
+      const std::string file_time =
+          " counts steps of the file's sim.step = " + tenDigits(indices_step) +
+          " s: t = " + tenDigits(double(v) * indices_step) + " s";
+      if (!(at <= double(last) + 0.5))
+        refuseEvent(where + ".step",
+                    "= " + s.dump() + file_time +
+                        ", which is outside the run: allowed 0 to sim.duration = " +
+                        tenDigits(sc.sim.duration) + " s");
       const double whole = std::round(at);
-      if (!(std::abs(at - whole) <= 1e-9 * std::max(1.0, whole)))
-        refuseEvent(
-            where + ".step",
-            "= " + s.dump() + " counts steps of the file's sim.step = " + tenDigits(indices_step) +
-                " s: t = " + tenDigits(double(v) * indices_step) +
-                " s, which is not a whole number of steps of sim.step = " + tenDigits(sc.sim.step) +
-                " s; choose a step that divides it");
+      if (!(std::abs(at - whole) <= 1e-6 + 8 * std::numeric_limits<double>::epsilon() * whole))
+        refuseEvent(where + ".step", "= " + s.dump() + file_time +
+                                         ", which is not a whole number of steps of sim.step = " +
+                                         tenDigits(sc.sim.step) +
+                                         " s; choose a step that divides it");
       v = static_cast<long long>(whole);
     }
     if (v < 0 || v > last)
