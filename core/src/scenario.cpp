@@ -354,21 +354,33 @@ nlohmann::json commandLineValue(std::string_view text) {
   } catch (const nlohmann::json::exception&) {
   }
   if (trimmed.size() >= 2 && trimmed.front() == '[' && trimmed.back() == ']') {
-    // Not JSON as a whole: its elements one by one, split at the commas of this level.
+    // Not JSON as a whole: its elements one by one, split at the commas of this level outside
+    // quotes. A list with an empty element or unbalanced brackets stays text, refused as such.
     nlohmann::json list = nlohmann::json::array();
     const std::string_view inner = trimmed.substr(1, trimmed.size() - 2);
     int depth = 0;
+    bool quoted = false, ok = true;
     size_t from = 0;
-    for (size_t i = 0; i <= inner.size(); ++i) {
+    for (size_t i = 0; i <= inner.size() && ok; ++i) {
       const char c = i < inner.size() ? inner[i] : ',';
+      if (quoted) {
+        if (c == '\\')
+          ++i;  // an escaped character, a quote among them
+        else if (c == '"')
+          quoted = false;
+        continue;
+      }
+      if (c == '"') quoted = true;
       if (c == '[') ++depth;
-      if (c == ']') --depth;
+      if (c == ']') ok = --depth >= 0;
       if (c == ',' && depth == 0) {
-        list.push_back(commandLineValue(inner.substr(from, i - from)));
+        const std::string_view item = inner.substr(from, i - from);
+        ok = item.find_first_not_of(" \t") != std::string_view::npos;
+        if (ok) list.push_back(commandLineValue(item));
         from = i + 1;
       }
     }
-    if (depth == 0) return list;
+    if (ok && depth == 0 && !quoted) return list;
   }
   return std::string(text);
 }

@@ -146,6 +146,14 @@ TEST(Scenario, OverrideTakesNanAndInfInsideAList) {
   EXPECT_TRUE(contains(msg, "[[0.1, 0], [0.2, nan]]")) << msg;
   msg = errorOf([&] { applyOverride(sc, "impedance.kt=[1,abc]"); });
   EXPECT_TRUE(contains(msg, "not a number")) << msg;
+  // A list that is not one stays the text typed: an empty element, unbalanced brackets.
+  msg = errorOf([&] { applyOverride(sc, "impedance.kt=[1,]"); });
+  EXPECT_TRUE(contains(msg, "impedance.kt = \"[1,]\" is not a number")) << msg;
+  msg = errorOf([&] { applyOverride(sc, "impedance.kt=[1],[2]"); });
+  EXPECT_TRUE(contains(msg, "impedance.kt = \"[1],[2]\" is not a number")) << msg;
+  // A comma inside quotes is not a separator.
+  msg = errorOf([&] { applyOverride(sc, "impedance.kt=[\"a,b\", nan]"); });
+  EXPECT_TRUE(contains(msg, "impedance.kt = [\"a,b\", nan]")) << msg;
   EXPECT_EQ(scenarioToText(sc), scenarioToText(before));  // nothing changed
   applyOverride(sc, "impedance.kt=[ 30 , 60 ]");          // JSON as it was
   EXPECT_EQ(sc.impedance.kt, Eigen::Vector2d(30, 60));
