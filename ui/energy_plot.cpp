@@ -1,12 +1,10 @@
 #include "energy_plot.h"
 
 #include <QCheckBox>
-#include <QCoreApplication>
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPainter>
-#include <QScopeGuard>
 #include <QVBoxLayout>
 #include <QtCharts/QAreaSeries>
 #include <QtCharts/QChart>
@@ -110,10 +108,6 @@ void EnergyPlot::addChart(const QString& title, const QString& y_title, const QL
   flag_bands_.append(band);
   for (int i : curves) attach(previous_series_[i]);  // under the live curves
   for (int i : curves) attach(series_[i]);
-  QLineSeries* previous = makeSeries(tr("previous branch"), QColor("#7f8c8d"), Qt::DashLine, 1.2);
-  previous->setVisible(false);
-  attach(previous);
-  previous_legend_.append(previous);
   QLineSeries* flag = makeSeries(tr("non-passive"), kFlagColour, Qt::DashLine, 2.0);
   attach(flag);
   flag_lines_.append(flag);
@@ -131,8 +125,8 @@ void EnergyPlot::addChart(const QString& title, const QString& y_title, const QL
   hidePreviousMarkers();
 }
 
-// The previous branch's curves have one legend entry per chart ("previous branch", dashed), not
-// one each: nine more names would not fit.
+// The previous branch's curves have no legend entries (nine more names would not fit): the window
+// bar names them.
 void EnergyPlot::hidePreviousMarkers() {
   for (QChart* c : charts_)
     for (QLineSeries* p : previous_series_)
@@ -384,13 +378,6 @@ void EnergyPlot::fill(const std::deque<Point>& pts, double t0, double t1, int on
 }
 
 void EnergyPlot::renderTo(QPainter* painter, const QRectF& target) {
-  // A figure has no window bar: its legends name the previous branch while it draws.
-  const bool previous = !window_bar_->note().isEmpty();
-  for (QLineSeries* p : previous_legend_) p->setVisible(previous);
-  if (previous) QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
-  const auto hide = qScopeGuard([&] {
-    for (QLineSeries* p : previous_legend_) p->setVisible(false);
-  });
   const int n = views_.size();
   const double h = target.height() / std::max(1, n);
   for (int i = 0; i < n; ++i) {

@@ -124,7 +124,6 @@ class EnergyPlot : public QWidget {
   bool whole_run_ = false, paused_ = false, dark_ = false;
   QLineSeries* series_[kCurves] = {};
   QLineSeries* previous_series_[kCurves] = {};  // dashed, no legend entry of their own
-  QList<QLineSeries*> previous_legend_;         // one empty series per chart: "previous branch"
   QList<QChart*> charts_;
   QList<QChartView*> views_;
   QList<QList<int>> chart_curves_;

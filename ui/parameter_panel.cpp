@@ -200,13 +200,14 @@ namespace {
 // The filter's rows show X's value: a scenario with another Y says so at the row, as a note with
 // Y's value in the row's unit (a change in the row sets both axes).
 void noteAxisY(LabeledSlider* row, double x, double y, const QString& unit) {
-  if (x == y) return row->setNote({});
+  if (x == y || (std::isnan(x) && std::isnan(y))) return row->setNote({});
+  const QString u = unit.isEmpty() ? QString() : " " + unit;
   row->setNote(
       QObject::tr("y %1").arg(y, 0, 'g', 6),
-      QObject::tr("Per axis: X %1, Y %2 %3. The field shows X; a change here sets both axes.")
+      QObject::tr("Per axis: X %1%3, Y %2%3. The field shows X; a change here sets both axes.")
           .arg(x, 0, 'g', 6)
           .arg(y, 0, 'g', 6)
-          .arg(unit));
+          .arg(u));
 }
 }  // namespace
 

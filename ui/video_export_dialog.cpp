@@ -192,6 +192,16 @@ bool VideoExportDialog::exportVideo() {
 
 void VideoExportDialog::accept() {
   const QString path = path_->text().trimmed();
+  // Settings that would be refused are refused before any question about the file.
+  try {
+    VideoSettings v = settings();
+    v.format = videoFormatForPath(v.path);
+    const double h = replay_.scenario.sim.step;
+    validate(v, h, frameRange(rangeStart(), rangeEnd(), v.fps, h).count);
+  } catch (const std::exception& e) {
+    message_->setText(QString::fromStdString(e.what()));
+    return;
+  }
   QString status;
   if (!path.isEmpty() && !confirmExport(this, {path}, keep_, &status)) {
     message_->setText(status);
