@@ -501,7 +501,8 @@ CLI::Validator wholeNumberIn(long lo, long hi, const std::string& range_text) {
       [lo, hi, range_text](std::string& text) -> std::string {
         long v = 0;
         const char* end = text.data() + text.size();
-        const auto r = std::from_chars(text.data(), end, v);
+        const char* begin = text.data() + (!text.empty() && text[0] == '+');  // +5 is 5
+        const auto r = std::from_chars(begin, end, v);
         if (r.ec == std::errc() && r.ptr == end && v >= lo && v <= hi) return {};
         const bool digits = r.ec != std::errc::invalid_argument && r.ptr == end;
         // 1e10 is whole too: out of range, or to be written in digits.
@@ -620,20 +621,23 @@ int main(int argc, char** argv) {
   // given is refused, not taken as that.
   measure
       ->add_option("--tail", ma.opts.tail,
-                   "Record after the sweep or step [s], 0 to 600; default 8 decay times 2Mt/Dt")
+                   "Record after the sweep or step [s], 0 to " +
+                       std::to_string(int(kMaxMeasureTailS)) + "; default 8 decay times 2Mt/Dt")
       ->check(CLI::Validator(
           [](std::string& text) -> std::string {
             char* end = nullptr;
             const double v = std::strtod(text.c_str(), &end);
             if (end == text.c_str() || *end != '\0') return {};  // not a number: CLI11 says so
-            if (v >= 0.0 && v <= 600.0) return {};
-            return text +
-                   " s is out of range: allowed 0 to 600 s (leave it out for 8 decay times "
-                   "2Mt/Dt)";
+            if (v >= 0.0 && v <= kMaxMeasureTailS) return {};
+            return text + " s is out of range: allowed 0 to " +
+                   std::to_string(int(kMaxMeasureTailS)) +
+                   " s (leave it out for 8 decay times 2Mt/Dt)";
           },
-          "0..600"));
+          ""));
   measure->add_option("--points", ma.opts.points, "Frequencies in the Bode data")
-      ->check(wholeNumberIn(2, 10000, "2 to 10000"))
+      ->check(wholeNumberIn(
+          kMinMeasurePoints, kMaxMeasurePoints,
+          std::to_string(kMinMeasurePoints) + " to " + std::to_string(kMaxMeasurePoints)))
       ->capture_default_str();
   measure->add_option("--out", ma.out, "Bode data FILE.csv (the fit and probe to FILE.json)")
       ->required();

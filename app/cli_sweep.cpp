@@ -142,7 +142,8 @@ CLI::App* addSweepCommand(CLI::App& app, SweepArgs* a) {
       ->check(wholeNumberIn(1, 1L << 40, "1 to 2^40"));
   c->add_option("--seed", a->seed, "Seed of --random (a whole number; default 0)");
   c->add_option("--jobs", a->jobs, "Worker threads (default: the hardware threads)")
-      ->check(wholeNumberIn(1, std::numeric_limits<int>::max(), "1 or more"));
+      ->check(wholeNumberIn(1, std::numeric_limits<int>::max(),
+                            "1 to " + std::to_string(std::numeric_limits<int>::max())));
   c->add_option("--shard", a->shard, "K/N: run only the rows with run % N == K - 1");
   c->add_flag("--quiet,-q", a->quiet, "No progress and no summary (errors are still printed)");
   c->add_option("--out", a->out, "Output FILE.csv (its record beside it as FILE.json) or -");

@@ -827,7 +827,7 @@ TEST_F(Cli, WholeNumberOptionsNameTheirRange) {
        "--random: 1.5 is not a whole number: allowed 1 to 2^40"},
       {"sweep --grid wall.ke=1:2:3 --random 1e3", "--random: 1e3 must be written in digits"},
       {"sweep --grid wall.ke=1:2:3 --jobs 2.5",
-       "--jobs: 2.5 is not a whole number: allowed 1 or more"},
+       "--jobs: 2.5 is not a whole number: allowed 1 to 2147483647"},
       {"measure --points 1", "--points: 1 is out of range: allowed 2 to 10000"},
   };
   for (const auto& [args, message] : cases) {
@@ -1038,7 +1038,7 @@ TEST_F(Cli, SweepBadSpecsAreExitTwoAndWriteNothing) {
       {"--grid wall.ke=1:2:3 --shard x", "--shard = 'x'"},
       {"--grid wall.ke=1:2:3 --seed 4", "--seed is only for --random"},
       {"--grid wall.ke=1:2:3 --random 0", "--random: 0 is out of range: allowed 1 to 2^40"},
-      {"--grid wall.ke=1:2:3 --jobs 0", "--jobs: 0 is out of range: allowed 1 or more"},
+      {"--grid wall.ke=1:2:3 --jobs 0", "--jobs: 0 is out of range: allowed 1 to 2147483647"},
       {"--set wall.ke=-1 --grid impedance.kt=1:2:3", "wall.ke = -1 is out of range"},
       {"-q", "at least one --grid"},
   };

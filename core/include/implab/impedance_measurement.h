@@ -71,6 +71,10 @@ class FrequencyResponse {
   std::vector<std::complex<double>> phasor_, step_, sum_x_, sum_f_;
 };
 
+// The limits of MeasureOptions' tail and points, for the checks and the CLI's options.
+constexpr double kMaxMeasureTailS = 600.0;
+constexpr int kMinMeasurePoints = 2, kMaxMeasurePoints = 10000;
+
 struct MeasureOptions {
   int axis = 0;  // 0: X, 1: Y
   ProbeKind probe = ProbeKind::kChirp;
@@ -122,9 +126,10 @@ std::string bodeCsv(const ImpedanceMeasurement& m);
 nlohmann::ordered_json measurementRecord(const ImpedanceMeasurement& m,
                                          const std::string& csv_name);
 // Writes the Bode CSV to csv_path and the record beside it (recordPathBeside: FILE.csv → FILE.json,
-// and no record beside a FIFO, a device or standard output), the record first so the CSV never stands without its settings, each through
-// writeFileAtomically. What `impedance-lab-cli measure --out` and the GUI's Export write. Throws
-// std::runtime_error when a file cannot be written (an earlier file of that name stays).
+// and no record beside a FIFO, a device or standard output), the record first so the CSV never
+// stands without its settings, each through writeFileAtomically. What `impedance-lab-cli measure
+// --out` and the GUI's Export write. Throws std::runtime_error when a file cannot be written (an
+// earlier file of that name stays).
 void writeMeasurement(const std::string& csv_path, const ImpedanceMeasurement& m);
 
 }  // namespace implab

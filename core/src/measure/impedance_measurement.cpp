@@ -38,8 +38,10 @@ void checkOptions(const MeasureOptions& o, double h) {
   f1_range << "above f0 = " << o.f0 << " Hz, up to " << nyquist_tenth
            << " Hz: a tenth of the Nyquist frequency 1/(2 sim.step)";
   require(std::isfinite(o.f1) && o.f1 > o.f0 && o.f1 <= nyquist_tenth, "f1", o.f1, f1_range.str());
-  require(std::isfinite(o.tail) && o.tail <= 600.0, "tail", o.tail, "up to 600 s; < 0: automatic");
-  require(o.points >= 2 && o.points <= 10000, "points", o.points, "2 to 10000");
+  require(std::isfinite(o.tail) && o.tail <= kMaxMeasureTailS, "tail", o.tail,
+          "up to " + std::to_string(int(kMaxMeasureTailS)) + " s; < 0: automatic");
+  require(o.points >= kMinMeasurePoints && o.points <= kMaxMeasurePoints, "points", o.points,
+          std::to_string(kMinMeasurePoints) + " to " + std::to_string(kMaxMeasurePoints));
 }
 }  // namespace
 
