@@ -189,8 +189,8 @@ py::dict runSweepToDict(py::handle sc, py::handle grid, py::handle random, py::h
 
 void bindSweep(py::module_& m) {
   m.def("sweep", &runSweepToDict, py::arg("sc"), py::arg("grid"), py::arg("random") = py::none(),
-        py::arg("seed") = py::none(), py::arg("jobs") = py::none(), py::kw_only(), py::arg("begin") = 0,
-        py::arg("end") = py::none(), kSweepDoc);
+        py::arg("seed") = py::none(), py::arg("jobs") = py::none(), py::kw_only(),
+        py::arg("begin") = 0, py::arg("end") = py::none(), kSweepDoc);
   m.def(
       "sweep_size",
       [](py::handle sc, py::handle grid, py::handle random, py::handle seed) {

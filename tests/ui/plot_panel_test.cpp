@@ -25,6 +25,14 @@ RunnerSample heldInside(double t) {  // Pd 1 cm inside the paper's wall (X = 0.2
   return r;
 }
 
+// The series of that name in any of the panel's charts; nullptr when none.
+QLineSeries* seriesNamed(const PlotPanel& plots, const QString& name) {
+  for (QChartView* v : plots.views())
+    for (QAbstractSeries* s : v->chart()->series())
+      if (s->name() == name) return static_cast<QLineSeries*>(s);
+  return nullptr;
+}
+
 TEST(PlotPanel, ThePredictedForceKeepsThePastsGains) {
   PlotPanel plots;
   Scenario sc = builtinScenario("paper");  // Kt = 90 N/m, Ke = 2000 N/m
@@ -38,10 +46,7 @@ TEST(PlotPanel, ThePredictedForceKeepsThePastsGains) {
   plots.append(after);
   plots.refresh();
 
-  QLineSeries* line = nullptr;
-  for (QChartView* v : plots.views())
-    for (QAbstractSeries* s : v->chart()->series())
-      if (s->name() == QString::fromUtf8("Kt·Ke/(Kt+Ke)·δref")) line = static_cast<QLineSeries*>(s);
+  QLineSeries* line = seriesNamed(plots, QString::fromUtf8("Kt·Ke/(Kt+Ke)·δref"));
   ASSERT_NE(line, nullptr);
   const double old_f = 90.0 * 2000.0 / 2090.0 * 0.01, new_f = 45.0 * 2000.0 / 2045.0 * 0.01;
   int old_points = 0, new_points = 0;
@@ -69,10 +74,7 @@ TEST(PlotPanel, TheGhostsCurveGoesWithTheGhost) {
   }
   plots.append(run);
   plots.refresh();
-  QLineSeries* ghost = nullptr;
-  for (QChartView* v : plots.views())
-    for (QAbstractSeries* s : v->chart()->series())
-      if (s->name() == QStringLiteral("ghost fx")) ghost = static_cast<QLineSeries*>(s);
+  QLineSeries* ghost = seriesNamed(plots, QStringLiteral("ghost fx"));
   ASSERT_NE(ghost, nullptr);
   EXPECT_TRUE(ghost->isVisible());
   EXPECT_FALSE(ghost->points().isEmpty());
@@ -97,10 +99,7 @@ TEST(PlotPanel, TheForceChartDrawsTheMagnitudeTheEstimatePredicts) {
   }
   plots.append(run);
   plots.refresh();
-  QLineSeries* magnitude = nullptr;
-  for (QChartView* v : plots.views())
-    for (QAbstractSeries* s : v->chart()->series())
-      if (s->name() == QStringLiteral("|f|")) magnitude = static_cast<QLineSeries*>(s);
+  QLineSeries* magnitude = seriesNamed(plots, QStringLiteral("|f|"));
   ASSERT_NE(magnitude, nullptr);
   ASSERT_FALSE(magnitude->points().isEmpty());
   for (const QPointF& p : magnitude->points()) EXPECT_NEAR(p.y(), 5.0, 1e-6) << "t = " << p.x();
