@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -351,6 +352,13 @@ nlohmann::json commandLineValue(std::string_view text) {
   if (word == "-inf" || word == "-infinity") return -inf;
   try {
     return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::out_of_range&) {
+    // A number beyond double (1e400: found by fuzzing, JSON's parser throws out_of_range): the
+    // infinity it rounds to, refused as a number out of range, as inf is.
+    const std::string digits(trimmed);
+    char* end = nullptr;
+    const double v = std::strtod(digits.c_str(), &end);
+    if (!digits.empty() && end == digits.c_str() + digits.size() && std::isinf(v)) return v;
   } catch (const nlohmann::json::exception&) {
   }
   if (trimmed.size() >= 2 && trimmed.front() == '[' && trimmed.back() == ']') {

@@ -209,7 +209,11 @@ TEST(Scenario, FuzzFoundNumberBeyondDoubleIsRefused) {
   EXPECT_TRUE(contains(errorOf([] { parseScenario(R"({"wall": {"ke": 1e400}})", "f"); }),
                        "not valid JSON"));
   Scenario sc;
-  EXPECT_TRUE(contains(errorOf([&] { applyOverride(sc, "wall.ke=1e400"); }), "not a number"));
+  // On the command line 1e400 is the infinity it rounds to: out of range, as inf is.
+  EXPECT_TRUE(contains(errorOf([&] { applyOverride(sc, "wall.ke=1e400"); }),
+                       "wall.ke = inf is out of range"));
+  EXPECT_TRUE(contains(errorOf([&] { applyOverride(sc, "wall.ke=-1e999"); }),
+                       "wall.ke = -inf is out of range"));
 }
 
 TEST(Scenario, FuzzFoundInvalidUtf8InAValueIsRefused) {
