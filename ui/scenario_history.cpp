@@ -4,8 +4,6 @@
 #include <QAbstractSpinBox>
 #include <QAction>
 #include <QEvent>
-#include <QKeyEvent>
-#include <QLineEdit>
 #include <QUndoStack>
 #include <QWidget>
 
@@ -42,19 +40,14 @@ void ScenarioHistory::watchPanel(QWidget* panel) {
     s->installEventFilter(this);
   }
   for (QAbstractSpinBox* b : panel->findChildren<QAbstractSpinBox*>()) b->installEventFilter(this);
-  for (QLineEdit* e : panel->findChildren<QLineEdit*>()) e->installEventFilter(this);
 }
 
 void ScenarioHistory::watchDrags(QWidget* view) { view->installEventFilter(this); }
 
 bool ScenarioHistory::eventFilter(QObject* watched, QEvent* event) {
   switch (event->type()) {
-    case QEvent::MouseButtonPress:
-      if (!qobject_cast<QLineEdit*>(watched)) beginGesture();
-      break;
-    case QEvent::MouseButtonRelease:
-      if (!qobject_cast<QLineEdit*>(watched)) endGesture();
-      break;
+    case QEvent::MouseButtonPress: beginGesture(); break;
+    case QEvent::MouseButtonRelease: endGesture(); break;
     default: break;
   }
   return QObject::eventFilter(watched, event);
