@@ -338,29 +338,22 @@ void setParameter(Scenario& sc, std::string_view key, const nlohmann::json& v) {
 // A command-line value (scenario.h): JSON, with nan and inf (which JSON has no words for) taken as
 // the numbers they name, alone or as elements of a list ([1, nan]), so that they are refused as
 // numbers out of range, as Python's float('nan') is, not as words. Anything else that is not JSON
-// (plain words such as box2d or on, or 1e400, which throws out_of_range rather than a parse error:
-// found by fuzzing) is taken as text, and the key then refuses it or takes it.
+// (plain words such as box2d or on) is taken as text, and the key then refuses it or takes it.
 nlohmann::json commandLineValue(std::string_view text) {
   const size_t first = text.find_first_not_of(" \t"), last = text.find_last_not_of(" \t");
   const std::string_view trimmed =
       first == std::string_view::npos ? std::string_view{} : text.substr(first, last - first + 1);
-  const std::string word = lowerAscii(std::string(trimmed));
-  const double inf = std::numeric_limits<double>::infinity();
-  if (word == "nan" || word == "+nan" || word == "-nan")
-    return std::numeric_limits<double>::quiet_NaN();
-  if (word == "inf" || word == "+inf" || word == "infinity" || word == "+infinity") return inf;
-  if (word == "-inf" || word == "-infinity") return -inf;
   try {
     return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::out_of_range&) {
-    // A number beyond double (1e400: found by fuzzing, JSON's parser throws out_of_range): the
-    // infinity it rounds to, refused as a number out of range, as inf is.
-    const std::string digits(trimmed);
-    char* end = nullptr;
-    const double v = std::strtod(digits.c_str(), &end);
-    if (!digits.empty() && end == digits.c_str() + digits.size() && std::isinf(v)) return v;
   } catch (const nlohmann::json::exception&) {
   }
+  // A number JSON has no word for, or cannot hold: nan, inf, infinity (any case, signed), and
+  // 1e400 (JSON's parser throws out_of_range: found by fuzzing), the infinity it rounds to;
+  // strtod reads them all. A finite number JSON refuses (0x10, .5) stays text, as before.
+  const std::string whole(trimmed);
+  char* end = nullptr;
+  const double v = std::strtod(whole.c_str(), &end);
+  if (!whole.empty() && end == whole.c_str() + whole.size() && !std::isfinite(v)) return v;
   if (trimmed.size() >= 2 && trimmed.front() == '[' && trimmed.back() == ']') {
     // Not JSON as a whole: its elements one by one, split at the commas of this level outside
     // quotes. A list with an empty element or unbalanced brackets stays text, refused as such.
