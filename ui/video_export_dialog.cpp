@@ -153,16 +153,22 @@ void VideoExportDialog::updateSummary() {
   }
 }
 
+VideoSettings VideoExportDialog::checkedSettings() const {
+  VideoSettings v = settings();
+  v.format = videoFormatForPath(v.path);
+  const double t0 = rangeStart(), t1 = rangeEnd();
+  if (!(t1 > t0)) throw ScenarioError("video", "the range is empty: 'to' must be after 'from'");
+  const double h = replay_.scenario.sim.step;
+  validate(v, h, frameRange(t0, t1, v.fps, h).count);
+  return v;
+}
+
 bool VideoExportDialog::exportVideo() {
   cancelled_ = false;
   error_.clear();
-  VideoSettings v = settings();
   const double t0 = rangeStart(), t1 = rangeEnd();
   try {
-    v.format = videoFormatForPath(v.path);
-    if (!(t1 > t0)) throw ScenarioError("video", "the range is empty: 'to' must be after 'from'");
-    const double h = replay_.scenario.sim.step;
-    validate(v, h, frameRange(t0, t1, v.fps, h).count);
+    const VideoSettings v = checkedSettings();
     const std::optional<std::string> ffmpeg = findOnPath("ffmpeg");
     if (!ffmpeg) throw ScenarioError("video", ffmpegMissingReason());
     QProgressDialog progress(tr("Rendering the video…"), tr("Cancel"), 0, 1, this);
@@ -194,10 +200,7 @@ void VideoExportDialog::accept() {
   const QString path = path_->text().trimmed();
   // Settings that would be refused are refused before any question about the file.
   try {
-    VideoSettings v = settings();
-    v.format = videoFormatForPath(v.path);
-    const double h = replay_.scenario.sim.step;
-    validate(v, h, frameRange(rangeStart(), rangeEnd(), v.fps, h).count);
+    checkedSettings();
   } catch (const std::exception& e) {
     message_->setText(QString::fromStdString(e.what()));
     return;

@@ -48,6 +48,9 @@ class VideoExportDialog : public QDialog {
 
  private:
   void browse();
+  // settings() with the format its file name gives, checked (a range that is not empty, a frame
+  // rate that divides the step rate, ...); throws ScenarioError naming what is wrong.
+  VideoSettings checkedSettings() const;
   void updateSummary();
 
   Replay replay_;
