@@ -677,12 +677,9 @@ QStringList MainWindow::exportRun(const ExportRequest& req) {
   // The XY path at the charts' scale, one type size across the figure, and beside them: the
   // charts keep their aspect and may take less than their 62 %, and the XY path the rest.
   auto paintAll = [this](QPainter* p, const QRectF& r) {
-    const int n = int(plots_->views().size());
     QRectF left(r.x(), r.y(), std::round(r.width() * 0.62), r.height());
-    const double scale = plots_->renderScale(left, n);
-    if (!plots_->views().isEmpty())
-      left.setWidth(
-          std::min(left.width(), std::ceil(scale * plots_->views().front()->viewport()->width())));
+    const double scale = plots_->renderScale(left, int(plots_->views().size()));
+    left.setWidth(plots_->renderedWidth(left));
     plots_->renderTo(p, left);
     xy_->renderTo(p, QRectF(left.right(), r.y(), r.right() - left.right(), r.height()), scale);
   };

@@ -85,7 +85,7 @@ PlotPanel::PlotPanel(const Options& opts, QWidget* parent) : QWidget(parent), op
   for (QChart* c : charts_)
     for (QLegendMarker* m : c->legend()->markers())
       if (m->series()->name() == QStringLiteral("cursor")) m->setVisible(false);
-  for (QLineSeries* p : {px_, py_, pfx_, pfy_}) p->setVisible(false);
+  for (QLineSeries* p : previousSeries()) p->setVisible(false);
   for (QChartView* v : views_) root->addWidget(v, 1);
   alignPlotAreas(charts_);  // one time axis under the other
   setDark(false);
@@ -167,7 +167,7 @@ QString PlotPanel::legendNote() const { return window_bar_ ? window_bar_->note()
 
 void PlotPanel::branchAt(double t) {
   if (!buffers_.branchAt(t)) return;  // nothing after the branch point: keep the previous one
-  for (QLineSeries* p : {px_, py_, pfx_, pfy_}) {
+  for (QLineSeries* p : previousSeries()) {
     p->clear();  // until the next refresh draws this branch (none while zoomed)
     p->setVisible(true);
   }
@@ -178,7 +178,7 @@ void PlotPanel::branchAt(double t) {
 
 void PlotPanel::clearPreviousBranch() {
   buffers_.previous.clear();
-  for (QLineSeries* p : {px_, py_, pfx_, pfy_}) {
+  for (QLineSeries* p : previousSeries()) {
     p->clear();
     p->setVisible(false);
   }
@@ -451,6 +451,12 @@ double PlotPanel::renderScale(const QRectF& target, int charts) const {
 void PlotPanel::renderChartTo(int chart, QPainter* painter, const QRectF& target) {
   if (chart < 0 || chart >= views_.size()) return;
   drawForExport([&] { views_[chart]->render(painter, target, views_[chart]->viewport()->rect()); });
+}
+
+double PlotPanel::renderedWidth(const QRectF& target) const {
+  if (views_.isEmpty()) return target.width();
+  const double scale = renderScale(target, int(views_.size()));
+  return std::min(target.width(), std::ceil(scale * views_.front()->viewport()->width()));
 }
 
 void PlotPanel::settleLayout() {

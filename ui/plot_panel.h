@@ -14,6 +14,7 @@
 #pragma once
 
 #include <QWidget>
+#include <array>
 #include <deque>
 #include <functional>
 #include <optional>
@@ -87,6 +88,8 @@ class PlotPanel : public QWidget {
   // The scale renderTo (charts > 1: renderChartTo) draws the charts' fonts at in `target`, each
   // view scaled whole: what a figure drawn beside them (the XY path) takes, for one type size.
   double renderScale(const QRectF& target, int charts) const;
+  // The width renderTo's stacked charts take of `target`, at that scale (at most its width).
+  double renderedWidth(const QRectF& target) const;
   // Lays the charts out now, their aligned plot areas included (alignPlotAreas' queued step), as
   // the event loop would: for a drawing made outside it (a video frame, an export).
   void settleLayout();
@@ -144,6 +147,7 @@ class PlotPanel : public QWidget {
   std::optional<Snapshot> cursor_;
   QList<QLineSeries*> cursor_lines_;                                             // one per chart
   QLineSeries *px_ = nullptr, *py_ = nullptr, *pfx_ = nullptr, *pfy_ = nullptr;  // previous
+  std::array<QLineSeries*, 4> previousSeries() const { return {px_, py_, pfx_, pfy_}; }
   double window_s_ = 10.0;
   double fixed_t0_ = 0.0, fixed_t1_ = 0.0;  // [s], the held time axis when t1 > t0
   bool whole_run_ = false, paused_ = false, dark_ = false;
