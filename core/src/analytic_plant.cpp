@@ -6,33 +6,27 @@
 namespace implab {
 
 namespace {
-// Inlined into advanceFrom's three stages (and analyticStepStart): the arm's parameters and the
-// stage's values stay in registers across the stages, and no StepStart goes through memory.
-#if defined(__GNUC__)
-#define IMPLAB_STAGE_INLINE [[gnu::always_inline]] inline
-#else
-#define IMPLAB_STAGE_INLINE inline
-#endif
-
 // The stage's dynamics in plain doubles, so that they stay in registers (between small Eigen values
 // every stage paid stores and reloads): θ̈ from M θ̈ = u − Jᵀ f − C − G at trigonometry t, with the
 // stage's Jacobian J, speeds qd, Ẋ = J θ̇ and total force f, its contact power fᵀẊ and wall
-// dissipation P_Be. Every formula is the one of arm_model.cpp (massMatrix, coriolis,
-// gravityTorque) and solve2, in the same order of operations, so the result has their bits.
-IMPLAB_STAGE_INLINE StepStart dynamics(const ArmParams& p, const ArmTrig& t,
-                                       const double (&J)[2][2], double qd0, double qd1, double xd0,
-                                       double xd1, const Eigen::Vector2d& u, double f0, double f1,
-                                       double wall_power) {
-  const double m2l2l2 = p.m2 * p.l2 * p.l2;
-  const double m2l1l2c2 = p.m2 * p.l1 * p.l2 * t.c2;
-  const double m00 = (p.m1 + p.m2) * p.l1 * p.l1 + m2l2l2 + 2.0 * m2l1l2c2;
-  const double m01 = m2l2l2 + m2l1l2c2, m11 = m2l2l2;
+// dissipation P_Be. M is arm_model.h's massEntries; C, G and the solve are the formulas of
+// arm_model.cpp (coriolis, gravityTorque) and solve2, in their order of operations, so the result
+// has their bits.
+// Always inlined into advanceFrom's three stages (and analyticStepStart): the arm's parameters and
+// the stage's values stay in registers across the stages, and no StepStart goes through memory.
+//
+IMPLAB_ALWAYS_INLINE StepStart dynamics(const ArmParams& p, const ArmTrig& t, const Entries2x2& J,
+                                        double qd0, double qd1, double xd0, double xd1,
+                                        const Eigen::Vector2d& u, double f0, double f1,
+                                        double wall_power) {
+  const Entries2x2 M = massEntries(p, t);
+  const double m00 = M.a00, m01 = M.a01, m11 = M.a11;
   const double h = p.m2 * p.l1 * p.l2 * t.s2;
   const double c0 = -h * (2.0 * qd0 * qd1 + qd1 * qd1), c1 = h * qd0 * qd0;
   const double g2 = p.m2 * p.g * p.l2 * t.c12;
   const double g0 = (p.m1 + p.m2) * p.g * p.l1 * t.c1 + g2;
-  const double b0 = u(0) - (J[0][0] * f0 + J[1][0] * f1) - c0 - g0;
-  const double b1 = u(1) - (J[0][1] * f0 + J[1][1] * f1) - c1 - g2;
+  const double b0 = u(0) - (J.a00 * f0 + J.a10 * f1) - c0 - g0;
+  const double b1 = u(1) - (J.a01 * f0 + J.a11 * f1) - c1 - g2;
   const double inv_det = 1.0 / (m00 * m11 - m01 * m01);
   return {t,
           {(m11 * b0 - m01 * b1) * inv_det, (m00 * b1 - m01 * b0) * inv_det},
@@ -44,14 +38,13 @@ IMPLAB_STAGE_INLINE StepStart dynamics(const ArmParams& p, const ArmTrig& t,
 // at the stage, in plain doubles with the formulas of arm_model.cpp (jacobian, forwardKinematics),
 // environment.cpp, wall.cpp and energy.cpp (wallDissipationPower) in their order of operations,
 // then dynamics().
-IMPLAB_STAGE_INLINE StepStart stage(const ArmParams& p, const ArmTrig& t,
-                                    const Eigen::Vector2d& qdv, const Eigen::Vector2d& u,
-                                    const Environment& env) {
+IMPLAB_ALWAYS_INLINE StepStart stage(const ArmParams& p, const ArmTrig& t,
+                                     const Eigen::Vector2d& qdv, const Eigen::Vector2d& u,
+                                     const Environment& env) {
   const double qd0 = qdv(0), qd1 = qdv(1);
-  const double J[2][2] = {{-p.l1 * t.s1 - p.l2 * t.s12, -p.l2 * t.s12},
-                          {p.l1 * t.c1 + p.l2 * t.c12, p.l2 * t.c12}};
+  const Entries2x2 J = jacobianEntries(p, t);
   const double x0 = p.l1 * t.c1 + p.l2 * t.c12, x1 = p.l1 * t.s1 + p.l2 * t.s12;
-  const double xd0 = J[0][0] * qd0 + J[0][1] * qd1, xd1 = J[1][0] * qd0 + J[1][1] * qd1;
+  const double xd0 = J.a00 * qd0 + J.a01 * qd1, xd1 = J.a10 * qd0 + J.a11 * qd1;
   // wallContact: f = −n max(0, Ke δ + Be δ̇) while δ > 0.
   const WallParams& w = env.wall;
   double wf0 = 0.0, wf1 = 0.0, wall_power = 0.0;
@@ -80,10 +73,8 @@ IMPLAB_STAGE_INLINE StepStart stage(const ArmParams& p, const ArmTrig& t,
 StepStart analyticStepStart(const ArmParams& arm, const ArmTrig& t, const Eigen::Vector2d& qd,
                             const Eigen::Vector2d& xd, const Eigen::Vector2d& u,
                             const EndEffectorForces& forces, const WallParams& wall) {
-  const Eigen::Matrix2d Jm = jacobian(arm, t);
-  const double J[2][2] = {{Jm(0, 0), Jm(0, 1)}, {Jm(1, 0), Jm(1, 1)}};
   const Eigen::Vector2d f = forces.total();
-  return dynamics(arm, t, J, qd(0), qd(1), xd(0), xd(1), u, f(0), f(1),
+  return dynamics(arm, t, jacobianEntries(arm, t), qd(0), qd(1), xd(0), xd(1), u, f(0), f(1),
                   wallDissipationPower(wall, forces.wall));
 }
 

@@ -28,27 +28,23 @@ Eigen::Vector2d elbowPosition(const ArmParams& p, const ArmTrig& t) {
 }
 
 Eigen::Matrix2d jacobian(const ArmParams& p, const ArmTrig& t) {
+  const Entries2x2 j = jacobianEntries(p, t);
   Eigen::Matrix2d J;
-  J << -p.l1 * t.s1 - p.l2 * t.s12, -p.l2 * t.s12,  //
-      p.l1 * t.c1 + p.l2 * t.c12, p.l2 * t.c12;
+  J << j.a00, j.a01, j.a10, j.a11;
   return J;
 }
 
 Eigen::Matrix2d jacobianDot(const ArmParams& p, const ArmTrig& t, const Eigen::Vector2d& qd) {
-  const double w1 = qd(0);
-  const double w12 = qd(0) + qd(1);
+  const Entries2x2 j = jacobianDotEntries(p, t, qd);
   Eigen::Matrix2d Jd;
-  Jd << -p.l1 * t.c1 * w1 - p.l2 * t.c12 * w12, -p.l2 * t.c12 * w12,  //
-      -p.l1 * t.s1 * w1 - p.l2 * t.s12 * w12, -p.l2 * t.s12 * w12;
+  Jd << j.a00, j.a01, j.a10, j.a11;
   return Jd;
 }
 
 Eigen::Matrix2d massMatrix(const ArmParams& p, const ArmTrig& t) {
-  const double m2l2l2 = p.m2 * p.l2 * p.l2;
-  const double m2l1l2c2 = p.m2 * p.l1 * p.l2 * t.c2;
+  const Entries2x2 m = massEntries(p, t);
   Eigen::Matrix2d M;
-  M << (p.m1 + p.m2) * p.l1 * p.l1 + m2l2l2 + 2.0 * m2l1l2c2, m2l2l2 + m2l1l2c2,  //
-      m2l2l2 + m2l1l2c2, m2l2l2;
+  M << m.a00, m.a01, m.a10, m.a11;
   return M;
 }
 
@@ -73,7 +69,8 @@ Eigen::Matrix2d massMatrix(const ArmParams& p, const Eigen::Vector2d& q) {
 }
 
 double kineticEnergy(const ArmParams& p, const ArmTrig& t, const Eigen::Vector2d& qd) {
-  return 0.5 * qd.dot(massMatrix(p, t) * qd);
+  const Eigen::Vector2d mq = times(massEntries(p, t), qd);
+  return 0.5 * (qd(0) * mq(0) + qd(1) * mq(1));
 }
 
 double potentialEnergy(const ArmParams& p, const ArmTrig& t) {

@@ -18,9 +18,13 @@ Eigen::Vector2d computedTorque(const ArmParams& arm, const ControlGains& gains, 
 
 Eigen::Vector2d computedTorque(const ArmParams& arm, const ControlGains& gains, const JointState& s,
                                const ArmTrig& t, const JointReference& ref) {
-  const Eigen::Vector2d e(wrapAngle(ref.q(0) - s.q(0)), wrapAngle(ref.q(1) - s.q(1)));
-  const Eigen::Vector2d a = ref.qdd + gains.kv * (ref.qd - s.qd) + gains.kp * e;
-  return massMatrix(arm, t) * a + coriolis(arm, t, s.qd) + gravityTorque(arm, t);
+  // In plain doubles, entry by entry in the vector expressions' order (M a + C + G).
+  const double e0 = wrapAngle(ref.q(0) - s.q(0)), e1 = wrapAngle(ref.q(1) - s.q(1));
+  const double a0 = ref.qdd(0) + gains.kv * (ref.qd(0) - s.qd(0)) + gains.kp * e0;
+  const double a1 = ref.qdd(1) + gains.kv * (ref.qd(1) - s.qd(1)) + gains.kp * e1;
+  const Eigen::Vector2d ma = times(massEntries(arm, t), {a0, a1});
+  const Eigen::Vector2d c = coriolis(arm, t, s.qd), g = gravityTorque(arm, t);
+  return {ma(0) + c(0) + g(0), ma(1) + c(1) + g(1)};
 }
 
 double innerLoopSpectralRadius(double kp, double kv, double h) {

@@ -62,9 +62,13 @@ JointReference inverseKinematics(const ArmParams& arm, const CartesianSample& ta
     a -= radial.dot(a) * radial;
   }
   ref.q = ikAngles(arm, p, &ref.trig);
-  const Eigen::Matrix2d J = jacobian(arm, ref.trig);
-  ref.qd = solve2(J, v);
-  ref.qdd = solve2(J, a - jacobianDot(arm, ref.trig, ref.qd) * ref.qd);
+  // J⁻¹ twice and J̇ θ̇d in plain doubles, with solve2's and the products' operations (no 2×2
+  // matrix in memory: arm_model.h, jacobianEntries).
+  const Entries2x2 J = jacobianEntries(arm, ref.trig);
+  const double inv_det = 1.0 / (J.a00 * J.a11 - J.a01 * J.a10);
+  ref.qd = solve(J, inv_det, v(0), v(1));
+  const Eigen::Vector2d jdq = times(jacobianDotEntries(arm, ref.trig, ref.qd), ref.qd);
+  ref.qdd = solve(J, inv_det, a(0) - jdq(0), a(1) - jdq(1));
   return ref;
 }
 

@@ -191,7 +191,7 @@ void Simulator::evaluate(bool fill_energy) {
   const ArmTrig trig = ArmTrig::of(s.joints.q);
   s.x = forwardKinematics(applied_.arm, trig);
   s.elbow = elbowPosition(applied_.arm, trig);
-  s.xd = jacobian(applied_.arm, trig) * s.joints.qd;
+  s.xd = times(jacobianEntries(applied_.arm, trig), s.joints.qd);
   const EndEffectorForces forces = plant_->sense(env_, s.x, s.xd);
   s.f_wall = forces.wall.force;
   s.f = forces.total();

@@ -62,7 +62,15 @@ inline void smallSinCos(double d, double* s, double* c) {
 }
 }  // namespace detail
 
-inline ArmTrig ArmTrig::shifted(const Eigen::Vector2d& dq) const {
+#if defined(__GNUC__)
+#define IMPLAB_ALWAYS_INLINE [[gnu::always_inline]] inline
+#else
+#define IMPLAB_ALWAYS_INLINE inline
+#endif
+
+// Always inlined: called out of line it returned its six values through memory, which cost the
+// Simulator's step about 4 %.
+IMPLAB_ALWAYS_INLINE ArmTrig ArmTrig::shifted(const Eigen::Vector2d& dq) const {
   double sd1, cd1, sd2, cd2;
   detail::smallSinCos(dq(0), &sd1, &cd1);
   detail::smallSinCos(dq(1), &sd2, &cd2);
@@ -79,6 +87,39 @@ Eigen::Matrix2d massMatrix(const ArmParams& p, const ArmTrig& t);  // M(q) [kg·
 Eigen::Vector2d coriolis(const ArmParams& p, const ArmTrig& t,     // C(q, qd) [N·m]
                          const Eigen::Vector2d& qd);
 Eigen::Vector2d gravityTorque(const ArmParams& p, const ArmTrig& t);  // G(q) [N·m]
+
+// The entries of J(θ), J̇(θ, θ̇) and M(θ) in plain doubles, the one place of their formulas
+// (jacobian(), jacobianDot() and massMatrix() build their matrices from these). The step uses them
+// directly: a 2×2 Eigen matrix built with scalar stores and read back by columns as pairs stalls
+// store forwarding on the step's critical path.
+struct Entries2x2 {
+  double a00, a01, a10, a11;
+};
+IMPLAB_ALWAYS_INLINE Entries2x2 jacobianEntries(const ArmParams& p, const ArmTrig& t) {
+  return {-p.l1 * t.s1 - p.l2 * t.s12, -p.l2 * t.s12, p.l1 * t.c1 + p.l2 * t.c12, p.l2 * t.c12};
+}
+IMPLAB_ALWAYS_INLINE Entries2x2 massEntries(const ArmParams& p, const ArmTrig& t) {
+  const double m2l2l2 = p.m2 * p.l2 * p.l2;
+  const double m2l1l2c2 = p.m2 * p.l1 * p.l2 * t.c2;
+  const double m01 = m2l2l2 + m2l1l2c2;
+  return {(p.m1 + p.m2) * p.l1 * p.l1 + m2l2l2 + 2.0 * m2l1l2c2, m01, m01, m2l2l2};
+}
+IMPLAB_ALWAYS_INLINE Entries2x2 jacobianDotEntries(const ArmParams& p, const ArmTrig& t,
+                                                   const Eigen::Vector2d& qd) {
+  const double w1 = qd(0), w12 = qd(0) + qd(1);
+  return {-p.l1 * t.c1 * w1 - p.l2 * t.c12 * w12, -p.l2 * t.c12 * w12,
+          -p.l1 * t.s1 * w1 - p.l2 * t.s12 * w12, -p.l2 * t.s12 * w12};
+}
+// A v, each entry the sum of two products as in Eigen's product: the product's bits.
+IMPLAB_ALWAYS_INLINE Eigen::Vector2d times(const Entries2x2& a, const Eigen::Vector2d& v) {
+  const double v0 = v(0), v1 = v(1);
+  return {a.a00 * v0 + a.a01 * v1, a.a10 * v0 + a.a11 * v1};
+}
+// A⁻¹ b by solve2's formula.
+IMPLAB_ALWAYS_INLINE Eigen::Vector2d solve(const Entries2x2& a, double inv_det, double b0,
+                                           double b1) {
+  return {(a.a11 * b0 - a.a01 * b1) * inv_det, (a.a00 * b1 - a.a10 * b0) * inv_det};
+}
 
 // Convenience overloads taking angles.
 Eigen::Vector2d forwardKinematics(const ArmParams& p, const Eigen::Vector2d& q);
