@@ -87,8 +87,9 @@ int main(int argc, char** argv) {
   std::vector<implab::KeptRunSpec> kept;  // and its kept runs, re-run
   if (cl.isSet("scenario")) {
     try {
-      implab::Experiment exp = implab::loadExperiment(cl.value("scenario").toStdString());
-      kept = implab::loadKeptRuns(cl.value("scenario").toStdString());
+      implab::ExperimentFile file = implab::loadExperimentFile(cl.value("scenario").toStdString());
+      implab::Experiment& exp = file.experiment;
+      kept = std::move(file.kept);
       opts.scenario = exp.scenario;
       if (!implab::isScenarioName(cl.value("scenario").toStdString()))
         opts.scenario_file = cl.value("scenario");  // a file: no export may replace it

@@ -632,8 +632,9 @@ void MainWindow::openScenario() {
 bool MainWindow::openScenarioFile(const QString& path, QString* error) {
   try {
     const std::string file = QFile::encodeName(path).toStdString();
-    Experiment exp = loadExperiment(file);  // with its events, scheduled
-    std::vector<KeptRunSpec> kept = loadKeptRuns(file);
+    ExperimentFile loaded = loadExperimentFile(file);  // its events are scheduled, its runs kept
+    Experiment& exp = loaded.experiment;
+    const std::vector<KeptRunSpec>& kept = loaded.kept;
     QString err;
     if (!loadScenario(exp.scenario, &err, std::move(exp.events)))
       throw ScenarioError("", err.toStdString());

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
+
 #include "implab/scenario_io.h"
 
 namespace implab {
@@ -90,6 +93,36 @@ TEST(KeptRuns, RefusalSaysWhatIsAllowed) {
     EXPECT_NE(m.find("kept_runs[0].set"), std::string::npos) << m;
     EXPECT_NE(m.find("-5"), std::string::npos) << m;
   }
+}
+
+// One read gives the file's experiment (events scheduled) and its kept runs; a built-in name and a
+// run's record have none; a malformed entry is refused with the file's path.
+TEST(KeptRuns, AScenarioFileLoadsItsExperimentAndItsRunsTogether) {
+  const std::string path = ::testing::TempDir() + "kept_runs_file.json";
+  nlohmann::json j =
+      withKept(nlohmann::json::parse(R"([{"name": "soft", "set": {"impedance.kt": 45}}])"));
+  j["events"] = nlohmann::json::parse(R"([{"t": 1.5, "set": {"impedance.dt": 20}}])");
+  { std::ofstream(path) << j.dump(); }
+  const ExperimentFile file = loadExperimentFile(path);
+  ASSERT_EQ(file.experiment.events.size(), 1u);
+  EXPECT_EQ(file.experiment.events[0].step, 15000);  // 1.5 s of 1e-4 s steps
+  EXPECT_EQ(scenarioToText(file.experiment.scenario), scenarioToText(builtinScenario("paper")));
+  ASSERT_EQ(file.kept.size(), 1u);
+  EXPECT_EQ(file.kept[0].name, "soft");
+  EXPECT_EQ(file.kept[0].experiment.scenario.impedance.kt, Eigen::Vector2d(45, 45));
+
+  EXPECT_TRUE(loadExperimentFile("paper").kept.empty());
+
+  j["kept_runs"] = nlohmann::json::parse(R"([{"name": "bad", "set": {"impedance.kt": -1}}])");
+  { std::ofstream(path) << j.dump(); }
+  try {
+    loadExperimentFile(path);
+    ADD_FAILURE() << "a kept run with Kt = -1 was accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("kept_runs[0]"), std::string::npos) << e.what();
+  }
+  std::remove(path.c_str());
 }
 
 }  // namespace

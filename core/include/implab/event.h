@@ -74,11 +74,14 @@ nlohmann::ordered_json eventsToJson(const std::vector<Event>& events);
 struct ExperimentSource {
   Scenario scenario;
   nlohmann::json events;           // null, or the "events" array as written
+  nlohmann::json kept_runs;        // null, or a scenario file's "kept_runs" (kept_runs.h)
   std::optional<double> sample_s;  // a run's record: the row interval its CSV was written with
 };
 ExperimentSource experimentSourceFromJson(const nlohmann::json& j);
 // A built-in name or a file path (as loadScenario); throws ScenarioError.
 ExperimentSource loadExperimentSource(const std::string& name_or_path);
+// The source's scenario and its events, validated; `origin` (the file's path) prefixes an error.
+Experiment experimentFrom(const ExperimentSource& src, const std::string& origin);
 Experiment loadExperiment(const std::string& name_or_path);
 
 // ---- applying -----------------------------------------------------------------------------

@@ -31,8 +31,12 @@ struct KeptRunSpec {
 std::vector<KeptRunSpec> keptRunsFromJson(const nlohmann::json& kept, const Scenario& base);
 // One entry: "set" holds every parameter where run.experiment.scenario differs from base.
 nlohmann::ordered_json keptRunToJson(const KeptRunSpec& run, const Scenario& base);
-// The kept runs of a scenario file (none for a built-in name or a file without them); throws
-// ScenarioError with the path, as loadExperiment does.
-std::vector<KeptRunSpec> loadKeptRuns(const std::string& name_or_path);
+// A scenario file read once: its experiment (as loadExperiment gives it) and its kept runs (none
+// for a built-in name, a run's record or a file without them). Throws ScenarioError with the path.
+struct ExperimentFile {
+  Experiment experiment;
+  std::vector<KeptRunSpec> kept;
+};
+ExperimentFile loadExperimentFile(const std::string& name_or_path);
 
 }  // namespace implab

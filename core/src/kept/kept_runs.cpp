@@ -73,17 +73,15 @@ nlohmann::ordered_json keptRunToJson(const KeptRunSpec& run, const Scenario& bas
   return j;
 }
 
-std::vector<KeptRunSpec> loadKeptRuns(const std::string& name_or_path) {
-  if (isBuiltinScenario(name_or_path)) return {};
-  const ExperimentSource src = loadExperimentSource(name_or_path);  // validates the file
-  const std::string text = readInputFile(name_or_path, "scenario file");
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (!j.is_object() || !j.contains("kept_runs")) return {};
+ExperimentFile loadExperimentFile(const std::string& name_or_path) {
+  const ExperimentSource src = loadExperimentSource(name_or_path);  // one read, validated
+  ExperimentFile file{experimentFrom(src, name_or_path), {}};
   try {
-    return keptRunsFromJson(j["kept_runs"], src.scenario);
+    file.kept = keptRunsFromJson(src.kept_runs, src.scenario);
   } catch (const ScenarioError& e) {
     throw ScenarioError(e.field(), name_or_path + ": " + e.what());
   }
+  return file;
 }
 
 }  // namespace implab

@@ -267,12 +267,14 @@ ExperimentSource experimentSourceFromJson(const nlohmann::json& in) {
     src.events = params["events"];
     params.erase("events");
   }
+  if (params.contains("kept_runs")) src.kept_runs = params["kept_runs"];
   src.scenario = scenarioFromJson(params);
   return src;
 }
 
 ExperimentSource loadExperimentSource(const std::string& name_or_path) {
-  if (isScenarioName(name_or_path)) return {builtinScenario(name_or_path), nullptr, std::nullopt};
+  if (isScenarioName(name_or_path))
+    return {builtinScenario(name_or_path), nullptr, nullptr, std::nullopt};
   const std::string text = readInputFile(name_or_path, "scenario file");
   const nlohmann::json j = parseScenarioJson(text, name_or_path);
   try {
@@ -282,13 +284,16 @@ ExperimentSource loadExperimentSource(const std::string& name_or_path) {
   }
 }
 
-Experiment loadExperiment(const std::string& name_or_path) {
-  ExperimentSource src = loadExperimentSource(name_or_path);
+Experiment experimentFrom(const ExperimentSource& src, const std::string& origin) {
   try {
     return {src.scenario, eventsFromJson(src.events, src.scenario)};
   } catch (const ScenarioError& e) {
-    throw ScenarioError(e.field(), name_or_path + ": " + e.what());
+    throw ScenarioError(e.field(), origin + ": " + e.what());
   }
+}
+
+Experiment loadExperiment(const std::string& name_or_path) {
+  return experimentFrom(loadExperimentSource(name_or_path), name_or_path);
 }
 
 void applyEvent(Simulator& sim, const Event& e) {
