@@ -10,7 +10,8 @@ namespace implab {
 namespace {
 // Moves p radially into the annulus of reach; returns whether it did, and then the unit radial
 // direction it moved p along in *radial (left unset otherwise).
-bool clampToReach(const ArmParams& arm, Eigen::Vector2d* p, Eigen::Vector2d* radial) {
+IMPLAB_ALWAYS_INLINE bool clampToReach(const ArmParams& arm, Eigen::Vector2d* p,
+                                       Eigen::Vector2d* radial) {
   const double r_max = arm.l1 + arm.l2 - kReachMargin;
   const double r_min = std::abs(arm.l1 - arm.l2) + kReachMargin;
   const double r = p->norm();
@@ -30,7 +31,8 @@ bool clampToReach(const ArmParams& arm, Eigen::Vector2d* p, Eigen::Vector2d* rad
 // MODEL.md's formulas; the sines and cosines of the result come free from the same triangle:
 // with k1 = l1 + l2 c2, k2 = l2 s2 (k1² + k2² = |p|²), θ1 = φ − β where (cos φ, sin φ) = p/|p| and
 // (cos β, sin β) = (k1, k2)/|p|, so c1 = (px k1 + py k2)/|p|², s1 = (py k1 − px k2)/|p|².
-Eigen::Vector2d ikAngles(const ArmParams& arm, const Eigen::Vector2d& p, ArmTrig* trig = nullptr) {
+IMPLAB_ALWAYS_INLINE Eigen::Vector2d ikAngles(const ArmParams& arm, const Eigen::Vector2d& p,
+                                              ArmTrig* trig = nullptr) {
   const double r2 = p.squaredNorm();
   double D = (r2 - arm.l1 * arm.l1 - arm.l2 * arm.l2) / (2.0 * arm.l1 * arm.l2);
   D = std::clamp(D, -1.0, 1.0);              // guards round-off at the clamped limits only

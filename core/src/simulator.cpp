@@ -45,11 +45,16 @@ Simulator::Simulator(const Scenario& sc) : sc_(sc), applied_(sc) {
   validate(sc_);
   env_.setWall(sc_.wall);
   trajectory_ = std::make_unique<Trajectory>(sc_.trajectory);
-  plant_ = createPlant(sc_);
+  setPlant(createPlant(sc_));
   reset();
 }
 
 Simulator::~Simulator() = default;
+
+void Simulator::setPlant(std::unique_ptr<Plant> plant) {
+  plant_ = std::move(plant);
+  analytic_ = dynamic_cast<AnalyticPlant*>(plant_.get());
+}
 
 void Simulator::setScenario(const Scenario& sc) {
   validate(sc);
@@ -78,7 +83,7 @@ void Simulator::setScenario(const Scenario& sc) {
   shared_sc_.reset();
   env_.setWall(applied_.wall);
   trajectory_ = std::move(trajectory);
-  if (plant) plant_ = std::move(plant);
+  if (plant) setPlant(std::move(plant));
   plant_->setArm(sc_.arm);
   plant_->setEnvironment(env_);
   evaluate();
@@ -153,7 +158,7 @@ void Simulator::restore(const SimState& st) {
   auto trajectory = std::make_unique<Trajectory>(sc.trajectory);
   if (sc.sim.plant != sc_.sim.plant || sc.wall.rigid != sc_.wall.rigid ||
       plant_->kind() != PlantKind::kAnalytic)
-    plant_ = createPlant(sc);
+    setPlant(createPlant(sc));
   sc_ = sc;
   shared_sc_ = st.scenario;
   // The values in force follow from the targets and the ramps at step k (closed form: exactly
@@ -187,12 +192,13 @@ void Simulator::evaluate(bool fill_energy) {
   s.t = onDecimalGrid(t_anchor_ + static_cast<double>(k_ - k_anchor_) * sc_.sim.step, t_decimals_);
   // 1. Sensors: θ, θ̇ and the end-effector force at t_k (the probe's force held from t_k).
   env_.probe_force = probeForce(probe_, s.t);
-  s.joints = plant_->state();
+  s.joints = analytic_ ? analytic_->state() : plant_->state();
   const ArmTrig trig = ArmTrig::of(s.joints.q);
   s.x = forwardKinematics(applied_.arm, trig);
   s.elbow = elbowPosition(applied_.arm, trig);
   s.xd = times(jacobianEntries(applied_.arm, trig), s.joints.qd);
-  const EndEffectorForces forces = plant_->sense(env_, s.x, s.xd);
+  const EndEffectorForces forces =
+      analytic_ ? analytic_->sense(env_, s.x, s.xd) : plant_->sense(env_, s.x, s.xd);
   s.f_wall = forces.wall.force;
   s.f = forces.total();
   s.contact = forces.wall.in_contact;
@@ -219,16 +225,22 @@ void Simulator::evaluate(bool fill_energy) {
   s.potential = potentialEnergy(applied_.arm, trig);
   // The plant's first stage of the next step is the dynamics at this state with u_k held: from
   // the trigonometry and forces just computed, not again (the same formulas: the same bits).
-  if (plant_->kind() == PlantKind::kAnalytic)
+  if (analytic_)
     start_ = analyticStepStart(applied_.arm, trig, s.joints.qd, s.xd, s.u, forces, env_.wall);
   if (fill_energy) energy_.fill(&s, filter_.ed, applied_);
 }
 
-bool Simulator::step() {
+// Flattened: evaluate(), the analytic plant's RK4 (a direct call), the IK and the energy account
+// are compiled into the step as one body, which the processor then overlaps (0.82 of the time of
+// separate calls, BM_PaperRun15s).
+[[gnu::flatten]] bool Simulator::step() {
   if (status_ == SimStatus::kDiverged) return false;
   energy_.before(snap_, filter_.ed, applied_);
   // 6. Plant over [t_k, t_k + h] with u_k held.
-  plant_->advanceFrom(snap_.u, env_, sc_.sim.step, start_);
+  if (analytic_)
+    analytic_->advanceFrom(snap_.u, env_, sc_.sim.step, start_);
+  else
+    plant_->advanceFrom(snap_.u, env_, sc_.sim.step, start_);
   // 7. Filter update, semi-implicit Euler.
   if (applied_.impedance.enabled) filter_ = impedanceAdvance(filter_, edd_, sc_.sim.step);
   ++k_;
@@ -239,7 +251,8 @@ bool Simulator::step() {
   }
   evaluate(/*fill_energy=*/false);
   // 8. Energy integrals over the step (energy.h).
-  energy_.after(snap_, filter_.ed, plant_->lastStepWork(), applied_, sc_.sim.step);
+  energy_.after(snap_, filter_.ed, analytic_ ? analytic_->lastStepWork() : plant_->lastStepWork(),
+                applied_, sc_.sim.step);
   energy_.fill(&snap_, filter_.ed, applied_);
   checkDivergence();
   return status_ == SimStatus::kRunning;

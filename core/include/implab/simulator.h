@@ -159,6 +159,8 @@ class Simulator {
   Environment env_;
   std::unique_ptr<Trajectory> trajectory_;
   std::unique_ptr<Plant> plant_;
+  AnalyticPlant* analytic_ = nullptr;  // plant_ when it is analytic: the step calls it directly
+  void setPlant(std::unique_ptr<Plant> plant);
   ImpedanceState filter_;
   EnergyAccount energy_;  // the running energy integrals (energy.h), part of the state
   ForceProbe probe_;
