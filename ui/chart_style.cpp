@@ -76,20 +76,44 @@ double niceStep(double raw) {
   return 10 * p;
 }
 
-void setNiceRange(QValueAxis* axis, double lo, double hi) {
-  if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo)) return;
+namespace {
+// The nice step over [lo, hi], with the label format and the anchor that go with it.
+double applyNiceFormat(QValueAxis* axis, double lo, double hi) {
   const double step = niceStep((hi - lo) / 5.0);
   // Fixed decimals from the step: Qt accumulates dynamic ticks, so %g would print the zero tick
   // as -1.4e-17.
   const int decimals = std::max(0, int(-std::floor(std::log10(step) + 1e-9)));
   axis->setLabelFormat(QStringLiteral("%.%1f").arg(decimals));
-  // The interval before the range: a wide range with the old, fine interval would make Qt Charts
-  // build one item per tick (billions, when a force runs away before divergence is declared).
   axis->setTickType(QValueAxis::TicksDynamic);
   // Qt adds the interval tick after tick, so the zero tick lands at ±1e-17 and prints as "-0.00"
   // half the time; anchored a billionth of a step above zero it is always positive, and no label
   // or grid line moves visibly.
   axis->setTickAnchor(step * 1e-9);
+  return step;
+}
+}  // namespace
+
+void setNiceTicks(QValueAxis* axis) {
+  const double lo = axis->min(), hi = axis->max();
+  if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo)) return;
+  axis->setTickInterval(applyNiceFormat(axis, lo, hi));
+}
+
+void resetZoom(QChart* chart) {
+  QList<QValueAxis*> dynamic;
+  for (QAbstractAxis* a : chart->axes())
+    if (auto* v = qobject_cast<QValueAxis*>(a); v && v->tickType() == QValueAxis::TicksDynamic)
+      dynamic.push_back(v);
+  for (QValueAxis* v : dynamic) v->setTickInterval(1e300);  // one tick, whatever the range
+  chart->zoomReset();
+  for (QValueAxis* v : dynamic) setNiceTicks(v);
+}
+
+void setNiceRange(QValueAxis* axis, double lo, double hi) {
+  if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo)) return;
+  // The interval before the range: a wide range with the old, fine interval would make Qt Charts
+  // build one item per tick (billions, when a force runs away before divergence is declared).
+  const double step = applyNiceFormat(axis, lo, hi);
   if (step > axis->tickInterval()) {
     axis->setTickInterval(step);
     axis->setRange(lo, hi);

@@ -22,6 +22,13 @@ double niceStep(double raw);
 // The axis over [lo, hi] with ticks at round values (1, 2, 5 × 10^k) anchored at 0, about five;
 // nothing happens for a range that is empty or not finite.
 void setNiceRange(QValueAxis* axis, double lo, double hi);
+// The same ticks for the range the axis has now (after a zoom, which keeps the old interval).
+void setNiceTicks(QValueAxis* axis);
+// Zooms the chart's view back out (QChart::zoomReset) safely: Qt restores the range from before
+// the zoom but keeps the tick interval of now, and a fine interval over a wide restored range made
+// Qt build one item per tick (a frozen window). The dynamic axes are coarsened first, then given
+// nice ticks for the restored range.
+void resetZoom(QChart* chart);
 // A chart's value axis (every chart here has one per orientation).
 QValueAxis* axisOf(QChart* chart, Qt::Orientation o);
 // The axis grown to show [lo, hi] whole, with a 5% margin, when it does not already (a previous

@@ -2,6 +2,9 @@
 
 #include <QMouseEvent>
 #include <QWheelEvent>
+#include <QtCharts/QValueAxis>
+
+#include "chart_style.h"
 
 namespace implab::ui {
 
@@ -13,12 +16,13 @@ ZoomChartView::ZoomChartView(QChart* c, QWidget* parent) : QChartView(c, parent)
 void ZoomChartView::setInteractive(bool on) {
   interactive_ = on;
   setRubberBand(on ? QChartView::RectangleRubberBand : QChartView::NoRubberBand);
-  if (!on) chart()->zoomReset();
+  if (!on) resetZoom(chart());
 }
 
 void ZoomChartView::wheelEvent(QWheelEvent* e) {
   if (!interactive_) return;
   chart()->zoom(e->angleDelta().y() > 0 ? 1.25 : 0.8);
+  niceTicks();
 }
 
 // Shift+drag or the middle button pans; a plain drag draws the zoom rectangle.
@@ -43,10 +47,18 @@ void ZoomChartView::mouseReleaseEvent(QMouseEvent* e) {
     return;
   }
   if (interactive_ && e->button() == Qt::RightButton) {
-    chart()->zoomReset();
+    resetZoom(chart());
     return;
   }
-  QChartView::mouseReleaseEvent(e);
+  QChartView::mouseReleaseEvent(e);  // the rubber band's zoom
+  if (interactive_) niceTicks();
+}
+
+// A zoom keeps the axes' tick intervals: zoomed far in, a time axis showed one label or none.
+void ZoomChartView::niceTicks() {
+  for (QAbstractAxis* a : chart()->axes())
+    if (auto* v = qobject_cast<QValueAxis*>(a); v && v->tickType() == QValueAxis::TicksDynamic)
+      setNiceTicks(v);
 }
 
 }  // namespace implab::ui

@@ -20,6 +20,7 @@ class ZoomChartView : public QChartView {
   void mouseReleaseEvent(QMouseEvent* e) override;
 
  private:
+  void niceTicks();
   bool interactive_ = false;
   bool panning_ = false;
   QPointF last_;
