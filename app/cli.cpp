@@ -470,6 +470,10 @@ extern "C" void onTerminatingSignal(int sig) {
 }
 
 void removeTemporariesOnSignals() {
+  // A file-size limit (ulimit -f, RLIMIT_FSIZE) kills a writer by SIGXFSZ, which left its
+  // temporary behind; ignored, the write fails with EFBIG, as on a full disk, and the output's
+  // own failure path removes the temporary, keeps the older file and exits 4 naming it.
+  ::signal(SIGXFSZ, SIG_IGN);
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
     struct sigaction old {};
     if (::sigaction(sig, nullptr, &old) != 0 || old.sa_handler == SIG_IGN) continue;  // nohup

@@ -11,6 +11,7 @@
 #include <QMessageBox>
 #include <QTimer>
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <nlohmann/json.hpp>
@@ -44,6 +45,9 @@ double percentile(std::vector<double> v, double p) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Under a file-size limit (ulimit -f) a write past it fails with EFBIG, reported and cleaned up
+  // like a full disk, instead of SIGXFSZ killing the program with an export's temporary left.
+  std::signal(SIGXFSZ, SIG_IGN);
   // --version answers before QApplication exists, so it works without a display too.
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--version") == 0 || std::strcmp(argv[i], "-v") == 0) {

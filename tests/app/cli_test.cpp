@@ -418,15 +418,18 @@ TEST_F(Cli, TheDefaultRunsTimesAreTheMillisecondsAsWritten) {
 }
 
 TEST_F(Cli, FullDiskExitsFourAndLeavesNoPartialFile) {
-  // A real write failure: files limited to 20 KB (ulimit -f counts 1 KB blocks in bash), SIGXFSZ
-  // ignored so write() fails with EFBIG as on a full disk.
-  const std::string cmd = "bash -c \"trap '' XFSZ; ulimit -f 20; exec " + std::string(IMPLAB_CLI) +
+  // A real write failure: files limited to 20 KB (ulimit -f counts 1 KB blocks in bash), as a user
+  // sets it, with SIGXFSZ at its default (killing the process): the CLI ignores it itself, so
+  // write() fails with EFBIG as on a full disk. An older file of that name is kept.
+  { std::ofstream(path("f.csv")) << "old\n"; }
+  const std::string cmd = "bash -c \"ulimit -f 20; exec " + std::string(IMPLAB_CLI) +
                           " run --duration 2 --csv " + path("f.csv") + "\" 2> " + path("err");
   const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << WTERMSIG(status);
   EXPECT_EQ(WEXITSTATUS(status), 4);
   const std::string err = read(path("err"));
   EXPECT_NE(err.find("cannot write '" + path("f.csv") + "'"), std::string::npos) << err;
-  EXPECT_FALSE(fs::exists(path("f.csv")));
+  EXPECT_EQ(read(path("f.csv")), "old\n");
   for (const auto& e : fs::directory_iterator(dir_))
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
 }
