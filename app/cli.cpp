@@ -360,6 +360,12 @@ int measureCommand(MeasureArgs a) {
     std::fprintf(stderr, "impedance-lab-cli: %s\n", e.what());
     return kExitBadInput;
   }
+  if (a.out == "-") {  // not standard output: the fit lives in the record beside the CSV
+    std::fprintf(stderr,
+                 "impedance-lab-cli: --out = '-' is not supported by measure: it writes the Bode "
+                 "data to FILE.csv and the fit beside it to FILE.json; give --out a file name\n");
+    return kExitBadInput;
+  }
   const std::string record_path = recordPathBeside(a.out);  // "" beside a FIFO or a device
   if (!outputsApart({{scenarioFileOf(a.scenario), "--scenario"}},
                     {{a.out, "--out"},

@@ -852,6 +852,14 @@ TEST_F(Cli, MeasureBadOptionIsBadInputAndWritesNothing) {
   EXPECT_NE(tail.err.find("--tail: -100 s is out of range: allowed 0 to 600 s"), std::string::npos)
       << tail.err;
   EXPECT_TRUE(nothingWritten());
+  // "-" is not standard output here (the fit goes in the record beside the CSV): refused, where it
+  // used to write a file named "-" in the working folder and no record.
+  const Result dash = run("measure --out - --sweep 1 --tail 0.1");
+  EXPECT_EQ(dash.code, 2);
+  EXPECT_NE(dash.err.find("--out = '-' is not supported by measure"), std::string::npos)
+      << dash.err;
+  EXPECT_FALSE(fs::exists("-"));
+  EXPECT_TRUE(dash.out.empty()) << dash.out;
 }
 
 TEST_F(Cli, HelpExitsZero) {
