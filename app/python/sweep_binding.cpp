@@ -160,6 +160,9 @@ py::dict runSweepToDict(py::handle sc, py::handle grid, py::handle random, py::h
   opts.on_progress = [&](long, long) {
     if (interrupt.poll()) cancel = true;
   };
+  opts.on_wait = [&] {  // a chunk of long runs takes seconds: Ctrl+C is seen within 0.1 s
+    if (interrupt.poll()) cancel = true;
+  };
 
   SweepColumns cols;
   {

@@ -4,6 +4,7 @@
 // lands in. Runs it cannot take (batchEligible() false) go through the Simulator instead.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <functional>
 #include <memory>
@@ -51,6 +52,9 @@ struct BatchOptions {
   // When set, the steps this call's runs took from shared starts instead of computing them are
   // added to it.
   long* shared_steps = nullptr;
+  // When set, polled every 1024 steps: the call then returns soon with its runs partial (to be
+  // dropped), as runToEnd does for one run.
+  const std::atomic<bool>* cancel = nullptr;
 };
 std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchOptions& opts);
 

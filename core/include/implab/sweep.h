@@ -106,7 +106,7 @@ double unitInterval(std::uint64_t u);
 RunMetrics runMetrics(const Scenario& sc, const std::atomic<bool>* cancel = nullptr);
 
 // The metrics of a chunk of valid scenarios, in order. THE routing point: a batch engine takes
-// the runs it can here. Polls `cancel` between (and within) runs.
+// the runs it can here. Polls `cancel` between runs and every 1024 steps within them.
 // `prefixes` keeps the runs' shared starts across the chunks of one sweep (batch_engine.h).
 std::vector<RunMetrics> runChunk(const std::vector<Scenario>& runs,
                                  const std::atomic<bool>* cancel = nullptr,
@@ -129,6 +129,9 @@ struct SweepOptions {
   std::function<void(const SweepRow&)> on_row;
   // After each row: rows delivered so far and how many will be (same thread as on_row).
   std::function<void(long done, long total)> on_progress;
+  // While it waits for the next chunk, at least every 50 ms (same thread): a caller's chance to
+  // notice an interrupt and set `cancel` (the Python module polls Ctrl+C here).
+  std::function<void()> on_wait;
 };
 
 struct SweepSummary {

@@ -58,6 +58,7 @@ RunMetrics simulateOne(const Scenario& sc, std::size_t run, const BatchOptions& 
   if (opts.metrics) acc.emplace(sc);
   RunOptions ro;
   ro.sample = sc.sim.step;
+  ro.cancel = opts.cancel;
   ro.on_row = [&](const Snapshot& s) {
     const MetricSample m = metricSample(s);
     if (acc) acc->add(m);
@@ -215,6 +216,8 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchO
   while (busy > 0) {
     const bool suspect = stepLanes(a);
     ++calls;
+    if (opts.cancel && calls % 1024 == 0 && opts.cancel->load(std::memory_order_relaxed))
+      return out;  // partial: the caller drops it
     if (suspect) {
       for (std::size_t lane = 0; lane < kLanes; ++lane) {
         if (run_of[lane] < 0 || a.at(kSuspect, lane) == 0.0 || a.at(kK, lane) == 0.0) continue;

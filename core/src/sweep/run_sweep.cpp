@@ -57,11 +57,12 @@ std::vector<RunMetrics> runChunk(const std::vector<Scenario>& runs, const std::a
                                  PrefixCache* prefixes) {
   // The batch engine takes the chunk: its lanes give the Simulator's bits for the runs it can
   // take, and it sends the others (Box2D, waypoints) through the Simulator itself. A cancel is
-  // seen between chunks (a chunk of batch lanes lasts well under a second at sweep sizes).
+  // seen between chunks and every 1024 steps within one (long runs make a chunk last seconds).
   if (cancel && cancel->load(std::memory_order_relaxed))
     return std::vector<RunMetrics>(runs.size());
   BatchOptions opts;
   opts.prefixes = prefixes;
+  opts.cancel = cancel;
   return runBatch(runs, opts);
 }
 
@@ -159,7 +160,14 @@ SweepSummary runSweep(const SweepSpec& spec, const SweepOptions& opts) {
       std::unique_lock lock(mu);
       Slot& s = slots[static_cast<size_t>(emit_chunk % window)];
       // Wakes at least every 50 ms to notice a cancel.
-      while (!s.ready && !stop && !cancelled()) ready.wait_for(lock, std::chrono::milliseconds(50));
+      while (!s.ready && !stop && !cancelled()) {
+        ready.wait_for(lock, std::chrono::milliseconds(50));
+        if (opts.on_wait && !s.ready) {
+          lock.unlock();  // the caller's poll may take a while (Python takes its lock)
+          opts.on_wait();
+          lock.lock();
+        }
+      }
       if (stop || cancelled()) break;
       rows = std::move(s.rows);
       s.rows.clear();
