@@ -280,7 +280,7 @@ int runCommand(RunArgs a) {
     opts.on_step = [&](const Snapshot& s) {
       if (comparison) comparison->add(s);
 #ifdef IMPLAB_WITH_UI
-      if (recorder) recorder->add(s);
+      if (recorder) recorder->add(s, *sim);
 #endif
       return true;
     };

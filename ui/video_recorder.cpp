@@ -1,6 +1,9 @@
 #include "video_recorder.h"
 
 #include <QElapsedTimer>
+#include <QString>
+#include <algorithm>
+#include <stdexcept>
 
 namespace implab::ui {
 
@@ -22,7 +25,11 @@ VideoRecorder::VideoRecorder(const VideoSettings& v, const Scenario& sc, double 
 
 VideoRecorder::~VideoRecorder() = default;  // the encoder aborts unless finished
 
-bool VideoRecorder::add(const Snapshot& s) {
+bool VideoRecorder::add(const Snapshot& s, const Simulator& sim) {
+  if (sim.appliedRevision() != revision_) {
+    revision_ = sim.appliedRevision();
+    renderer_.setScenario(sim.applied());
+  }
   renderer_.add(s);
   if (complete() || s.step < range_.first_step || s.step % stride_ != 0) return false;
   QElapsedTimer clock;
@@ -43,24 +50,38 @@ ReplayResult recordReplay(const Replay& r, const VideoSettings& v, double t0, do
                           const std::function<bool(long, long)>& progress) {
   QElapsedTimer clock;
   clock.start();
+  // The events' steps count from the experiment's start, through its resets.
+  long resets = 0, last_reset = 0;
+  for (const Event& e : r.events)
+    if (e.kind == Event::Kind::kReset) ++resets, last_reset = std::max(last_reset, e.step);
   Scenario sc = r.scenario;
-  sc.sim.duration = t1;
+  sc.sim.duration = double(last_reset) * sc.sim.step + t1;
   Simulator sim(sc);
   VideoRecorder rec(v, sc, t0, t1, ffmpeg);
   RunOptions opts;
-  opts.sample = sc.sim.step;  // no rows are asked for
+  opts.sample = sc.sim.step;  // every step is a row: the start and each reset give one at step 0
   opts.events = &r.events;    // the experiment as it was run, live changes included
   bool cancelled = false;
-  opts.on_step = [&](const Snapshot& s) {
-    if (!rec.add(s)) return true;
-    cancelled = progress && !progress(rec.frames(), rec.frameTotal());
+  long starts = 0;
+  opts.on_row = [&](const Snapshot& s) {
+    if (s.step == 0) ++starts;
+    if (starts <= resets) return;  // a run before the last reset
+    if (rec.add(s, sim)) cancelled = progress && !progress(rec.frames(), rec.frameTotal());
+  };
+  opts.on_step = [&](const Snapshot&) {
     return !cancelled && !rec.complete();  // nothing after the last frame is needed
   };
-  runToEnd(sim, opts);
+  const RunResult run = runToEnd(sim, opts);
   ReplayResult out;
   out.frames = rec.frames();
   if (cancelled) {
     rec.abort();
+  } else if (!rec.complete()) {
+    rec.abort();
+    throw std::runtime_error(
+        "the replayed run ended at t = " + QString::number(run.t_end, 'g', 6).toStdString() +
+        " s, before the video's range did" +
+        (run.diverged ? " (" + run.message + ")" : std::string()) + "; no video was written");
   } else {
     rec.finish();
     out.written = true;

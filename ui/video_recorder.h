@@ -25,8 +25,9 @@ class VideoRecorder {
   ~VideoRecorder();  // aborts (no file) unless finished
 
   // Returns true when this snapshot made a frame. Throws std::runtime_error if ffmpeg fails.
-  bool add(const Snapshot& s);
-  void setScenario(const Scenario& sc) { renderer_.setScenario(sc); }
+  // The scene, its header and the predicted force are drawn with sim's values in force: a live
+  // change or a ramp (moving the wall, a new Kt) shows from its step on.
+  bool add(const Snapshot& s, const Simulator& sim);
 
   long frames() const { return frames_; }
   long frameTotal() const { return range_.count; }
@@ -43,6 +44,7 @@ class VideoRecorder {
   FrameRenderer renderer_;
   FfmpegEncoder encoder_;
   long frames_ = 0;
+  long revision_ = -1;  // of the Simulator's values in force the renderer has
   double draw_s_ = 0.0;
 };
 
@@ -62,7 +64,10 @@ struct ReplayResult {
   double seconds = 0.0;  // [s] of wall clock
 };
 
-// Replays `r` headless with its own Simulator from t = 0 to t1 and records [t0, t1).
+// Replays `r` headless with its own Simulator from t = 0 to t1 and records [t0, t1). With resets
+// among the events, the run recorded is the one after the last reset (the one the timeline
+// shows), its t from 0 again; the replay runs through the runs before it. A replay that ends
+// before t1 (it diverged) writes nothing and throws std::runtime_error saying where it ended.
 // progress(frames done, frames in all) after each frame; returning false cancels. Throws
 // ScenarioError for bad settings, std::runtime_error when the file cannot be written.
 ReplayResult recordReplay(const Replay& r, const VideoSettings& v, double t0, double t1,

@@ -79,6 +79,7 @@ void Simulator::setScenario(const Scenario& sc) {
   ramps.apply(k_, &applied);
   sc_ = sc;
   applied_ = std::move(applied);
+  ++applied_revision_;
   ramps_ = ramps;
   shared_sc_.reset();
   env_.setWall(applied_.wall);
@@ -103,6 +104,7 @@ void Simulator::setProbe(const ForceProbe& p) {
 void Simulator::reset() {
   ramps_.clear();  // the start pose with the values set: every ramp has arrived
   applied_ = sc_;
+  ++applied_revision_;
   env_.setWall(sc_.wall);
   plant_->setArm(sc_.arm);
   JointState start;  // MODEL.md: θ = IK(Pd(0)), θ̇ = 0
@@ -166,6 +168,7 @@ void Simulator::restore(const SimState& st) {
   applied_ = sc_;
   ramps_ = st.ramps;
   ramps_.apply(st.k, &applied_);
+  ++applied_revision_;
   env_.setWall(applied_.wall);
   env_.perturbation = st.perturbation;
   trajectory_ = std::move(trajectory);
@@ -246,6 +249,7 @@ void Simulator::evaluate(bool fill_energy) {
   ++k_;
   // The live policy's ramps: the values in force at k + 1 (live_ramp.h).
   if (ramps_.active() && ramps_.apply(k_, &applied_)) {
+    ++applied_revision_;
     env_.setWall(applied_.wall);
     plant_->setEnvironment(env_);
   }

@@ -14,9 +14,11 @@
 #include <QTimer>
 
 #include "ffprobe.h"
+#include "implab/ffmpeg_encoder.h"
 #include "implab/scenario_io.h"
 #include "main_window.h"
 #include "video_export_dialog.h"
+#include "video_recorder.h"
 #include "window_fixture.h"
 
 namespace implab::ui {
@@ -142,6 +144,100 @@ TEST(VideoExport, RefusesAFrameRateThatDoesNotDivideTheStepRate) {
   EXPECT_FALSE(dlg.cancelled());
   EXPECT_TRUE(dlg.error().contains("--fps = 30 does not divide the step rate"))
       << dlg.error().toStdString();
+  EXPECT_TRUE(filesIn(dir.path()).isEmpty());
+}
+
+// The decoded frames' checksums (ffmpeg's framemd5, its comment lines dropped): equal lists mean
+// the same pictures, whatever the container wrote around them.
+std::vector<std::string> frameChecksums(const std::string& file) {
+  std::vector<std::string> out;
+  FILE* f = ::popen(("ffmpeg -v error -i '" + file + "' -f framemd5 - 2>/dev/null").c_str(), "r");
+  if (!f) return out;
+  char line[512];
+  while (std::fgets(line, sizeof line, f))
+    if (line[0] != '#') out.emplace_back(line);
+  ::pclose(f);
+  return out;
+}
+
+VideoSettings smallVideo(const std::string& path) {
+  VideoSettings v;
+  v.path = path;
+  v.format = videoFormatForPath(path);
+  v.fps = 25;
+  v.width = 320;
+  v.height = 240;
+  return v;
+}
+
+Event setAt(long step, const std::string& key, double value) {
+  Event e = Event::assign({{key, value}});
+  e.step = step;
+  return e;
+}
+
+// After a Reset the timeline shows the run since it, from t = 0: that is the run the video
+// records. The replay used to stop the whole experiment at t1, so a range late in the new run got
+// no frame at all (an empty file), and an early one got the run before the reset.
+TEST(VideoExport, AfterAResetTheVideoIsOfTheRunSinceIt) {
+  IMPLAB_REQUIRE_FFMPEG();
+  const std::string ffmpeg = *findOnPath("ffmpeg");
+  QTemporaryDir dir;
+  // Kt 30 from 0.1 s, then a reset at 0.5 s: the run after it starts over with Kt 30.
+  Event reset;
+  reset.kind = Event::Kind::kReset;
+  reset.step = 5000;
+  const Replay with_reset{builtinScenario("paper"), {setAt(1000, "impedance.kt", 30.0), reset}};
+  Scenario kt30 = builtinScenario("paper");
+  kt30.impedance.kt = Eigen::Vector2d(30, 30);
+  const Replay fresh{kt30, {}};
+  const std::string a = dir.filePath("a.mp4").toStdString(),
+                    b = dir.filePath("b.mp4").toStdString();
+  const ReplayResult ra = recordReplay(with_reset, smallVideo(a), 0.2, 0.6, ffmpeg, {});
+  const ReplayResult rb = recordReplay(fresh, smallVideo(b), 0.2, 0.6, ffmpeg, {});
+  ASSERT_TRUE(ra.written);
+  ASSERT_TRUE(rb.written);
+  EXPECT_EQ(ra.frames, 10);  // (0.6 − 0.2) s × 25 frames/s
+  const std::vector<std::string> fa = frameChecksums(a), fb = frameChecksums(b);
+  ASSERT_EQ(fa.size(), 10u);
+  EXPECT_EQ(fa, fb) << "the frames are not those of the run since the reset";
+}
+
+// A live change draws from its step on: the wall moved to X = 0.15 m at t = 0.2 s is drawn there
+// in the frames after it, as in a run that had it there from the start (the arm is in free space
+// at 0.1 m before 0.4 s, so the runs agree). The scene used to keep the wall of t = 0.
+TEST(VideoExport, TheSceneDrawsTheValuesInForce) {
+  IMPLAB_REQUIRE_FFMPEG();
+  const std::string ffmpeg = *findOnPath("ffmpeg");
+  QTemporaryDir dir;
+  const Replay moved{builtinScenario("paper"), {setAt(2000, "wall.x", 0.15)}};
+  Scenario there = builtinScenario("paper");
+  there.wall.x = 0.15;
+  const std::string a = dir.filePath("a.mp4").toStdString(),
+                    b = dir.filePath("b.mp4").toStdString();
+  ASSERT_TRUE(recordReplay(moved, smallVideo(a), 0.24, 0.4, ffmpeg, {}).written);
+  ASSERT_TRUE(recordReplay({there, {}}, smallVideo(b), 0.24, 0.4, ffmpeg, {}).written);
+  const std::vector<std::string> fa = frameChecksums(a), fb = frameChecksums(b);
+  ASSERT_EQ(fa.size(), 4u);
+  EXPECT_EQ(fa, fb) << "the scene does not draw the wall in force";
+}
+
+// A replay that diverges before the range's end writes no file and says where it ended.
+TEST(VideoExport, AReplayThatEndsEarlyWritesNothingAndSaysWhy) {
+  IMPLAB_REQUIRE_FFMPEG();
+  const std::string ffmpeg = *findOnPath("ffmpeg");
+  QTemporaryDir dir;
+  Scenario sc = builtinScenario("paper");
+  sc.impedance.mt = Eigen::Vector2d(0.001, 0.001);
+  sc.wall.ke = 1e8;  // diverges at t = 9.68 s (the CLI's run of these values says so)
+  const std::string a = dir.filePath("a.mp4").toStdString();
+  try {
+    recordReplay({sc, {}}, smallVideo(a), 9.6, 9.8, ffmpeg, {});
+    ADD_FAILURE() << "a diverging replay wrote a video";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("diverged"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no video was written"), std::string::npos) << e.what();
+  }
   EXPECT_TRUE(filesIn(dir.path()).isEmpty());
 }
 

@@ -123,6 +123,9 @@ class Simulator {
   // The parameters in force at this step: scenario() with the ramped gains and wall values where
   // a live change under slew or filter has not arrived yet (equal to scenario() under instant).
   const Scenario& applied() const { return applied_; }
+  // Changes whenever applied() may have (a change, a ramp's step, a reset, a restore): a view
+  // that draws the values in force compares it instead of the scenarios.
+  long appliedRevision() const { return applied_revision_; }
   bool ramping() const { return ramps_.active(); }
 
   // The user's perturbation of the end effector (environment.h); takes effect at once.
@@ -159,6 +162,7 @@ class Simulator {
   Environment env_;
   std::unique_ptr<Trajectory> trajectory_;
   std::unique_ptr<Plant> plant_;
+  long applied_revision_ = 0;
   AnalyticPlant* analytic_ = nullptr;  // plant_ when it is analytic: the step calls it directly
   void setPlant(std::unique_ptr<Plant> plant);
   ImpedanceState filter_;
