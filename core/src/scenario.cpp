@@ -348,12 +348,15 @@ nlohmann::json commandLineValue(std::string_view text) {
   } catch (const nlohmann::json::exception&) {
   }
   // A number JSON has no word for, or cannot hold: nan, inf, infinity (any case, signed), and
-  // 1e400 (JSON's parser throws out_of_range: found by fuzzing), the infinity it rounds to;
-  // strtod reads them all. A finite number JSON refuses (0x10, .5) stays text, as before.
+  // 1e400 (JSON's parser throws out_of_range: found by fuzzing), the infinity it rounds to; and
+  // the decimals JSON refuses but people type (.5, 5., +5), as every other option reads them.
+  // strtod reads them all. Hexadecimal (0x10) stays text, refused as not a number.
   const std::string whole(trimmed);
   char* end = nullptr;
   const double v = std::strtod(whole.c_str(), &end);
-  if (!whole.empty() && end == whole.c_str() + whole.size() && !std::isfinite(v)) return v;
+  const bool decimal = whole.find_first_not_of("+-0123456789.eE") == std::string::npos;
+  if (!whole.empty() && end == whole.c_str() + whole.size() && (!std::isfinite(v) || decimal))
+    return v;
   if (trimmed.size() >= 2 && trimmed.front() == '[' && trimmed.back() == ']') {
     // Not JSON as a whole: its elements one by one, split at the commas of this level outside
     // quotes. A list with an empty element or unbalanced brackets stays text, refused as such.

@@ -133,6 +133,23 @@ TEST(Scenario, OverrideParsesJsonOrWords) {
   EXPECT_TRUE(contains(errorOf([&] { applyOverride(sc, "=5"); }), "not KEY=VALUE"));
 }
 
+// The decimals JSON refuses but the other options take (--duration .5): numbers here too, in a list
+// as well; hexadecimal is not read as a number.
+TEST(Scenario, OverrideTakesTheDecimalsPeopleType) {
+  Scenario sc;
+  applyOverride(sc, "impedance.kt=.5");
+  EXPECT_EQ(sc.impedance.kt, Eigen::Vector2d(0.5, 0.5));
+  applyOverride(sc, "impedance.kt=5.");
+  EXPECT_EQ(sc.impedance.kt, Eigen::Vector2d(5, 5));
+  applyOverride(sc, "impedance.kt=+5");
+  EXPECT_EQ(sc.impedance.kt, Eigen::Vector2d(5, 5));
+  applyOverride(sc, "impedance.kt=[.25, 2.5e1]");
+  EXPECT_EQ(sc.impedance.kt, Eigen::Vector2d(0.25, 25));
+  const std::string msg = errorOf([&] { applyOverride(sc, "impedance.kt=0x10"); });
+  EXPECT_TRUE(contains(msg, "impedance.kt = \"0x10\" is not a number")) << msg;
+  EXPECT_EQ(sc.impedance.kt, Eigen::Vector2d(0.25, 25));
+}
+
 // nan and inf are numbers in a list too, so the refusal shows the list as typed and says that a
 // number is out of range, not that the list is no number.
 TEST(Scenario, OverrideTakesNanAndInfInsideAList) {
