@@ -76,6 +76,15 @@ void checkPlotPath(const std::string& path) {
 // record's) events are validated against the result.
 // A replayed record's sample_s is the CSV's row interval unless --sample says otherwise, so that
 // the record reproduces its CSV.
+bool fitsStep(double sample, double step) {
+  try {
+    sampleStride(sample, step);
+    return true;
+  } catch (const ScenarioError&) {
+    return false;
+  }
+}
+
 Experiment buildExperiment(RunArgs& a) {
   const ExperimentSource src = loadExperimentSource(a.scenario);
   Scenario sc = commandLineScenario(a, src.scenario);
@@ -93,6 +102,10 @@ Experiment buildExperiment(RunArgs& a) {
                         numberText(sc.sim.step) + " s; give --sample S");
     }
     a.sample = *src.sample_s;
+  } else if (!a.sample_given && !fitsStep(a.sample, sc.sim.step)) {
+    // The default 1 ms does not fit a --step such as 3e-4 s: the first multiple of the step above
+    // it (1.2 ms), rather than a refusal of an option the user never gave.
+    a.sample = std::ceil(a.sample / sc.sim.step) * sc.sim.step;
   }
   // A record's events count steps of its own sim.step, whatever --step the replay takes.
   return {sc, eventsFromJson(src.events, sc, src.scenario.sim.step)};
@@ -573,8 +586,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"analytic", "box2d"}));
   run->add_option("--duration", ra.duration, "Run length [s] (may outlast the trajectory)");
   run->add_option("--step", ra.step, "Fixed step h [s]");
-  run->add_option("--sample", ra.sample, "Row interval of the CSV [s], a multiple of the step")
-      ->capture_default_str();
+  run->add_option("--sample", ra.sample,
+                  "Row interval of the CSV [s], a multiple of the step (default 0.001, or the "
+                  "first multiple of --step above it; a replayed record's own interval)");
   run->add_option("--csv", ra.csv,
                   "Write rows to FILE (its JSON record to FILE.json beside it when FILE is a "
                   "regular file), or - for stdout");

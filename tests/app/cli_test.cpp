@@ -417,6 +417,29 @@ TEST_F(Cli, TheDefaultRunsTimesAreTheMillisecondsAsWritten) {
   EXPECT_GT(unchanged, 1000);  // most rows: only the inexact products (0.009000000000000001) move
 }
 
+// The default row interval (1 ms) does not fit every step: with --step 3e-4 s the rows come every
+// 1.2 ms (four steps), where the run used to be refused for a --sample nobody gave.
+TEST_F(Cli, TheDefaultSampleFollowsAStepThatDoesNotDivideIt) {
+  const Result r = run("run -q --step 3e-4 --duration 0.012 --csv " + path("s.csv"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = read(path("s.csv"));
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<double> t;
+  while (std::getline(in, line)) t.push_back(std::stod(line.substr(0, line.find(','))));
+  ASSERT_EQ(t.size(), 11u);  // 0, 1.2 ms, …, 12 ms
+  for (size_t i = 0; i < t.size(); ++i) EXPECT_NEAR(t[i], 1.2e-3 * double(i), 1e-12) << i;
+  const auto record = nlohmann::json::parse(read(path("s.json")));
+  EXPECT_NEAR(record["run"]["sample_s"].get<double>(), 1.2e-3, 1e-15);
+  // A --sample given is still checked against the step.
+  const Result given = run("run -q --step 3e-4 --sample 1e-3 --csv " + path("g.csv"));
+  EXPECT_EQ(given.code, 2);
+  EXPECT_NE(given.err.find("--sample = 0.001 s must be a positive whole multiple"),
+            std::string::npos)
+      << given.err;
+}
+
 TEST_F(Cli, FullDiskExitsFourAndLeavesNoPartialFile) {
   // A real write failure: files limited to 20 KB (ulimit -f counts 1 KB blocks in bash), as a user
   // sets it, with SIGXFSZ at its default (killing the process): the CLI ignores it itself, so
