@@ -416,8 +416,16 @@ void validate(const Scenario& sc) {
     os << "sim.step = " << num(sc.sim.step) << " s with control.kp = " << num(sc.control.kp)
        << " and control.kv = " << num(sc.control.kv)
        << " makes the sampled inner loop unstable (spectral radius " << rho
-       << ", must be below 1): reduce sim.step or the gains (Kv*h = " << sc.control.kv * sc.sim.step
-       << " must stay below about 2)";
+       << ", must be below 1): ";
+    // det A = 1 − Kv h + Kp h²/2 (MODEL.md's A): at or above 1 no smaller step or gain helps.
+    const double h = sc.sim.step, kp = sc.control.kp, kv = sc.control.kv;
+    if (!(kp > 0.0))
+      os << "control.kp must be above 0 (with Kp = 0 nothing pulls the arm to its reference)";
+    else if (!(kv * h > 0.5 * kp * h * h))
+      os << "raise control.kv above Kp*h/2 = " << num(0.5 * kp * h)
+         << " 1/s (its damping must outweigh the sampled spring), or reduce sim.step";
+    else
+      os << "reduce sim.step or the gains (Kv*h = " << kv * h << " must stay below about 2)";
     throw ScenarioError("sim.step", os.str());
   }
   if (sc.wall.rigid && sc.sim.plant != PlantKind::kBox2D)

@@ -319,5 +319,26 @@ TEST(ScenarioErrors, ShowTheValueAsTyped) {
   EXPECT_EQ(scenarioToText(sc), scenarioToText(before));  // nothing changed
 }
 
+// An unstable sampled inner loop is refused with the advice that can help, from det A =
+// 1 − Kv h + Kp h²/2 (MODEL.md's A): with Kv h ≤ Kp h²/2 no smaller step or gain makes ρ < 1,
+// Kv must rise; with Kp = 0 an eigenvalue is 1; with Kv h near 2 the step or the gains must fall.
+TEST(Scenario, AnUnstableInnerLoopIsRefusedWithAdviceThatHelps) {
+  Scenario sc;
+  sc.control.kv = 0.0;
+  sc.control.kp = 1e8;  // h = 1e-4 s: det A = 1.5
+  std::string msg = errorOf([&] { validate(sc); });
+  EXPECT_TRUE(contains(msg, "raise control.kv above Kp*h/2 = 5000 1/s")) << msg;
+  sc.control.kp = 0.0;
+  msg = errorOf([&] { validate(sc); });
+  EXPECT_TRUE(contains(msg, "control.kp must be above 0")) << msg;
+  sc = Scenario{};
+  sc.sim.step = 1e-3;  // the paper's gains: Kv h = 2, ρ = 1
+  msg = errorOf([&] { validate(sc); });
+  EXPECT_TRUE(contains(msg, "reduce sim.step or the gains (Kv*h = 2 must stay below about 2)"))
+      << msg;
+  sc.control.kv = 1500.0;  // Kv h = 1.5 > Kp h²/2 = 0.002: stable
+  EXPECT_NO_THROW(validate(sc));
+}
+
 }  // namespace
 }  // namespace implab
