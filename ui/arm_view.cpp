@@ -169,6 +169,7 @@ void ArmView::paintScene(QPainter& p, qreal dpr) {
   drawArm(p, snap_, 1.0, false);
   drawMarkers(p);
   drawForce(p);
+  if (ghost_) drawGhostLabel(p);
   if (perturbation_.active) {
     const QPointF ee = view_.toScreen(qp(snap_.x)), a = view_.toScreen(qp(perturbation_.anchor));
     p.setPen(QPen(pal_.perturbation, 2, Qt::DashLine));
@@ -288,15 +289,36 @@ void ArmView::drawArm(QPainter& p, const Snapshot& s, double alpha, bool ghost) 
   p.drawEllipse(elbow, jr, jr);
   p.setBrush(ghost ? pal_.ghost : pal_.effector);
   p.drawEllipse(ee, jr * 0.9, jr * 0.9);
-  if (ghost) {
-    p.setPen(pal_.text);
-    const QString label = QStringLiteral("ghost: no filter, |f| = %1 N").arg(s.f.norm(), 0, 'f', 1);
-    // Right of the end effector, or left of it where it would pass the scene's edge.
-    const double w = QFontMetricsF(p.font()).horizontalAdvance(label);
-    QPointF at = ee + QPointF(12, 52);
-    if (at.x() + w > p.window().right() - 4) at.setX(std::max(4.0, ee.x() - 12 - w));
-    p.drawText(at, label);
+}
+
+// The ghost's label, below right of its end effector (left where it would pass the scene's edge),
+// moved down a line at a time off the live force's label and the live arm's joints: in contact
+// the two end effectors are a few centimetres apart, and the labels were drawn over each other.
+void ArmView::drawGhostLabel(QPainter& p) {
+  const QString label =
+      QStringLiteral("ghost: no filter, |f| = %1 N").arg(ghost_->f.norm(), 0, 'f', 1);
+  const QFontMetricsF fm(p.font());
+  const double w = fm.horizontalAdvance(label), line = fm.height();
+  const QPointF ee = view_.toScreen(qp(ghost_->x));
+  QPointF at = ee + QPointF(12, 52);
+  if (at.x() + w > p.window().right() - 4) at.setX(std::max(4.0, ee.x() - 12 - w));
+  const double r = std::max(6.0, 0.012 * view_.scale);  // the joints' drawn size, and a margin
+  auto around = [&](const Eigen::Vector2d& x) {
+    const QPointF c = view_.toScreen(qp(x));
+    return QRectF(c - QPointF(2 * r, 2 * r), QSizeF(4 * r, 4 * r));
+  };
+  const QList<QRectF> taken = {force_label_, around(snap_.x), around(snap_.elbow)};
+  auto clear = [&](const QRectF& box) {
+    for (const QRectF& t : taken)
+      if (!t.isEmpty() && t.intersects(box)) return false;
+    return true;
+  };
+  for (int i = 0; i < 8; ++i) {
+    if (clear(QRectF(at.x(), at.y() - fm.ascent(), w, line))) break;
+    at.ry() += line;
   }
+  p.setPen(pal_.text);
+  p.drawText(at, label);
 }
 
 void ArmView::drawMarkers(QPainter& p) {
@@ -321,6 +343,7 @@ double ArmView::forceScale() {
 }
 
 void ArmView::drawForce(QPainter& p) {
+  force_label_ = {};
   const double scale = forceScale();  // [N/cm]
   const Eigen::Vector2d f = snap_.f;
   const double len_m = f.norm() / scale * 0.01;
@@ -334,7 +357,11 @@ void ArmView::drawForce(QPainter& p) {
     p.setBrush(pal_.force);
     p.drawPolygon(QPolygonF({tip + dir * 4, tip - dir * 10 + nrm * 5, tip - dir * 10 - nrm * 5}));
     p.setPen(pal_.force);
-    p.drawText(tip + QPointF(10, 22), QStringLiteral("|f| = %1 N").arg(f.norm(), 0, 'f', 2));
+    const QString label = QStringLiteral("|f| = %1 N").arg(f.norm(), 0, 'f', 2);
+    const QFontMetricsF fm(p.font());
+    const QPointF at = tip + QPointF(10, 22);
+    force_label_ = QRectF(at.x(), at.y() - fm.ascent(), fm.horizontalAdvance(label), fm.height());
+    p.drawText(at, label);
   }
   p.setPen(pal_.text);
   p.drawText(QPointF(16, height() - 62),

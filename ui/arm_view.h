@@ -76,6 +76,8 @@ class ArmView : public QWidget {
   void drawArm(QPainter& p, const Snapshot& s, double alpha, bool ghost);
   void drawMarkers(QPainter& p);
   void drawForce(QPainter& p);
+  void drawGhostLabel(QPainter& p);
+  QRectF force_label_;  // where drawForce wrote |f| in this paint (empty: no arrow)
   void drawLegend(QPainter& p);
   double forceScale();  // [N per cm of screen-world], a 1-2-5 value that keeps the arrow short
 
