@@ -6,8 +6,32 @@
 #include <QLabel>
 #include <QSignalBlocker>
 #include <QVBoxLayout>
+#include <algorithm>
 
 namespace implab::ui {
+
+namespace {
+// A one-line hint that ends in "…" where the pane is too narrow for it, instead of being cut off
+// mid-word at the pane's edge ("Shift+drag: pa"); the whole text is its tooltip's start.
+class ElidedLabel : public QLabel {
+ public:
+  using QLabel::QLabel;
+  void setFullText(const QString& text) {
+    full_ = text;
+    elide();
+  }
+
+ protected:
+  void resizeEvent(QResizeEvent* e) override {
+    QLabel::resizeEvent(e);
+    elide();
+  }
+
+ private:
+  void elide() { setText(fontMetrics().elidedText(full_, Qt::ElideRight, std::max(0, width()))); }
+  QString full_;
+};
+}  // namespace
 
 TimeWindowBar::TimeWindowBar(double window_s, double max_s, QWidget* parent) : QWidget(parent) {
   auto* root = new QVBoxLayout(this);
@@ -31,7 +55,7 @@ TimeWindowBar::TimeWindowBar(double window_s, double max_s, QWidget* parent) : Q
   // Beside the controls, how to zoom (while paused) or that pausing allows it; under them, the
   // timeline cursor's read-out when scrubbed. Neither line ever widens the tab, and the read-out's
   // line keeps its height when empty, so the plots keep their size as the cursor comes and goes.
-  info_ = new QLabel(this);
+  info_ = new ElidedLabel(this);
   info_->setEnabled(false);  // a hint: the palette's grey
   info_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
   info_->setToolTip(
@@ -62,8 +86,9 @@ void TimeWindowBar::showWholeRun(bool whole) {
 }
 
 void TimeWindowBar::setPaused(bool paused) {
-  info_->setText(paused ? tr("drag: zoom · Shift+drag: pan · wheel · right-click: reset")
-                        : tr("pause to zoom and pan"));
+  static_cast<ElidedLabel*>(info_)->setFullText(
+      paused ? tr("drag: zoom · Shift+drag: pan · wheel · right-click: reset")
+             : tr("pause to zoom and pan"));
 }
 
 void TimeWindowBar::showCursor(const QString& text) {
