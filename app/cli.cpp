@@ -108,7 +108,11 @@ Experiment buildExperiment(RunArgs& a) {
     a.sample = std::ceil(a.sample / sc.sim.step) * sc.sim.step;
   }
   // A record's events count steps of its own sim.step, whatever --step the replay takes.
-  return {sc, eventsFromJson(src.events, sc, src.scenario.sim.step)};
+  try {
+    return {sc, eventsFromJson(src.events, sc, src.scenario.sim.step)};
+  } catch (const ScenarioError& e) {  // named by its file, as the file's other errors are
+    throw ScenarioError(e.field(), a.scenario + ": " + e.what());
+  }
 }
 
 // --video, --fps, --size, --layout: checked before anything runs, ffmpeg found on PATH.
@@ -175,7 +179,7 @@ bool printComparison(const ReferenceComparison& c, const RunArgs& a, std::FILE* 
 
 nlohmann::ordered_json comparisonJson(const ReferenceComparison& c, const RunArgs& a) {
   nlohmann::ordered_json j;
-  j["reference"] = std::filesystem::path(c.reference().source).filename().string();
+  j["reference"] = c.reference().source;  // as given (--compare ../out.csv), as the summary says
   for (const ColumnError& e : c.errors()) {
     nlohmann::ordered_json col;
     col["samples"] = e.samples;

@@ -134,6 +134,16 @@ TEST(ReferenceCurve, ColumnMapReadsOtherNames) {
             (std::vector<std::string>{"seconds", "pos_x", "y"}));
 }
 
+// A spreadsheet's "CSV UTF-8" starts with a byte order mark: the header is read without it.
+TEST(ReferenceCurve, AByteOrderMarkIsNotPartOfTheHeader) {
+  const std::string bom = "\xEF\xBB\xBF";
+  const ReferenceCurve r = parseReferenceCsv(bom + "t,x\r\n0,1\r\n0.5,3\r\n", {});
+  ASSERT_EQ(r.quantities.size(), 1u);
+  EXPECT_EQ(r.quantities[0], RefQuantity::kX);
+  EXPECT_EQ(r.t, (std::vector<double>{0.0, 0.5}));
+  EXPECT_EQ(csvColumnNames(bom + "t,x\n0,1\n"), (std::vector<std::string>{"t", "x"}));
+}
+
 void expectRefused(const std::string& csv, const std::string& reason) {
   try {
     parseReferenceCsv(csv, {}, "ref.csv");

@@ -36,6 +36,8 @@ std::vector<std::string_view> splitCells(std::string_view line) {
 
 // The data lines (no comments, no blank lines), each with its 1-based line number.
 std::vector<std::pair<int, std::string_view>> dataLines(std::string_view text) {
+  // A UTF-8 byte order mark, as spreadsheets write it ("CSV UTF-8"), is not part of the header.
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
   std::vector<std::pair<int, std::string_view>> lines;
   int number = 0;
   size_t start = 0;

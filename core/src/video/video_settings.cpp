@@ -82,7 +82,7 @@ long frameStride(int fps, double step) {
   std::ostringstream os;
   os << "--fps = " << fps << " does not divide the step rate of " << rate
      << " steps/s (sim.step = " << step << " s): a frame must be a whole number of steps, not "
-     << ratio << "; frame rates that fit: ";
+     << ratio << "; frame rates from 10 to 120 that fit: ";
   os << (fit.empty() ? std::string("none from 10 to 120 (change sim.step)") : join(fit, " or "));
   refuseVideo(os.str());
 }
