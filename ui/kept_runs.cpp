@@ -146,12 +146,29 @@ QString KeptRuns::defaultName(const Scenario& final_values,
   QStringList parts;
   for (const auto& [key, value] : differingParameters(final_values))
     if (!changed(key)) parts << shortLabel(key) + "=" + valueText(value);
-  if (!changes.empty()) {  // the first change, and how many more
-    parts << changeText(changes.front());
-    const int more = int(changes.size()) - 1;
-    if (more == 1) parts << QStringLiteral("+1 change");
-    if (more > 1) parts << QStringLiteral("+%1 changes").arg(more);
+  // Each parameter changed during the run once, from its start to its end value: two runs kept
+  // from one session differ by where they ended, where a name of the first change alone (with a
+  // drag's first intermediate value) was the same for both. A single change keeps its time.
+  std::vector<std::string> keys;
+  for (const ParameterChange& c : changes)
+    if (std::find(keys.begin(), keys.end(), c.key) == keys.end()) keys.push_back(c.key);
+  std::stable_sort(keys.begin(), keys.end(),
+                   [](const std::string& a, const std::string& b) { return rank(a) < rank(b); });
+  for (const std::string& key : keys) {
+    const ParameterChange* first = nullptr;
+    int count = 0;
+    for (const ParameterChange& c : changes)
+      if (c.key == key) first = first ? first : &c, ++count;
+    const ParamKey* k = findParameterKey(key);
+    const nlohmann::json end = k ? getParameter(final_values, *k) : first->to;
+    if (count == 1)
+      parts << changeText(*first);
+    else
+      parts << QStringLiteral("%1 %2→%3%4")
+                   .arg(shortLabel(key), valueText(first->from),
+                        end == first->from ? QStringLiteral("…→") : QString(), valueText(end));
   }
+  if (changes.size() > keys.size()) parts << QStringLiteral("(%1 changes)").arg(changes.size());
   return parts.isEmpty() ? QStringLiteral("paper") : parts.join(' ');
 }
 

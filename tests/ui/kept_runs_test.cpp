@@ -204,6 +204,23 @@ TEST(KeptRunsWindow, DefaultNameListsTheParametersThatDifferFromThePaper) {
   EXPECT_EQ(KeptRuns::defaultName(sc), "Kt=(45, 90) Ke=5000");
 }
 
+// A wall dragged from 0.2 m to 0.1148 m records a change per mouse move: the name gives where the
+// wall ended, not the drag's first step, so a run kept after a further change is told apart.
+TEST(KeptRuns, ADragIsNamedByWhereItEnded) {
+  Scenario end = builtinScenario("paper");
+  end.wall.x = 0.1148;
+  std::vector<ParameterChange> drag;
+  double x = 0.2;
+  for (double to : {0.1672, 0.14, 0.1148}) drag.push_back({22.37, "wall.x", x, to}), x = to;
+  EXPECT_EQ(KeptRuns::defaultName(end, drag).toStdString(), "wall.x 0.2→0.1148 (3 changes)");
+  Scenario later = end;
+  later.impedance.kt.setConstant(200);
+  std::vector<ParameterChange> more = drag;
+  more.push_back({23.55, "impedance.kt", 90.0, 200.0});
+  EXPECT_EQ(KeptRuns::defaultName(later, more).toStdString(),
+            "Kt 90→200 @23.55 s wall.x 0.2→0.1148 (4 changes)");
+}
+
 TEST(KeptRunsWindow, MetricsAreCoresRunMetricsAndTheTraceIsWhatTheWindowRecorded) {
   auto w = test::makeWindow(/*paused=*/true);
   const long n = 12000;  // 1.2 s
@@ -382,7 +399,8 @@ TEST(KeptRunsWindow, AGainChangedDuringTheRunIsInItsNameAndMarkedInTheTable) {
   EXPECT_EQ(m->index(0, kt).data(Qt::UserRole).toDouble(), 45.0);  // sorts by the value
 }
 
-// Several changes: the first one and how many more; a parameter set from the start stays
+// Several changes: each parameter from its start to its end value, and how many changes in all
+// (two runs kept from one session differ by where they ended); a parameter set from the start stays
 // "Dt=20"; a change back to the paper's value still gets its column. A change before the run's
 // last reset is its initial value: the run, and its length, start at the reset.
 TEST(KeptRunsWindow, SeveralChangesAndAChangeBeforeAResetAreNamedAsTheyActed) {
@@ -408,7 +426,8 @@ TEST(KeptRunsWindow, SeveralChangesAndAChangeBeforeAResetAreNamedAsTheyActed) {
   ASSERT_TRUE(waitUntil([&] { return w->keptRuns()->runs().size() == 2; }));
   const KeptRun& a = w->keptRuns()->runs()[0];
   const KeptRun& b = w->keptRuns()->runs()[1];
-  EXPECT_EQ(a.name.toStdString(), "Dt=20 trajectory.x0=0.19 Kt 90→45 @0.30 s +3 changes");
+  // Kt 90 → 45 → 30 and Ke 2000 → 5000 → back to 2000: each parameter from its start to its end.
+  EXPECT_EQ(a.name.toStdString(), "Dt=20 trajectory.x0=0.19 Kt 90→30 Ke 2000→…→2000 (4 changes)");
   ASSERT_EQ(a.changes.size(), 4u);
   EXPECT_EQ(b.name.toStdString(), "Kt=45 trajectory.x0=0.19");
   EXPECT_TRUE(b.changes.empty());
