@@ -399,7 +399,7 @@ bool MainWindow::apply(const Scenario& sc) { return applyChange(sc, {}); }
 bool MainWindow::applyChange(const Scenario& sc, const QString& label) {
   const Scenario before = runner_->scenario();
   if (!applyLive(sc)) return false;
-  history_->record(before, sc, label);
+  history_->record(before, sc, label, runner_->status().position_k);
   return true;
 }
 
@@ -460,6 +460,7 @@ void MainWindow::tick() {
   const RunnerFrame f = runner_->pull();  // samples, latest and status of one instant
   if (f.branch_k >= 0) {                  // the future after branch_k is now the previous branch
     record_.truncateAfter(f.branch_k);
+    history_->dropAfter(f.branch_k);
     plots_->branchAt(record_.empty() ? 0.0 : record_.rows().back().t);
     xy_->truncateAfter(record_.empty() ? 0.0 : record_.rows().back().t);
     energy_->branchAt(record_.empty() ? 0.0 : record_.rows().back().t);

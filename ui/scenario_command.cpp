@@ -111,12 +111,13 @@ QString describeChange(const Scenario& before, const Scenario& after, const QStr
 }
 
 ScenarioCommand::ScenarioCommand(Scenario before, Scenario after, QString label, long gesture,
-                                 Apply apply)
+                                 Apply apply, long k)
     : before_(std::move(before)),
       after_(std::move(after)),
       label_(std::move(label)),
       gesture_(gesture),
-      apply_(std::move(apply)) {
+      apply_(std::move(apply)),
+      k_(k) {
   setText(describeChange(before_, after_, label_));
 }
 

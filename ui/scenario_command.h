@@ -32,7 +32,9 @@ class ScenarioCommand : public QUndoCommand {
 
   // The change is already live when the command is made: the first redo (QUndoStack::push) does
   // nothing. gesture < 0: never merges.
-  ScenarioCommand(Scenario before, Scenario after, QString label, long gesture, Apply apply);
+  // k: the experiment's step at which the change took effect (a branch drops what came after).
+  ScenarioCommand(Scenario before, Scenario after, QString label, long gesture, Apply apply,
+                  long k = 0);
 
   // Each applies its scenario as a live change. Both ran before, so neither should be refused;
   // if one were, the stack still moves and the panel shows the reason.
@@ -44,12 +46,15 @@ class ScenarioCommand : public QUndoCommand {
   const Scenario& before() const { return before_; }
   const Scenario& after() const { return after_; }
   long gesture() const { return gesture_; }
+  const QString& label() const { return label_; }
+  long k() const { return k_; }
 
  private:
   Scenario before_, after_;
   QString label_;
   long gesture_;
   Apply apply_;
+  long k_;            // a merged gesture keeps its first change's
   bool live_ = true;  // after_ is what runs (pushed, or redone)
 };
 

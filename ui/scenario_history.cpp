@@ -6,6 +6,7 @@
 #include <QEvent>
 #include <QUndoStack>
 #include <QWidget>
+#include <vector>
 
 namespace implab::ui {
 
@@ -20,8 +21,9 @@ ScenarioHistory::ScenarioHistory(ScenarioCommand::Apply apply, QObject* parent)
   stack_->setUndoLimit(kMaxCommands);
 }
 
-void ScenarioHistory::record(const Scenario& before, const Scenario& after, const QString& label) {
-  auto* cmd = new ScenarioCommand(before, after, label, open_ ? gesture_ : -1, apply_);
+void ScenarioHistory::record(const Scenario& before, const Scenario& after, const QString& label,
+                             long k) {
+  auto* cmd = new ScenarioCommand(before, after, label, open_ ? gesture_ : -1, apply_, k);
   if (cmd->text().isEmpty()) {  // no parameter differs
     delete cmd;
     return;
@@ -30,6 +32,25 @@ void ScenarioHistory::record(const Scenario& before, const Scenario& after, cons
 }
 
 void ScenarioHistory::clear() { stack_->clear(); }
+
+void ScenarioHistory::dropAfter(long k) {
+  std::vector<const ScenarioCommand*> kept;
+  bool dropped = stack_->index() < stack_->count();  // a redo history goes too
+  for (int i = 0; i < stack_->index(); ++i) {
+    const auto* c = static_cast<const ScenarioCommand*>(stack_->command(i));
+    if (c->k() <= k)
+      kept.push_back(c);
+    else
+      dropped = true;
+  }
+  if (!dropped) return;
+  std::vector<ScenarioCommand*> rebuilt;
+  for (const ScenarioCommand* c : kept)
+    rebuilt.push_back(
+        new ScenarioCommand(c->before(), c->after(), c->label(), c->gesture(), apply_, c->k()));
+  stack_->clear();
+  for (ScenarioCommand* c : rebuilt) stack_->push(c);  // already live: the push applies nothing
+}
 
 void ScenarioHistory::watchPanel(QWidget* panel) {
   // The handle's drag (sliderPressed/Released, also when set from code) and the mouse held on

@@ -30,8 +30,12 @@ class ScenarioHistory : public QObject {
 
   QUndoStack* stack() const { return stack_; }
   // A change the user made, already applied; nothing when before and after hold the same values.
-  void record(const Scenario& before, const Scenario& after, const QString& label = {});
+  // k: the experiment's step it took effect at.
+  void record(const Scenario& before, const Scenario& after, const QString& label = {}, long k = 0);
   void clear();
+  // A branch at step k: the changes made after k belong to the discarded future, so undo and
+  // redo no longer reach them (nor the redo history, as after any new change).
+  void dropAfter(long k);
 
   // Sliders and spin boxes inside `panel` open gestures (their fields leave Ctrl+Z to the window:
   // FieldShortcuts).

@@ -154,6 +154,50 @@ TEST(Undo, UndoDuringARunIsALiveChangeInTheTimeline) {
   EXPECT_FALSE(w->runner().status().paused);
 }
 
+// A branch discards the future, and with it the changes made there: undo after a branch reaches
+// the branch's own change and what came before the branch point, never a change of the abandoned
+// future, and redo cannot bring one back.
+TEST(Undo, AfterABranchUndoAndRedoStayInTheBranch) {
+  auto w = makeWindow(/*paused=*/true);
+  auto stepTo = [&](long k) {
+    w->runner().stepBy(k - w->runner().status().position_k);
+    ASSERT_TRUE(waitUntil([&] { return w->runner().status().position_k == k; }));
+    settle(*w);
+  };
+  stepTo(2000);
+  Scenario dt20 = w->runner().scenario();
+  dt20.impedance.dt.setConstant(20.0);
+  ASSERT_TRUE(w->apply(dt20));  // at 0.2 s: before the branch point
+  settle(*w);
+  stepTo(6000);
+  w->parameters()->kt()->field()->setValue(45.0);  // at 0.6 s: the future the branch discards
+  settle(*w);
+  stepTo(8000);
+  emit w->timelineBar()->scrubbed(4000);  // back to 0.4 s
+  settle(*w);
+  ASSERT_EQ(w->runner().appliedScenario().impedance.kt(0), 90.0);
+  w->parameters()->kt()->field()->setValue(200.0);  // a branch at 0.4 s
+  ASSERT_TRUE(waitUntil([&] { return w->history()->stack()->count() == 2; }));
+  settle(*w);
+  QUndoStack& stack = stackOf(*w);
+  ASSERT_EQ(stack.count(), 2);  // Dt 2 → 20, Kt 90 → 200; not Kt 90 → 45
+  EXPECT_EQ(stack.text(0), "Dt 2 → 20 N·s/m");
+  EXPECT_EQ(stack.text(1), "Kt 90 → 200 N/m");
+  stack.undo();
+  settle(*w);
+  EXPECT_EQ(w->runner().appliedScenario().impedance.kt(0), 90.0);
+  EXPECT_EQ(stack.undoText(), "Dt 2 → 20 N·s/m");
+  stack.undo();
+  settle(*w);
+  EXPECT_EQ(w->runner().appliedScenario().impedance.dt(0), 2.0);
+  EXPECT_FALSE(stack.canUndo());
+  stack.redo();
+  stack.redo();
+  settle(*w);
+  EXPECT_EQ(w->runner().appliedScenario().impedance.kt(0), 200.0);  // never 45
+  EXPECT_FALSE(stack.canRedo());
+}
+
 TEST(Undo, ARefusedChangeRecordsNothing) {
   auto w = makeWindow(true);
   w->parameters()->kt()->field()->setValue(45.0);
