@@ -8,6 +8,7 @@
 #include <QLabel>
 #include <QPushButton>
 #include <QSignalBlocker>
+#include <QTimer>
 #include <QVBoxLayout>
 #include <cmath>
 
@@ -96,6 +97,9 @@ void ParameterPanel::build() {
   error_->setStyleSheet("color: #c0392b; font-weight: bold;");
   error_->hide();
   root->addWidget(error_);
+  error_timer_ = new QTimer(this);
+  error_timer_->setSingleShot(true);
+  connect(error_timer_, &QTimer::timeout, this, [this] { showError({}); });
   root->addStretch(1);
 
   // Each control changes only its own field: the others keep the scenario's values even where a
@@ -254,6 +258,9 @@ void ParameterPanel::setGhost(bool on) {
 void ParameterPanel::showError(const QString& message) {
   error_->setText(message);
   error_->setVisible(!message.isEmpty());
+  // A refusal is news, not a state: it goes after kErrorSeconds (it used to stay through pauses
+  // and scrubs until some valid change, holding the stability verdict below it out of view).
+  if (!message.isEmpty()) error_timer_->start(int(kErrorSeconds * 1000));
 }
 
 // Live changes: the policy (instant, slew, filter) and its one number, the slew rate in each

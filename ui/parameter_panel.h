@@ -15,6 +15,7 @@ class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
+class QTimer;
 class QPushButton;
 
 namespace implab::ui {
@@ -29,7 +30,8 @@ class ParameterPanel : public QWidget {
   const Scenario& scenario() const { return sc_; }
   void setSpeed(double speed);
   void setGhost(bool on);
-  void showError(const QString& message);  // empty clears
+  static constexpr double kErrorSeconds = 12.0;
+  void showError(const QString& message);  // empty clears; it clears itself after kErrorSeconds
 
   // For tests and the keyboard shortcuts.
   LabeledSlider* kt() const { return kt_; }
@@ -61,6 +63,7 @@ class ParameterPanel : public QWidget {
   QComboBox* live_policy_;
   QDoubleSpinBox* live_value_;
   QLabel* error_;
+  QTimer* error_timer_;  // hides error_ kErrorSeconds after it was shown
 };
 
 }  // namespace implab::ui

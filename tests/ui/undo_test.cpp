@@ -7,10 +7,12 @@
 #include <QAction>
 #include <QCheckBox>
 #include <QDoubleSpinBox>
+#include <QLabel>
 #include <QLineEdit>
 #include <QMenuBar>
 #include <QSlider>
 #include <QTest>
+#include <QTimer>
 #include <QUndoStack>
 #include <QUndoView>
 #include <nlohmann/json.hpp>
@@ -196,6 +198,26 @@ TEST(Undo, AfterABranchUndoAndRedoStayInTheBranch) {
   settle(*w);
   EXPECT_EQ(w->runner().appliedScenario().impedance.kt(0), 200.0);  // never 45
   EXPECT_FALSE(stack.canRedo());
+}
+
+// A refusal's message shows under the parameters, then goes by itself after kErrorSeconds (it
+// used to stay through pauses and scrubs, holding the stability verdict out of view).
+TEST(Undo, ARefusalsMessageGoesByItself) {
+  auto w = makeWindow(/*paused=*/true);
+  Scenario unstable = w->runner().scenario();
+  unstable.control.kv = 0.0;  // the sampled inner loop is unstable: refused by validate
+  EXPECT_FALSE(w->apply(unstable));
+  QLabel* shown = nullptr;
+  for (QLabel* l : w->parameters()->findChildren<QLabel*>())
+    if (l->text().contains("raise control.kv")) shown = l;
+  ASSERT_NE(shown, nullptr);
+  EXPECT_FALSE(shown->isHidden());
+  QTimer* timer = nullptr;
+  for (QTimer* t : w->parameters()->findChildren<QTimer*>())
+    if (t->isActive() && t->interval() == int(ParameterPanel::kErrorSeconds * 1000)) timer = t;
+  ASSERT_NE(timer, nullptr) << "no timer will clear the message";
+  timer->start(1);  // its time, now
+  ASSERT_TRUE(waitUntil([&] { return shown->isHidden(); }));
 }
 
 TEST(Undo, ARefusedChangeRecordsNothing) {
