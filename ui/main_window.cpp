@@ -213,6 +213,9 @@ void MainWindow::buildLayout() {
     l->setMinimumWidth(110);
     statusBar()->addPermanentWidget(l);
   }
+  connect(statusBar(), &QStatusBar::messageChanged, this, [this](const QString& m) {
+    if (m.isEmpty()) statusBar()->setToolTip({});
+  });
   help_ = new HelpOverlay(this);
 
   connect(params_, &ParameterPanel::edited, this, &MainWindow::apply);
@@ -547,7 +550,7 @@ Experiment MainWindow::recordedExperiment() const {
 
 void MainWindow::keepRun() {
   if (record_.lastStep() <= 0) {  // a run of no steps has nothing to compare
-    statusBar()->showMessage(tr("Nothing to keep yet: run the simulation first"), 5000);
+    showStatus(tr("Nothing to keep yet: run the simulation first"), 5000);
     return;
   }
   kept_->keep(recordedExperiment());
@@ -727,11 +730,11 @@ QStringList MainWindow::exportInteractive(const ExportRequest& req) {
     QString status;
     if (!confirmExport(this, exportFiles(req, !kept_->runs().empty()).all(), scenario_file_,
                        &status)) {
-      statusBar()->showMessage(status, 10000);
+      showStatus(status, 10000);
       return {};
     }
     const QStringList files = exportRun(req);
-    statusBar()->showMessage(tr("Exported %1 files to %2").arg(files.size()).arg(req.folder), 6000);
+    showStatus(tr("Exported %1 files to %2").arg(files.size()).arg(req.folder), 6000);
     return files;
   } catch (const std::exception& e) {
     QMessageBox::warning(this, tr("Export failed"), QString::fromStdString(e.what()));
@@ -795,10 +798,21 @@ void MainWindow::exportVideoDialog() {
       QStringLiteral("/run-%1.mp4").arg(QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss")));
   if (dlg.exec() != QDialog::Accepted) return;
   settings.setLastFolder(QFileInfo(QString::fromStdString(dlg.settings().path)).path());
-  statusBar()->showMessage(tr("Video written to %1 in %2 s")
-                               .arg(QString::fromStdString(dlg.settings().path))
-                               .arg(dlg.lastSeconds(), 0, 'f', 1),
-                           8000);
+  showStatus(tr("Video written to %1 in %2 s")
+                 .arg(QString::fromStdString(dlg.settings().path))
+                 .arg(dlg.lastSeconds(), 0, 'f', 1),
+             8000);
+}
+
+// A message in the status bar, elided to the room left of the permanent read-outs (a long one was
+// drawn over them, into "t = 105.289 s"); the whole text is the bar's tooltip while it shows.
+void MainWindow::showStatus(const QString& text, int ms) {
+  int room = statusBar()->width() - 24;
+  for (const QLabel* l : {st_time_, st_rtf_, st_fps_, st_plant_, st_contact_, st_force_})
+    room -= l->width() + 8;
+  statusBar()->setToolTip(text);
+  statusBar()->showMessage(
+      statusBar()->fontMetrics().elidedText(text, Qt::ElideRight, std::max(80, room)), ms);
 }
 
 void MainWindow::saveScreenshot(const QString& path) {
@@ -817,7 +831,7 @@ void MainWindow::screenshotDialog() {
   if (path.isEmpty()) return;
   try {
     saveScreenshot(path);
-    statusBar()->showMessage(tr("Saved %1").arg(path), 5000);
+    showStatus(tr("Saved %1").arg(path), 5000);
   } catch (const std::exception& e) {
     QMessageBox::warning(this, tr("Screenshot failed"), QString::fromStdString(e.what()));
   }

@@ -136,6 +136,7 @@ class MainWindow : public QMainWindow {
   // change itself, unrecorded (undo and redo use it).
   bool applyChange(const Scenario& sc, const QString& label);
   bool applyLive(const Scenario& sc);
+  void showStatus(const QString& text, int ms);
   void updateStatus(const RunnerStatus& st, const Snapshot& s);
   void updateTimeline(const RunnerFrame& f);
   void stepWhilePaused(long steps);  // Left/Right, Shift+Left/Right

@@ -110,7 +110,10 @@ std::vector<TimelineBar::Mark> TimelineBar::marksOf(const Timeline& tl) {
 void TimelineBar::setPreviousBranch(bool shown) { clear_branch_->setVisible(shown); }
 
 QRectF TimelineBar::groove() const {
-  const double right = width() - kTextWidth;
+  // Up to the time label, where the layout put it: with the "Clear previous branch" button the
+  // two need more than kTextWidth, and the orange "past: t = …" was drawn over the groove's end.
+  const double right =
+      label_->geometry().isValid() ? label_->geometry().left() - 8.0 : width() - kTextWidth;
   return QRectF(kMargin, height() / 2.0 - 4, std::max(20.0, right - kMargin), 8);
 }
 

@@ -183,7 +183,14 @@ TEST(ExportDialog, TheOpenedScenarioFileIsNeverReplacedHoweverItIsSpelt) {
                             "Give the run another name or folder.")
                             .arg(record, scenario);
     EXPECT_EQ(yes.texts, QStringList{why});
-    EXPECT_EQ(w->statusBar()->currentMessage(), "Nothing exported: " + why);
+    // The status bar shows as much as fits left of its read-outs, ending in "…" when cut; its
+    // tooltip has the whole text.
+    EXPECT_EQ(w->statusBar()->toolTip(), "Nothing exported: " + why);
+    const QString shown = w->statusBar()->currentMessage();
+    EXPECT_TRUE(shown == "Nothing exported: " + why ||
+                (shown.endsWith(QChar(0x2026)) &&
+                 ("Nothing exported: " + why).startsWith(shown.chopped(1))))
+        << shown.toStdString();
     EXPECT_EQ(bytesOf(scenario), kept);
     EXPECT_FALSE(QFile::exists(folders[i] + "/" + names[i] + ".csv")) << "nothing written";
   }
