@@ -110,10 +110,9 @@ std::vector<TimelineBar::Mark> TimelineBar::marksOf(const Timeline& tl) {
 void TimelineBar::setPreviousBranch(bool shown) { clear_branch_->setVisible(shown); }
 
 QRectF TimelineBar::groove() const {
-  // Up to the time label, where the layout put it: with the "Clear previous branch" button the
-  // two need more than kTextWidth, and the orange "past: t = …" was drawn over the groove's end.
-  const double right =
-      label_->geometry().isValid() ? label_->geometry().left() - 8.0 : width() - kTextWidth;
+  // Up to the time label, where the layout put it (kTextWidth at least): with the "Clear previous
+  // branch" button the two need more, and the orange "past: t = …" was drawn over the groove.
+  const double right = std::min<double>(width() - kTextWidth, label_->geometry().left() - 8.0);
   return QRectF(kMargin, height() / 2.0 - 4, std::max(20.0, right - kMargin), 8);
 }
 

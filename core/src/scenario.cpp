@@ -417,15 +417,22 @@ void validate(const Scenario& sc) {
        << " and control.kv = " << num(sc.control.kv)
        << " makes the sampled inner loop unstable (spectral radius " << rho
        << ", must be below 1): ";
-    // det A = 1 − Kv h + Kp h²/2 (MODEL.md's A): at or above 1 no smaller step or gain helps.
+    // MODEL.md's A has det A = 1 − Kv h + Kp h²/2 and trace 2 − Kv h − Kp h²/2; by Jury's test
+    // ρ(A) < 1 exactly when Kp > 0 and Kp h/2 < Kv < 2/h, a window that exists while Kp h² < 4.
     const double h = sc.sim.step, kp = sc.control.kp, kv = sc.control.kv;
-    if (!(kp > 0.0))
+    if (!(kp > 0.0)) {
       os << "control.kp must be above 0 (with Kp = 0 nothing pulls the arm to its reference)";
-    else if (!(kv * h > 0.5 * kp * h * h))
-      os << "raise control.kv above Kp*h/2 = " << num(0.5 * kp * h)
-         << " 1/s (its damping must outweigh the sampled spring), or reduce sim.step";
-    else
-      os << "reduce sim.step or the gains (Kv*h = " << kv * h << " must stay below about 2)";
+    } else if (!(kp * h * h < 4.0)) {
+      os << "reduce sim.step below 2/sqrt(Kp) = " << num(2.0 / std::sqrt(kp))
+         << " s (at this step no Kv is stable)";
+    } else {
+      os << "control.kv must lie between Kp*h/2 = " << num(0.5 * kp * h)
+         << " and 2/h = " << num(2.0 / h) << " 1/s at this step";
+      if (kv > 0.0 && !(kv > 0.5 * kp * h))
+        os << ", or reduce sim.step below 2*Kv/Kp = " << num(2.0 * kv / kp) << " s";
+      else if (kv > 0.0 && !(kv * h < 2.0))
+        os << ", or reduce sim.step below 2/Kv = " << num(2.0 / kv) << " s";
+    }
     throw ScenarioError("sim.step", os.str());
   }
   if (sc.wall.rigid && sc.sim.plant != PlantKind::kBox2D)

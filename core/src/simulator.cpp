@@ -248,10 +248,12 @@ void Simulator::evaluate(bool fill_energy) {
   if (applied_.impedance.enabled) filter_ = impedanceAdvance(filter_, edd_, sc_.sim.step);
   ++k_;
   // The live policy's ramps: the values in force at k + 1 (live_ramp.h).
-  if (ramps_.active() && ramps_.apply(k_, &applied_)) {
-    ++applied_revision_;
-    env_.setWall(applied_.wall);
-    plant_->setEnvironment(env_);
+  if (ramps_.active()) {
+    ++applied_revision_;                // a ramp writes applied_ at every step it travels
+    if (ramps_.apply(k_, &applied_)) {  // and a wall field was among them
+      env_.setWall(applied_.wall);
+      plant_->setEnvironment(env_);
+    }
   }
   evaluate(/*fill_energy=*/false);
   // 8. Energy integrals over the step (energy.h).

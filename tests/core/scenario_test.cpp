@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "implab/computed_torque.h"
 #include "implab/scenario_io.h"
 
 namespace implab {
@@ -319,24 +320,45 @@ TEST(ScenarioErrors, ShowTheValueAsTyped) {
   EXPECT_EQ(scenarioToText(sc), scenarioToText(before));  // nothing changed
 }
 
-// An unstable sampled inner loop is refused with the advice that can help, from det A =
-// 1 − Kv h + Kp h²/2 (MODEL.md's A): with Kv h ≤ Kp h²/2 no smaller step or gain makes ρ < 1,
-// Kv must rise; with Kp = 0 an eigenvalue is 1; with Kv h near 2 the step or the gains must fall.
+// An unstable sampled inner loop is refused with the advice that can help. MODEL.md's A has
+// det A = 1 − Kv h + Kp h²/2 and trace 2 − Kv h − Kp h²/2, so by Jury's test ρ(A) < 1 exactly when
+// Kp > 0 and Kp h/2 < Kv < 2/h (a window while Kp h² < 4); each case is checked against ρ itself.
 TEST(Scenario, AnUnstableInnerLoopIsRefusedWithAdviceThatHelps) {
+  const auto rho = [](const Scenario& s) {
+    return innerLoopSpectralRadius(s.control.kp, s.control.kv, s.sim.step);
+  };
   Scenario sc;
   sc.control.kv = 0.0;
-  sc.control.kp = 1e8;  // h = 1e-4 s: det A = 1.5
+  sc.control.kp = 1e8;  // h = 1e-4 s: Kp h² = 1, the window is 5000 < Kv < 20000
   std::string msg = errorOf([&] { validate(sc); });
-  EXPECT_TRUE(contains(msg, "raise control.kv above Kp*h/2 = 5000 1/s")) << msg;
+  EXPECT_TRUE(contains(msg, "control.kv must lie between Kp*h/2 = 5000 and 2/h = 20000 1/s"))
+      << msg;
+  EXPECT_FALSE(contains(msg, "reduce sim.step")) << msg;  // with Kv = 0 no step helps
+  sc.control.kv = 5001.0;
+  EXPECT_LT(rho(sc), 1.0);  // inside the window
+  sc.control.kv = 4999.0;
+  EXPECT_GE(rho(sc), 1.0);
+  msg = errorOf([&] { validate(sc); });
+  EXPECT_TRUE(contains(msg, "or reduce sim.step below 2*Kv/Kp = 9.998e-05 s")) << msg;
+  sc.sim.step = 9.99e-5;
+  EXPECT_LT(rho(sc), 1.0);  // the smaller step it names does help
+  sc = Scenario{};
   sc.control.kp = 0.0;
   msg = errorOf([&] { validate(sc); });
   EXPECT_TRUE(contains(msg, "control.kp must be above 0")) << msg;
   sc = Scenario{};
+  sc.control.kp = 1e8;
+  sc.sim.step = 1e-3;  // Kp h² = 100: no Kv works
+  msg = errorOf([&] { validate(sc); });
+  EXPECT_TRUE(contains(msg, "reduce sim.step below 2/sqrt(Kp) = 2e-04 s")) << msg;
+  sc = Scenario{};
   sc.sim.step = 1e-3;  // the paper's gains: Kv h = 2, ρ = 1
   msg = errorOf([&] { validate(sc); });
-  EXPECT_TRUE(contains(msg, "reduce sim.step or the gains (Kv*h = 2 must stay below about 2)"))
+  EXPECT_TRUE(contains(msg,
+                       "between Kp*h/2 = 2 and 2/h = 2000 1/s at this step, or reduce "
+                       "sim.step below 2/Kv = 0.001 s"))
       << msg;
-  sc.control.kv = 1500.0;  // Kv h = 1.5 > Kp h²/2 = 0.002: stable
+  sc.control.kv = 1500.0;
   EXPECT_NO_THROW(validate(sc));
 }
 

@@ -198,5 +198,36 @@ TEST(Simulator, EnergyOfTheWallFreeArmOnlyChangesThroughTheTorques) {
   EXPECT_NEAR(e1 - e0, work, 1e-6 * (1 + std::abs(work)));
 }
 
+// appliedRevision changes whenever the values in force may have: a live change, every step of a
+// ramp (Kt slewing from 90 to 190 at 1000 N/m/s takes 0.1 s, 1000 steps), not once it arrived.
+TEST(Simulator, TheRevisionOfTheValuesInForceFollowsARamp) {
+  Scenario sc = builtinScenario("paper");
+  setParameter(sc, "live.policy", "slew");
+  setParameter(sc, "live.rate", 1000.0);
+  Simulator sim(sc);
+  const long r0 = sim.appliedRevision();
+  sim.step();
+  EXPECT_EQ(sim.appliedRevision(), r0);  // nothing changed
+  Scenario next = sc;
+  next.impedance.kt.setConstant(190.0);
+  sim.setScenario(next);
+  EXPECT_NE(sim.appliedRevision(), r0);
+  long changes = 0;
+  for (int i = 0; i < 1500; ++i) {
+    const long before = sim.appliedRevision();
+    const double kt = sim.applied().impedance.kt(0);
+    sim.step();
+    if (sim.applied().impedance.kt(0) != kt) {
+      ++changes;
+      EXPECT_NE(sim.appliedRevision(), before) << "Kt moved at step " << i << " unseen";
+    }
+  }
+  EXPECT_GE(changes, 999);
+  EXPECT_EQ(sim.applied().impedance.kt(0), 190.0);
+  const long arrived = sim.appliedRevision();
+  sim.step();
+  EXPECT_EQ(sim.appliedRevision(), arrived);  // arrived: no more changes
+}
+
 }  // namespace
 }  // namespace implab

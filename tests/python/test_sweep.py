@@ -151,22 +151,31 @@ def test_bad_arguments_raise():
         il.sweep("paper", {"wall.ke": 5})
 
 
-def test_ctrl_c_stops_a_sweep_of_long_runs_soon():
-    # 8 runs of 10 000 s are one chunk of batch lanes, minutes of work: Ctrl+C (SIGINT, sent by a
-    # timer) must raise KeyboardInterrupt within seconds, not when the chunk ends.
+@pytest.mark.parametrize(
+    "scenario, grid",
+    [
+        # 8 runs of 10 000 s: one chunk of batch lanes, minutes of work.
+        ("paper", {"impedance.kt": "1:2:8"}),
+        # 32 runs that differ only in the wall they never touch: one shared start of the whole run.
+        ("paper-no-wall", {"wall.ke": "100:1000:32"}),
+    ],
+)
+def test_ctrl_c_stops_a_sweep_of_long_runs_soon(scenario, grid):
+    # Ctrl+C (SIGINT, sent by a timer) must raise KeyboardInterrupt within seconds, not when the
+    # chunk or the shared start ends.
     import os
     import signal
     import threading
     import time
 
-    sc = il.Scenario("paper")
+    sc = il.Scenario(scenario)
     sc.set("sim.duration", 10000)
     timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
     start = time.monotonic()
     timer.start()
     try:
         with pytest.raises(KeyboardInterrupt):
-            il.sweep(sc, {"impedance.kt": "1:2:8"}, jobs=1)
+            il.sweep(sc, grid, jobs=1)
     finally:
         timer.cancel()
     assert time.monotonic() - start < 10.0

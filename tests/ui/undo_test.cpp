@@ -209,7 +209,7 @@ TEST(Undo, ARefusalsMessageGoesByItself) {
   EXPECT_FALSE(w->apply(unstable));
   QLabel* shown = nullptr;
   for (QLabel* l : w->parameters()->findChildren<QLabel*>())
-    if (l->text().contains("raise control.kv")) shown = l;
+    if (l->text().contains("control.kv must lie between")) shown = l;
   ASSERT_NE(shown, nullptr);
   EXPECT_FALSE(shown->isHidden());
   QTimer* timer = nullptr;

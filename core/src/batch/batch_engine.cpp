@@ -141,15 +141,17 @@ std::vector<RunMetrics> runBatch(const std::vector<Scenario>& runs, const BatchO
       const Scenario& sc = runs[g.runs.front()];
       const long n = stepCount(sc.sim.duration, sc.sim.step);
       if (opts.prefixes && !opts.on_sample) {  // counted with the key's runs of earlier calls
-        g.prefix = opts.prefixes->get(g.key, g.runs.size(),
-                                      [&] { return sharedPrefix(sc, n, opts.metrics, nullptr); });
+        g.prefix = opts.prefixes->get(g.key, g.runs.size(), [&] {
+          return sharedPrefix(sc, n, opts.metrics, nullptr, opts.cancel);
+        });
       } else if (g.runs.size() >= kMinSharedRuns) {
         std::function<void(const LaneArrays&, std::size_t)> on_step;
         if (opts.on_sample)
           on_step = [&g](const LaneArrays& la, std::size_t lane) {
             g.samples.push_back(batchSampleOf(la, lane, metricSampleOf(la, lane)));
           };
-        g.prefix = std::make_shared<const SharedPrefix>(sharedPrefix(sc, n, opts.metrics, on_step));
+        g.prefix = std::make_shared<const SharedPrefix>(
+            sharedPrefix(sc, n, opts.metrics, on_step, opts.cancel));
       }
     }
   }

@@ -67,7 +67,8 @@ std::vector<std::uint64_t> prefixKey(const LaneArrays& a, std::size_t lane, long
 }
 
 SharedPrefix sharedPrefix(const Scenario& sc, long n, bool metrics,
-                          const std::function<void(const LaneArrays&, std::size_t)>& on_step) {
+                          const std::function<void(const LaneArrays&, std::size_t)>& on_step,
+                          const std::atomic<bool>* cancel) {
   SharedPrefix prefix;
   const auto lanes = std::make_unique<LaneArrays>();  // 24 KB: not on the thread's stack
   LaneArrays& a = *lanes;
@@ -75,6 +76,7 @@ SharedPrefix sharedPrefix(const Scenario& sc, long n, bool metrics,
   loadLane(a, 0, sc);
   if (metrics) loadLaneMetrics(a, 0, MetricsAccumulator(sc));
   for (long k = 0; k < n; ++k) {  // stepLanes evaluates step k (k = 0: the fresh lane)
+    if (cancel && k % 1024 == 1023 && cancel->load(std::memory_order_relaxed)) return {};
     stepLanes(a);
     if (!independent(a, 0)) break;
     if (metrics) feedLaneMetrics(a);

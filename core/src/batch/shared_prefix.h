@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -42,8 +43,10 @@ std::vector<std::uint64_t> prefixKey(const LaneArrays& a, std::size_t lane, long
 // and ë +0, the predicted force +0, nothing suspect; stops at k = n − 1 at the latest, so that
 // every run still takes one step of its own. on_step(a, lane) sees each shared step's sample
 // (k = 0 .. prefix.k) in the lanes, after its metrics were fed (when `metrics`).
+// `cancel`, when set, is polled every 1024 steps: a cancelled call shares nothing (k = 0).
 SharedPrefix sharedPrefix(const Scenario& sc, long n, bool metrics,
-                          const std::function<void(const LaneArrays&, std::size_t)>& on_step);
+                          const std::function<void(const LaneArrays&, std::size_t)>& on_step,
+                          const std::atomic<bool>* cancel = nullptr);
 
 // Lane `lane`, loaded with its own run (loadLane and, with metrics, loadLaneMetrics), continues
 // from the prefix: its state and its metrics' figures become the prefix's, and the next stepLanes

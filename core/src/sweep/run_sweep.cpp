@@ -164,7 +164,15 @@ SweepSummary runSweep(const SweepSpec& spec, const SweepOptions& opts) {
         ready.wait_for(lock, std::chrono::milliseconds(50));
         if (opts.on_wait && !s.ready) {
           lock.unlock();  // the caller's poll may take a while (Python takes its lock)
-          opts.on_wait();
+          try {
+            opts.on_wait();
+          } catch (...) {  // as from on_row: the workers stop, runSweep rethrows
+            lock.lock();
+            if (!error) error = std::current_exception();
+            stop = true;
+            space.notify_all();
+            break;
+          }
           lock.lock();
         }
       }
