@@ -72,10 +72,7 @@ void checkPlotPath(const std::string& path) {
 #endif
 }
 
-// --scenario, then every --set in order, then the shorthand flags, which win; the scenario's (or
-// record's) events are validated against the result.
-// A replayed record's sample_s is the CSV's row interval unless --sample says otherwise, so that
-// the record reproduces its CSV.
+// Whether rows every `sample` seconds fall on steps of `step` (sampleStride's test).
 bool fitsStep(double sample, double step) {
   try {
     sampleStride(sample, step);
@@ -85,6 +82,10 @@ bool fitsStep(double sample, double step) {
   }
 }
 
+// --scenario, then every --set in order, then the shorthand flags, which win; the scenario's (or
+// record's) events are validated against the result.
+// A replayed record's sample_s is the CSV's row interval unless --sample says otherwise, so that
+// the record reproduces its CSV.
 Experiment buildExperiment(RunArgs& a) {
   const ExperimentSource src = loadExperimentSource(a.scenario);
   Scenario sc = commandLineScenario(a, src.scenario);
@@ -93,14 +94,11 @@ Experiment buildExperiment(RunArgs& a) {
   validate(sc);
   if (!a.sample_given && src.sample_s) {
     // Named as the record's, not as a --sample the user never gave (a --step can make it misfit).
-    try {
-      sampleStride(*src.sample_s, sc.sim.step);
-    } catch (const ScenarioError&) {
+    if (!fitsStep(*src.sample_s, sc.sim.step))
       throw ScenarioError(
           "sample", a.scenario + ": the record's run.sample_s = " + numberText(*src.sample_s) +
                         " s is not a positive whole multiple of sim.step = " +
                         numberText(sc.sim.step) + " s; give --sample S");
-    }
     a.sample = *src.sample_s;
   } else if (!a.sample_given && !fitsStep(a.sample, sc.sim.step)) {
     // The default 1 ms does not fit a --step such as 3e-4 s: the first multiple of the step above

@@ -99,11 +99,16 @@ void setNiceTicks(QValueAxis* axis) {
   axis->setTickInterval(applyNiceFormat(axis, lo, hi));
 }
 
-void resetZoom(QChart* chart) {
+QList<QValueAxis*> dynamicValueAxes(QChart* chart) {
   QList<QValueAxis*> dynamic;
   for (QAbstractAxis* a : chart->axes())
     if (auto* v = qobject_cast<QValueAxis*>(a); v && v->tickType() == QValueAxis::TicksDynamic)
       dynamic.push_back(v);
+  return dynamic;
+}
+
+void resetZoom(QChart* chart) {
+  const QList<QValueAxis*> dynamic = dynamicValueAxes(chart);
   for (QValueAxis* v : dynamic) v->setTickInterval(1e300);  // one tick, whatever the range
   chart->zoomReset();
   for (QValueAxis* v : dynamic) setNiceTicks(v);

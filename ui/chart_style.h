@@ -24,6 +24,8 @@ double niceStep(double raw);
 void setNiceRange(QValueAxis* axis, double lo, double hi);
 // The same ticks for the range the axis has now (after a zoom, which keeps the old interval).
 void setNiceTicks(QValueAxis* axis);
+// The chart's value axes with dynamic ticks (the ones setNiceRange and setNiceTicks manage).
+QList<QValueAxis*> dynamicValueAxes(QChart* chart);
 // Zooms the chart's view back out (QChart::zoomReset) safely: Qt restores the range from before
 // the zoom but keeps the tick interval of now, and a fine interval over a wide restored range made
 // Qt build one item per tick (a frozen window). The dynamic axes are coarsened first, then given

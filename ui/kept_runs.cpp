@@ -155,10 +155,9 @@ QString KeptRuns::defaultName(const Scenario& final_values,
   std::stable_sort(keys.begin(), keys.end(),
                    [](const std::string& a, const std::string& b) { return rank(a) < rank(b); });
   for (const std::string& key : keys) {
-    const ParameterChange* first = nullptr;
-    int count = 0;
-    for (const ParameterChange& c : changes)
-      if (c.key == key) first = first ? first : &c, ++count;
+    const auto of_key = [&](const ParameterChange& c) { return c.key == key; };
+    const auto first = std::find_if(changes.begin(), changes.end(), of_key);
+    const auto count = std::count_if(changes.begin(), changes.end(), of_key);
     const ParamKey* k = findParameterKey(key);
     const nlohmann::json end = k ? getParameter(final_values, *k) : first->to;
     if (count == 1)

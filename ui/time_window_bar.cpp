@@ -12,7 +12,7 @@ namespace implab::ui {
 
 namespace {
 // A one-line hint that ends in "…" where the pane is too narrow for it, instead of being cut off
-// mid-word at the pane's edge ("Shift+drag: pa"); the whole text is its tooltip's start.
+// mid-word at the pane's edge ("Shift+drag: pa"); the bar's tooltip says it in full.
 class ElidedLabel : public QLabel {
  public:
   using QLabel::QLabel;

@@ -56,9 +56,7 @@ void ZoomChartView::mouseReleaseEvent(QMouseEvent* e) {
 
 // A zoom keeps the axes' tick intervals: zoomed far in, a time axis showed one label or none.
 void ZoomChartView::niceTicks() {
-  for (QAbstractAxis* a : chart()->axes())
-    if (auto* v = qobject_cast<QValueAxis*>(a); v && v->tickType() == QValueAxis::TicksDynamic)
-      setNiceTicks(v);
+  for (QValueAxis* v : dynamicValueAxes(chart())) setNiceTicks(v);
 }
 
 }  // namespace implab::ui

@@ -157,12 +157,12 @@ py::dict runSweepToDict(py::handle sc, py::handle grid, py::handle random, py::h
   std::atomic<bool> cancel{false};
   InterruptPoll interrupt;
   opts.cancel = &cancel;
-  opts.on_progress = [&](long, long) {
+  // After each row, and while a chunk of long runs is awaited: Ctrl+C is seen within 0.1 s.
+  auto poll = [&] {
     if (interrupt.poll()) cancel = true;
   };
-  opts.on_wait = [&] {  // a chunk of long runs takes seconds: Ctrl+C is seen within 0.1 s
-    if (interrupt.poll()) cancel = true;
-  };
+  opts.on_progress = [&](long, long) { poll(); };
+  opts.on_wait = poll;
 
   SweepColumns cols;
   {

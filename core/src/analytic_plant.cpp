@@ -11,10 +11,9 @@ namespace {
 // stage's Jacobian J, speeds qd, Ẋ = J θ̇ and total force f, its contact power fᵀẊ and wall
 // dissipation P_Be. M is arm_model.h's massEntries; C, G and the solve are the formulas of
 // arm_model.cpp (coriolis, gravityTorque) and solve2, in their order of operations, so the result
-// has their bits.
-// Always inlined into advanceFrom's three stages (and analyticStepStart): the arm's parameters and
-// the stage's values stay in registers across the stages, and no StepStart goes through memory.
-//
+// has their bits. Always inlined into advanceFrom's three stages (and analyticStepStart): the arm's
+// parameters and the stage's values stay in registers across the stages, and no StepStart goes
+// through memory.
 IMPLAB_ALWAYS_INLINE StepStart dynamics(const ArmParams& p, const ArmTrig& t, const Entries2x2& J,
                                         double qd0, double qd1, double xd0, double xd1,
                                         const Eigen::Vector2d& u, double f0, double f1,

@@ -170,6 +170,21 @@ VideoSettings smallVideo(const std::string& path) {
   return v;
 }
 
+// A replay's video of [t0, t1) at 25 frames/s, 320 × 240: whether it was written, the frames the
+// recorder counted and the decoded frames' checksums.
+struct ReplayFrames {
+  bool written = false;
+  long frames = 0;
+  std::vector<std::string> checksums;
+};
+ReplayFrames replayFrames(const Replay& r, double t0, double t1) {
+  QTemporaryDir dir;
+  const std::string path = dir.filePath("v.mp4").toStdString();
+  const ReplayResult result = recordReplay(r, smallVideo(path), t0, t1, *findOnPath("ffmpeg"), {});
+  return {result.written, result.frames,
+          result.written ? frameChecksums(path) : std::vector<std::string>{}};
+}
+
 Event setAt(long step, const std::string& key, double value) {
   Event e = Event::assign({{key, value}});
   e.step = step;
@@ -181,8 +196,6 @@ Event setAt(long step, const std::string& key, double value) {
 // no frame at all (an empty file), and an early one got the run before the reset.
 TEST(VideoExport, AfterAResetTheVideoIsOfTheRunSinceIt) {
   IMPLAB_REQUIRE_FFMPEG();
-  const std::string ffmpeg = *findOnPath("ffmpeg");
-  QTemporaryDir dir;
   // Kt 30 from 0.1 s, then a reset at 0.5 s: the run after it starts over with Kt 30.
   Event reset;
   reset.kind = Event::Kind::kReset;
@@ -191,16 +204,12 @@ TEST(VideoExport, AfterAResetTheVideoIsOfTheRunSinceIt) {
   Scenario kt30 = builtinScenario("paper");
   kt30.impedance.kt = Eigen::Vector2d(30, 30);
   const Replay fresh{kt30, {}};
-  const std::string a = dir.filePath("a.mp4").toStdString(),
-                    b = dir.filePath("b.mp4").toStdString();
-  const ReplayResult ra = recordReplay(with_reset, smallVideo(a), 0.2, 0.6, ffmpeg, {});
-  const ReplayResult rb = recordReplay(fresh, smallVideo(b), 0.2, 0.6, ffmpeg, {});
-  ASSERT_TRUE(ra.written);
-  ASSERT_TRUE(rb.written);
-  EXPECT_EQ(ra.frames, 10);  // (0.6 − 0.2) s × 25 frames/s
-  const std::vector<std::string> fa = frameChecksums(a), fb = frameChecksums(b);
-  ASSERT_EQ(fa.size(), 10u);
-  EXPECT_EQ(fa, fb) << "the frames are not those of the run since the reset";
+  const ReplayFrames a = replayFrames(with_reset, 0.2, 0.6), b = replayFrames(fresh, 0.2, 0.6);
+  ASSERT_TRUE(a.written);
+  ASSERT_TRUE(b.written);
+  EXPECT_EQ(a.frames, 10);  // (0.6 − 0.2) s × 25 frames/s
+  ASSERT_EQ(a.checksums.size(), 10u);
+  EXPECT_EQ(a.checksums, b.checksums) << "the frames are not those of the run since the reset";
 }
 
 // A live change draws from its step on: the wall moved to X = 0.15 m at t = 0.2 s is drawn there
@@ -208,18 +217,14 @@ TEST(VideoExport, AfterAResetTheVideoIsOfTheRunSinceIt) {
 // at 0.1 m before 0.4 s, so the runs agree). The scene used to keep the wall of t = 0.
 TEST(VideoExport, TheSceneDrawsTheValuesInForce) {
   IMPLAB_REQUIRE_FFMPEG();
-  const std::string ffmpeg = *findOnPath("ffmpeg");
-  QTemporaryDir dir;
   const Replay moved{builtinScenario("paper"), {setAt(2000, "wall.x", 0.15)}};
   Scenario there = builtinScenario("paper");
   there.wall.x = 0.15;
-  const std::string a = dir.filePath("a.mp4").toStdString(),
-                    b = dir.filePath("b.mp4").toStdString();
-  ASSERT_TRUE(recordReplay(moved, smallVideo(a), 0.24, 0.4, ffmpeg, {}).written);
-  ASSERT_TRUE(recordReplay({there, {}}, smallVideo(b), 0.24, 0.4, ffmpeg, {}).written);
-  const std::vector<std::string> fa = frameChecksums(a), fb = frameChecksums(b);
-  ASSERT_EQ(fa.size(), 4u);
-  EXPECT_EQ(fa, fb) << "the scene does not draw the wall in force";
+  const ReplayFrames a = replayFrames(moved, 0.24, 0.4), b = replayFrames({there, {}}, 0.24, 0.4);
+  ASSERT_TRUE(a.written);
+  ASSERT_TRUE(b.written);
+  ASSERT_EQ(a.checksums.size(), 4u);
+  EXPECT_EQ(a.checksums, b.checksums) << "the scene does not draw the wall in force";
 }
 
 // A replay that diverges before the range's end writes no file and says where it ended.

@@ -96,6 +96,14 @@ SweepSummary runSweep(const SweepSpec& spec, const SweepOptions& opts) {
   bool stop = false;
   std::exception_ptr error;
   auto cancelled = [&] { return opts.cancel && opts.cancel->load(std::memory_order_relaxed); };
+  // With mu held, in a catch block: the first exception is kept for runSweep to rethrow, and the
+  // workers and the emitting loop stop.
+  auto fail = [&] {
+    if (!error) error = std::current_exception();
+    stop = true;
+    space.notify_all();
+    ready.notify_all();
+  };
   // The runs' shared starts, computed once for the whole sweep whichever worker needs them first.
   const std::shared_ptr<PrefixCache> prefixes = makePrefixCache();
 
@@ -131,10 +139,7 @@ SweepSummary runSweep(const SweepSpec& spec, const SweepOptions& opts) {
         for (size_t i = 0; i < where.size(); ++i) rows[where[i]].metrics = std::move(metrics[i]);
       } catch (...) {
         std::lock_guard lock(mu);
-        if (!error) error = std::current_exception();
-        stop = true;
-        space.notify_all();
-        ready.notify_all();
+        fail();
         return;
       }
       std::lock_guard lock(mu);
@@ -168,9 +173,7 @@ SweepSummary runSweep(const SweepSpec& spec, const SweepOptions& opts) {
             opts.on_wait();
           } catch (...) {  // as from on_row: the workers stop, runSweep rethrows
             lock.lock();
-            if (!error) error = std::current_exception();
-            stop = true;
-            space.notify_all();
+            fail();
             break;
           }
           lock.lock();
@@ -197,9 +200,7 @@ SweepSummary runSweep(const SweepSpec& spec, const SweepOptions& opts) {
       }
     } catch (...) {
       std::lock_guard lock(mu);
-      if (!error) error = std::current_exception();
-      stop = true;
-      space.notify_all();
+      fail();
       break;
     }
   }
