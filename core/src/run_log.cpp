@@ -77,7 +77,10 @@ void appendCsvRow(std::string* out, const Snapshot& s) {
     if (c.flag)
       out->append(c.value(s) != 0.0 ? "1," : "0,");
     else {
-      appendNumber(out, c.value(s));
+      if (std::string_view(c.unit) == "s")  // t and nonpassive_t
+        appendTime(out, c.value(s));
+      else
+        appendNumber(out, c.value(s));
       out->push_back(',');
     }
   }

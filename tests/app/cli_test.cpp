@@ -351,16 +351,16 @@ TEST_F(Cli, PlotIntoAFifoAndThroughALink) {
   EXPECT_NE(read(dir_ / "figs" / "run.svg").find("<svg"), std::string::npos);
 }
 
-// The shortest text of the double nearest to the decimal i·10^−d, found from the decimal's own
-// digits (strtod rounds correctly), not from a product of doubles.
+// The decimal i·10^−d in fixed notation, built from its own digits, not from a product of doubles
+// (that the text reads back to the row's own double, run_log_test checks).
 std::string decimalTime(long i, int d) {
   std::string digits = std::to_string(i);
   if (digits.size() <= size_t(d)) digits = std::string(size_t(d) + 1 - digits.size(), '0') + digits;
   const size_t point = digits.size() - size_t(d);
-  const std::string text = digits.substr(0, point) + "." + digits.substr(point);
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, std::strtod(text.c_str(), nullptr));
-  return std::string(buf, r.ptr);
+  std::string text = digits.substr(0, point) + "." + digits.substr(point);
+  while (text.back() == '0') text.pop_back();  // fixed notation, no trailing zeros: 0.0001, 5.01
+  if (text.back() == '.') text.pop_back();
+  return text;
 }
 
 std::vector<std::string> timeColumn(const std::string& csv) {
@@ -389,7 +389,7 @@ TEST_F(Cli, TimesReadAsWrittenAndLineUpAcrossSteps) {
     ASSERT_EQ(t4[size_t(i)], decimalTime(i, 4)) << "row " << i;
     ASSERT_EQ(t4[size_t(i)], t5[size_t(10 * i)]) << "the same time at both steps";
   }
-  EXPECT_EQ(t5[3], "3e-05");  // k·h in doubles: 3.0000000000000004e-05
+  EXPECT_EQ(t5[3], "0.00003");  // k·h in doubles: 3.0000000000000004e-05
   EXPECT_EQ(t4.back(), "0.05");
   // The issue's own case: 501000 steps of 1e-5 s are 5.01 s (the product prints 5.010000000000001).
   const Result r =

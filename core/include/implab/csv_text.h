@@ -15,6 +15,18 @@ inline void appendNumber(std::string* out, double v) {
   out->append(buf, r.ptr);
 }
 
+// A time [s] in fixed notation, still the shortest text that reads back to the same double:
+// 0.0001 rather than 1e-04, which spreadsheets and readers of the time column expect. Times far
+// from a step's scale (below 1e-6 s or above 1e15 s) keep the shortest form.
+inline void appendTime(std::string* out, double t) {
+  char buf[48];
+  const double a = t < 0.0 ? -t : t;
+  const auto r = (a == 0.0 || (a >= 1e-6 && a < 1e15))
+                     ? std::to_chars(buf, buf + sizeof buf, t, std::chars_format::fixed)
+                     : std::to_chars(buf, buf + sizeof buf, t);
+  out->append(buf, r.ptr);
+}
+
 inline std::string numberText(double v) {
   std::string s;
   appendNumber(&s, v);
