@@ -8,6 +8,7 @@ qt_add_library(implab_ui STATIC
   export.cpp export.h
   field_shortcuts.cpp field_shortcuts.h
   figure.cpp figure.h
+  figure_legend.cpp figure_legend.h
   frame_renderer.cpp frame_renderer.h
   flow_layout.cpp flow_layout.h
   help_overlay.cpp help_overlay.h

@@ -700,8 +700,9 @@ QStringList MainWindow::exportRun(const ExportRequest& req) {
     const auto views = plots_->views();
     for (int i = 0; i < views.size() && i < 3; ++i) {
       auto paint = [this, i](QPainter* p, const QRectF& r) { plots_->renderChartTo(i, p, r); };
-      savePng(files.each[size_t(i)].png, QSize(w, w / 3), paint);
-      saveSvg(files.each[size_t(i)].svg, QSize(1200, 400), req.name, paint);
+      savePng(files.each[size_t(i)].png, plots_->chartFigureSize(QSize(w, w / 3)), paint);
+      saveSvg(files.each[size_t(i)].svg, plots_->chartFigureSize(QSize(1200, 400)), req.name,
+              paint);
       written << files.each[size_t(i)].png << files.each[size_t(i)].svg;
     }
     // At the scale of the single charts' figures (w × w/3), for the same type size.

@@ -428,18 +428,24 @@ void PlotPanel::fillReference(double t0, double t1, int only) {
   }
 }
 
-void PlotPanel::renderTo(QPainter* painter, const QRectF& target) {
-  const int n = views_.size();
-  const double h = target.height() / std::max(1, n);
-  drawForExport([&] {
-    for (int i = 0; i < n; ++i) {
-      const QRectF r(target.x(), target.y() + i * h, target.width(), h);
-      views_[i]->render(painter, r, views_[i]->viewport()->rect());
-    }
-  });
+// The curves every chart shares, named once above an exported figure's charts: the previous
+// branch (dashed, in each chart in its curve's colour) and each shown kept run.
+FigureLegend PlotPanel::sharedLegend() const {
+  QList<LegendEntry> entries;
+  const QLegend* legend = charts_.isEmpty() ? nullptr : charts_.front()->legend();
+  const QColor text = legend ? legend->labelColor() : QColor(Qt::black);
+  if (hasPreviousBranch() && px_->isVisible()) {
+    QPen pen = px_->pen();
+    pen.setColor(text);
+    entries.append({tr("previous branch"), pen});
+  }
+  for (const Kept& k : kept_)
+    if (!k.series.isEmpty() && k.series.front()->isVisible())
+      entries.append({k.series.front()->name(), k.series.front()->pen()});
+  return FigureLegend(entries, legend ? legend->font() : font(), text);
 }
 
-double PlotPanel::renderScale(const QRectF& target, int charts) const {
+double PlotPanel::chartsScale(const QRectF& target, int charts) const {
   if (views_.isEmpty()) return 1.0;
   const QRect view = views_.front()->viewport()->rect();
   if (view.width() <= 0 || view.height() <= 0) return 1.0;
@@ -448,9 +454,64 @@ double PlotPanel::renderScale(const QRectF& target, int charts) const {
                   target.height() / std::max(1, charts) / view.height());
 }
 
+// The shared legend's strip on top, at the charts' scale, and the charts below it. The strip's
+// rows depend on the scale and the scale on the strip's height: two rounds settle both.
+PlotPanel::FigureParts PlotPanel::figureParts(const QRectF& target, int charts) const {
+  const FigureLegend legend = sharedLegend();
+  FigureParts parts{QRectF(target.topLeft(), QSizeF(target.width(), 0.0)), target,
+                    chartsScale(target, charts)};
+  if (legend.isEmpty()) return parts;
+  for (int round = 0; round < 2; ++round) {
+    const double h = legend.height(target.width() / parts.scale) * parts.scale;
+    parts.legend.setHeight(h);
+    parts.charts = target.adjusted(0.0, h, 0.0, 0.0);
+    parts.scale = chartsScale(parts.charts, charts);
+  }
+  return parts;
+}
+
+QSize PlotPanel::chartFigureSize(QSize chart) const {
+  const FigureLegend legend = sharedLegend();
+  if (legend.isEmpty()) return chart;
+  const double scale = chartsScale(QRectF(QPointF(0, 0), QSizeF(chart)), 1);
+  return chart + QSize(0, int(std::ceil(legend.height(chart.width() / scale) * scale)));
+}
+
+void PlotPanel::paintSharedLegend(QPainter* painter, const FigureParts& parts) const {
+  if (parts.legend.height() <= 0.0 || charts_.isEmpty()) return;
+  painter->fillRect(parts.legend, charts_.front()->backgroundBrush());
+  painter->save();
+  painter->translate(parts.legend.topLeft());
+  painter->scale(parts.scale, parts.scale);
+  sharedLegend().paint(painter, QRectF(0.0, 0.0, parts.legend.width() / parts.scale,
+                                       parts.legend.height() / parts.scale));
+  painter->restore();
+}
+
+void PlotPanel::renderTo(QPainter* painter, const QRectF& target) {
+  const int n = views_.size();
+  drawForExport([&] {
+    const FigureParts parts = figureParts(target, n);
+    paintSharedLegend(painter, parts);
+    const double h = parts.charts.height() / std::max(1, n);
+    for (int i = 0; i < n; ++i) {
+      const QRectF r(parts.charts.x(), parts.charts.y() + i * h, parts.charts.width(), h);
+      views_[i]->render(painter, r, views_[i]->viewport()->rect());
+    }
+  });
+}
+
+double PlotPanel::renderScale(const QRectF& target, int charts) const {
+  return figureParts(target, charts).scale;
+}
+
 void PlotPanel::renderChartTo(int chart, QPainter* painter, const QRectF& target) {
   if (chart < 0 || chart >= views_.size()) return;
-  drawForExport([&] { views_[chart]->render(painter, target, views_[chart]->viewport()->rect()); });
+  drawForExport([&] {
+    const FigureParts parts = figureParts(target, 1);
+    paintSharedLegend(painter, parts);
+    views_[chart]->render(painter, parts.charts, views_[chart]->viewport()->rect());
+  });
 }
 
 double PlotPanel::renderedWidth(const QRectF& target) const {
@@ -468,48 +529,11 @@ void PlotPanel::settleLayout() {
 }
 
 void PlotPanel::drawForExport(const std::function<void()>& draw) {
+  // Every chart from the buffers as they are now: in the window they refresh one per frame, and a
+  // figure drawn between two frames would show its charts at different times.
+  refresh();
   settleLayout();
-  showKeptMarkers();
   draw();
-  hideMarkers();
-  QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);  // the window's layout back
-}
-
-void PlotPanel::showKeptMarkers() {
-  // An export has no window bar to name the previous branch: its legends do, in the export's
-  // wider charts.
-  bool any = false;
-  for (QLineSeries* p : {px_, py_, pfx_}) {
-    if (!p->isVisible() || !p->chart()) continue;
-    for (QLegendMarker* m : p->chart()->legend()->markers(p)) m->setVisible(true);
-    any = true;
-  }
-  // A legend is one row, and Qt drops every name in it when the markers do not fit: beyond a few
-  // kept runs the export names only the live curves, as the window does.
-  const auto shown = std::count_if(kept_.begin(), kept_.end(), [](const Kept& k) {
-    return !k.series.isEmpty() && k.series.front()->isVisible();
-  });
-  if (shown > 0 && shown <= kMaxKeptInExportLegend) {
-    any = true;
-    for (QChart* c : charts_) {
-      for (const Kept& k : kept_)
-        for (QLineSeries* s : k.series)
-          if (s->chart() == c && s->isVisible())
-            for (QLegendMarker* m : c->legend()->markers(s)) m->setVisible(true);
-    }
-  }
-  if (!any) return;
-  // Lay the legends and the plot areas out now, for this drawing (Qt would at the next event).
-  // In the window the posted layout requests alone left the markers unplaced, and so undrawn:
-  // each legend's and chart's layout is activated here.
-  QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
-  for (QChart* c : charts_) {
-    for (QGraphicsLayout* l : {c->legend()->layout(), c->layout()}) {
-      if (!l) continue;
-      l->invalidate();
-      l->activate();
-    }
-  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -602,10 +626,10 @@ void PlotPanel::raiseLiveSeries() {
   hideMarkers();
 }
 
-// In the window the kept runs' strip is their legend (with check boxes); a chart's legend with a
-// marker per kept run ran out of room and dropped the names. Exported figures have no strip:
-// their legends keep the kept runs. Called again whenever a series is shown, which shows its
-// marker again.
+// In the window the kept runs' strip is their legend (with check boxes) and the window bar names
+// the previous branch; an exported figure names them in its shared legend (sharedLegend). A chart's
+// legend with a marker for each ran out of room and cut every name. Called again whenever a series
+// is shown, which shows its marker again.
 void PlotPanel::hideMarkers() {
   for (QChart* c : charts_) {
     for (QLegendMarker* m : c->legend()->markers()) {
@@ -614,8 +638,7 @@ void PlotPanel::hideMarkers() {
       });
       const bool previous =
           m->series() == px_ || m->series() == py_ || m->series() == pfx_ || m->series() == pfy_;
-      if (m->series()->name() == QStringLiteral("cursor") || ((kept || previous) && opts_.controls))
-        m->setVisible(false);
+      if (m->series()->name() == QStringLiteral("cursor") || kept || previous) m->setVisible(false);
     }
   }
 }

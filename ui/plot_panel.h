@@ -20,6 +20,7 @@
 #include <optional>
 #include <vector>
 
+#include "figure_legend.h"
 #include "implab/reference_curve.h"
 #include "implab/scenario.h"
 #include "implab/sim_runner.h"
@@ -47,7 +48,6 @@ class PlotPanel : public QWidget {
     QString title_suffix;  // e.g. " (with impedance filter)"
   };
   static constexpr double kRecentSeconds = 120.0;
-  static constexpr int kMaxKeptInExportLegend = 4;  // more and a legend's row drops every name
   static constexpr size_t kMaxWholeRunPoints = 200000;
 
   explicit PlotPanel(QWidget* parent = nullptr) : PlotPanel(Options{}, parent) {}
@@ -82,7 +82,8 @@ class PlotPanel : public QWidget {
   double windowSeconds() const { return window_s_; }
   void setDark(bool dark);
   // The charts drawn into a painter over a rectangle, stacked (PNG or SVG export), or one chart.
-  // An export has no kept runs' strip: while it draws, the legends name the kept runs.
+  // An export has no kept runs' strip or window bar: a legend on top names the kept runs and the
+  // previous branch (sharedLegend), each name whole, in rows that wrap.
   void renderTo(QPainter* painter, const QRectF& target);
   void renderChartTo(int chart, QPainter* painter, const QRectF& target);
   // The scale renderTo (charts > 1: renderChartTo) draws the charts' fonts at in `target`, each
@@ -90,6 +91,11 @@ class PlotPanel : public QWidget {
   double renderScale(const QRectF& target, int charts) const;
   // The width renderTo's stacked charts take of `target`, at that scale (at most its width).
   double renderedWidth(const QRectF& target) const;
+  // The legend an exported figure draws above its charts: the previous branch, then each shown
+  // kept run, in its colour.
+  FigureLegend sharedLegend() const;
+  // The size of a one-chart figure whose chart takes `chart`: taller by the shared legend's rows.
+  QSize chartFigureSize(QSize chart) const;
   // Lays the charts out now, their aligned plot areas included (alignPlotAreas' queued step), as
   // the event loop would: for a drawing made outside it (a video frame, an export).
   void settleLayout();
@@ -135,10 +141,16 @@ class PlotPanel : public QWidget {
   };
   void fillKept(double t0, double t1, int only);
   void raiseLiveSeries();  // the live run drawn over everything added after it
-  void hideMarkers();      // the cursor's, and the kept runs' in the window (their strip)
-  void showKeptMarkers();  // for an export, until hideMarkers()
-  // An export's drawing, with the kept runs named in the legends while it draws.
+  void hideMarkers();      // the cursor's, the kept runs' and the previous branch's
+  // An export's drawing, from every chart refreshed now.
   void drawForExport(const std::function<void()>& draw);
+  struct FigureParts {
+    QRectF legend, charts;  // the shared legend's strip (height 0: none) and the charts below
+    double scale;           // the charts' scale, the strip's too
+  };
+  FigureParts figureParts(const QRectF& target, int charts) const;
+  double chartsScale(const QRectF& target, int charts) const;  // the charts alone in target
+  void paintSharedLegend(QPainter* painter, const FigureParts& parts) const;
   void fillReference(double t0, double t1, int only);
 
   Options opts_;

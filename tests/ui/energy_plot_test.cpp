@@ -125,13 +125,15 @@ TEST(EnergyPlot, ABranchKeepsThePreviousBranchUntilCleared) {
   for (QChartView* v : w->plots()->views())
     for (QLegendMarker* m : v->chart()->legend()->markers())
       EXPECT_FALSE(m->isVisible() && m->label().contains("previous")) << m->label().toStdString();
-  {  // An exported figure has no window bar: its legends name the previous branch.
+  {  // An exported figure has no window bar: the legend above its charts names the previous
+     // branch, once for the three charts, and the charts' legends name the live curves.
     QTemporaryDir dir;
     w->exportRun({dir.path(), "b", 1600, false, true, false, false});
     const QByteArray svg = test::readAll(dir.filePath("b-plots.svg"));
-    EXPECT_EQ(svg.count(">previous branch<"), 3);  // X, Y and the force chart each name it once
-    EXPECT_TRUE(svg.contains(">fx<"));             // and the force legend still names the rest
-    for (QChartView* v : w->plots()->views())      // and the window's legends are as they were
+    EXPECT_EQ(svg.count(">previous branch<"), 1);
+    EXPECT_EQ(svg.count(">fy, previous branch<"), 0);
+    EXPECT_TRUE(svg.contains(">fx<"));         // and the force legend names the rest
+    for (QChartView* v : w->plots()->views())  // and the window's legends are as they were
       for (QLegendMarker* m : v->chart()->legend()->markers())
         EXPECT_FALSE(m->isVisible() && m->label().contains("previous")) << m->label().toStdString();
   }

@@ -199,8 +199,8 @@ TEST(ExportDialog, TheOpenedScenarioFileIsNeverReplacedHoweverItIsSpelt) {
   EXPECT_EQ(bytesOf(scenario), kept);
 }
 
-// The figures of an export have no kept-runs strip: their legends name the kept runs shown (up
-// to kMaxKeptInExportLegend), in the all-plots figure and in each plot's, SVG and PNG alike.
+// The figures of an export have no kept-runs strip: a legend above their charts names the kept runs
+// shown, each name whole however long, in the all-plots figure and in each plot's.
 TEST(Export, TheFiguresLegendsNameTheKeptRuns) {
   auto w = test::makeWindow(/*paused=*/true);
   test::steps(*w, 2000);
@@ -208,7 +208,9 @@ TEST(Export, TheFiguresLegendsNameTheKeptRuns) {
   e.scenario.sim.duration = 0.2;
   w->keptRuns()->keep(e, "keptA");
   w->keptRuns()->keep(e, "keptB");
-  ASSERT_TRUE(test::waitUntil([&] { return w->keptRuns()->runs().size() == 2; }));
+  const QString long_name = QString::fromUtf8("wall.x 0.2→0.1148 (57 changes) Kt 90→45 @6.01 s");
+  w->keptRuns()->keep(e, long_name);
+  ASSERT_TRUE(test::waitUntil([&] { return w->keptRuns()->runs().size() == 3; }));
   QApplication::processEvents();
   QTemporaryDir dir;
   const QStringList files = w->exportRun({dir.path(), "k", 800, false, true, true, false});
@@ -217,6 +219,7 @@ TEST(Export, TheFiguresLegendsNameTheKeptRuns) {
     ASSERT_FALSE(svg.isEmpty()) << name;
     EXPECT_TRUE(svg.contains("keptA")) << name;
     EXPECT_TRUE(svg.contains("keptB")) << name;
+    EXPECT_TRUE(svg.contains(long_name.toUtf8())) << name;  // not "wall.x 0.2→0.11…"
   }
 }
 

@@ -133,7 +133,7 @@ TEST(KeptRunsStrip, ManyRunsWrapWithinThePanelsWidth) {
   EXPECT_LT(panel.minimumSizeHint().width(), total / 2);
   EXPECT_GE(panel.minimumSizeHint().width(), widest);
   // The strip is the kept runs' legend: the charts' legends name only the live curves (fourteen
-  // more markers left no room for any name). An exported figure has no strip and keeps them.
+  // more markers left no room for any name), in the window and in a figure's panel alike.
   PlotPanel::Options figure_opts;
   figure_opts.controls = false;
   PlotPanel figure(figure_opts);
@@ -142,12 +142,11 @@ TEST(KeptRunsStrip, ManyRunsWrapWithinThePanelsWidth) {
   figure.show();  // a legend lays its markers out when shown
   QCoreApplication::processEvents();
   for (const OverlayTrace& t : runs) {
-    QLineSeries* s = panel.keptSeries(t.id, 0);
-    ASSERT_NE(s, nullptr);
-    for (QLegendMarker* m : s->chart()->legend()->markers(s)) EXPECT_FALSE(m->isVisible());
-    QLineSeries* f = figure.keptSeries(t.id, 0);
-    ASSERT_NE(f, nullptr);
-    for (QLegendMarker* m : f->chart()->legend()->markers(f)) EXPECT_TRUE(m->isVisible());
+    for (PlotPanel* p : {&panel, &figure}) {
+      QLineSeries* s = p->keptSeries(t.id, 0);
+      ASSERT_NE(s, nullptr);
+      for (QLegendMarker* m : s->chart()->legend()->markers(s)) EXPECT_FALSE(m->isVisible());
+    }
   }
   // Hiding a run and showing it again (its check box) keeps its marker out of the legend: a
   // series shown shows its marker again, unless the panel hides it.
@@ -156,10 +155,26 @@ TEST(KeptRunsStrip, ManyRunsWrapWithinThePanelsWidth) {
   QLineSeries* s = panel.keptSeries(runs.front().id, 0);
   ASSERT_TRUE(s->isVisible());
   for (QLegendMarker* m : s->chart()->legend()->markers(s)) EXPECT_FALSE(m->isVisible());
-  // The window's export draws this panel: while it draws, the legends name the kept runs when
-  // they fit in a legend's row (fourteen do not: the names stay out, as in the window), and
-  // afterwards the strip is their legend again. The export differs from the window's charts by
-  // the names' and swatches' pixels.
+  // An exported figure has no strip: a legend above its charts names every shown run, whole, in
+  // rows that wrap at the figure's width (Qt's one-row legends cut all fourteen names).
+  const FigureLegend legend = figure.sharedLegend();
+  ASSERT_EQ(legend.entries().size(), 14);
+  const double width = 900.0;
+  const QList<QRectF> rects = legend.layout(width);
+  const QFontMetricsF fm(figure.views().front()->chart()->legend()->font());
+  std::set<double> legend_rows;
+  for (int i = 0; i < 14; ++i) {
+    EXPECT_EQ(legend.entries()[i].name, runs[size_t(i)].name);  // in the runs' order
+    EXPECT_GE(rects[i].width(), fm.horizontalAdvance(runs[size_t(i)].name)) << i;  // not elided
+    EXPECT_GE(rects[i].left(), 0.0);
+    EXPECT_LE(rects[i].right(), width);
+    for (int j = 0; j < i; ++j) EXPECT_FALSE(rects[i].intersects(rects[j])) << i << " " << j;
+    legend_rows.insert(rects[i].top());
+  }
+  EXPECT_GE(legend_rows.size(), 3u);
+  EXPECT_GE(legend.height(width), 3 * fm.height());
+  // The export's drawing differs from the window's charts by that legend; the window's legends
+  // stay as they were.
   auto exportDiffers = [&] {
     QImage with(1200, 900, QImage::Format_ARGB32), plain(1200, 900, QImage::Format_ARGB32);
     with.fill(Qt::white);
@@ -181,9 +196,12 @@ TEST(KeptRunsStrip, ManyRunsWrapWithinThePanelsWidth) {
       for (int x = 0; x < 1200; ++x) differ += with.pixel(x, y) != plain.pixel(x, y);
     return differ;
   };
-  EXPECT_EQ(exportDiffers(), 0);
+  EXPECT_GT(exportDiffers(), 1000);
   for (int i = 2; i < int(boxes.size()); ++i) boxes[i]->setChecked(false);  // two runs shown
-  EXPECT_GT(exportDiffers(), 1000);  // two names with their swatches, in three legends
+  EXPECT_EQ(panel.sharedLegend().entries().size(), 2);
+  for (int i = 0; i < int(boxes.size()); ++i) boxes[i]->setChecked(false);  // none
+  EXPECT_TRUE(panel.sharedLegend().isEmpty());
+  EXPECT_EQ(exportDiffers(), 0);  // no legend on top: the charts as the window draws them
 }
 
 TEST(KeptRunsWindow, DefaultNameListsTheParametersThatDifferFromThePaper) {
