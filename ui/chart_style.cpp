@@ -114,6 +114,16 @@ void resetZoom(QChart* chart) {
   for (QValueAxis* v : dynamic) setNiceTicks(v);
 }
 
+void redrawKeepingView(QChart* chart, const std::function<void(double t0, double t1)>& draw) {
+  QValueAxis* t = axisOf(chart, Qt::Horizontal);
+  QValueAxis* v = axisOf(chart, Qt::Vertical);
+  if (!t || !v) return;
+  const double t0 = t->min(), t1 = t->max(), v0 = v->min(), v1 = v->max();
+  draw(t0, t1);
+  setNiceRange(t, t0, t1);
+  setNiceRange(v, v0, v1);
+}
+
 void setNiceRange(QValueAxis* axis, double lo, double hi) {
   if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo)) return;
   // The interval before the range: a wide range with the old, fine interval would make Qt Charts

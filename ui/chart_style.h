@@ -5,6 +5,7 @@
 #include <QList>
 #include <QString>
 #include <Qt>
+#include <functional>
 
 class QChart;
 class QLineSeries;
@@ -31,6 +32,10 @@ QList<QValueAxis*> dynamicValueAxes(QChart* chart);
 // Qt build one item per tick (a frozen window). The dynamic axes are coarsened first, then given
 // nice ticks for the restored range.
 void resetZoom(QChart* chart);
+// A zoomed (or panned) chart's curves drawn again over its zoomed time: draw(t0, t1) fills them
+// and may set the axes to the data's ranges, as a refresh does; the axes are then put back to the
+// user's view, with nice ticks.
+void redrawKeepingView(QChart* chart, const std::function<void(double t0, double t1)>& draw);
 // A chart's value axis (every chart here has one per orientation).
 QValueAxis* axisOf(QChart* chart, Qt::Orientation o);
 // The axis grown to show [lo, hi] whole, with a 5% margin, when it does not already (a previous

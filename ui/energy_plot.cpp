@@ -118,6 +118,8 @@ void EnergyPlot::addChart(const QString& title, const QString& y_title, const QL
     if (m->series() == cursor || m->series() == band) m->setVisible(false);
   c->legend()->setFont(QFont(c->legend()->font().family(), 8));
   auto* v = new ZoomChartView(c, this);
+  const int index = int(charts_.size());
+  v->setOnViewChanged([this, index] { refillZoomed(index); });
   v->setMinimumHeight(120);
   charts_.append(c);
   views_.append(v);
@@ -252,6 +254,7 @@ void EnergyPlot::setPaused(bool paused) {
   paused_ = paused;
   if (window_bar_) window_bar_->setPaused(paused);
   for (QChartView* v : views_) static_cast<ZoomChartView*>(v)->setInteractive(paused);
+  if (!paused) window_bar_->showZoomResolution(0.0);  // running: no zoom
 }
 
 void EnergyPlot::setWholeRun(bool whole) {
@@ -286,8 +289,12 @@ QChartView* EnergyPlot::refreshNext() {
 void EnergyPlot::refresh() { refreshCharts(-1); }
 
 void EnergyPlot::refreshCharts(int only) {
-  // While paused the user may have zoomed: leave the axes alone then.
-  if (paused_ && !charts_.isEmpty() && charts_.front()->isZoomed()) return;
+  if (only < 0) {
+    for (int c = 0; c < charts_.size(); ++c) refreshCharts(c);
+    return;
+  }
+  // While paused the user may have zoomed a chart: its axes are the user's (refillZoomed).
+  if (paused_ && charts_[only]->isZoomed()) return;
   const std::deque<Point>& pts =
       (whole_run_ && !buffers_.whole.empty()) ? buffers_.whole : buffers_.recent;
   if (pts.empty()) {
@@ -298,6 +305,22 @@ void EnergyPlot::refreshCharts(int only) {
   const auto [t0, t1] = shownSpan(pts, whole_run_, window_s_,
                                   cursor_ ? std::optional<double>(cursor_->t) : std::nullopt);
   fill(pts, t0, t1, only);
+}
+
+// A zoom (or pan) while paused: the curves drawn again over the zoomed time from the data held,
+// as the plot panel does (PlotPanel::refillZoomed).
+void EnergyPlot::refillZoomed(int c) {
+  if (c < 0 || c >= charts_.size()) return;
+  if (!charts_[c]->isZoomed()) {
+    window_bar_->showZoomResolution(0.0);
+    return refreshCharts(c);
+  }
+  redrawKeepingView(charts_[c], [&](double t0, double t1) {
+    const std::deque<Point>& pts = buffers_.sourceFor(t0);
+    if (pts.empty()) return;
+    fill(pts, t0, t1, c);
+    window_bar_->showZoomResolution(buffers_.coarseFor(t0, t1, kPlotBuckets));
+  });
 }
 
 // From the first point at or after t0, min/max per bucket (plot_buffers.h), so peaks (impacts,

@@ -103,6 +103,7 @@ class EnergyPlot : public QWidget {
   };
   void addChart(const QString& title, const QString& y_title, const QList<int>& curves);
   void refreshCharts(int only);  // −1: all
+  void refillZoomed(int chart);  // after the user zoomed, panned or reset chart
   void fill(const std::deque<Point>& pts, double t0, double t1, int only);
   struct Span {
     double a, b;

@@ -49,6 +49,18 @@ struct PlotBuffers {
       whole_period *= 2;
     }
   }
+  // The buffer a view from t0 on draws from: the full-rate one where it reaches back to t0, else
+  // the whole run's (a point every whole_period).
+  const std::deque<Point>& sourceFor(double t0) const {
+    const bool covers = !recent.empty() && recent.front().t <= t0 + 1e-9;
+    return covers || whole.empty() ? recent : whole;
+  }
+  // The rows' period when a view of [t0, t1] in `buckets` buckets is finer than the rows it draws
+  // from (only the whole run's can be); 0 when it is not.
+  double coarseFor(double t0, double t1, int buckets) const {
+    const bool coarse = &sourceFor(t0) == &whole && whole_period > (t1 - t0) / buckets;
+    return coarse ? whole_period : 0.0;
+  }
   // The run itself forgotten (a reset); the previous branch is the caller's to clear.
   void clearRun() {
     recent.clear();

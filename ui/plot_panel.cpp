@@ -104,6 +104,8 @@ QChartView* PlotPanel::addChart(const QString& title, const QString& y_title,
     s->attachAxis(ay);
   }
   auto* v = new ZoomChartView(c, this);
+  const int index = int(charts_.size());
+  v->setOnViewChanged([this, index] { refillZoomed(index); });
   charts_.append(c);
   views_.append(v);
   return v;
@@ -189,6 +191,7 @@ void PlotPanel::setPaused(bool paused) {
   paused_ = paused;
   if (window_bar_) window_bar_->setPaused(paused);
   for (QChartView* v : views_) static_cast<ZoomChartView*>(v)->setInteractive(paused);
+  if (!paused && window_bar_) window_bar_->showZoomResolution(0.0);  // running: no zoom
 }
 
 void PlotPanel::setWholeRun(bool whole) {
@@ -231,13 +234,14 @@ QChartView* PlotPanel::refreshNext() {
 }
 
 void PlotPanel::refreshCharts(int only) {
-  // While paused the user may have zoomed: leave the axes alone then.
-  if (paused_ && !views_.isEmpty() && charts_.front()->isZoomed()) return;
+  if (only < 0) {
+    for (int c = 0; c < charts_.size(); ++c) refreshCharts(c);
+    return;
+  }
+  // While paused the user may have zoomed a chart: its axes are the user's (refillZoomed).
+  if (paused_ && charts_[only]->isZoomed()) return;
   if (fixed_t1_ > fixed_t0_) {
-    // The full-rate buffer while it still reaches back to t0, else the whole run's.
-    const bool recent = !buffers_.recent.empty() && buffers_.recent.front().t <= fixed_t0_ + 1e-9;
-    const std::deque<Point>& pts =
-        recent || buffers_.whole.empty() ? buffers_.recent : buffers_.whole;
+    const std::deque<Point>& pts = buffers_.sourceFor(fixed_t0_);
     if (!pts.empty()) fill(pts, fixed_t0_, fixed_t1_, only);
     return;
   }
@@ -252,6 +256,28 @@ void PlotPanel::refreshCharts(int only) {
   fillReference(t0, t1, only);
   for (int c = 0; c < charts_.size(); ++c)
     if (only < 0 || only == c) placeCursor(c);
+}
+
+// A zoom (or pan) while paused: the curves drawn again over the zoomed time from the data held
+// (PlotBuffers::sourceFor), the axes kept the user's. Before, a zoom only magnified the points
+// drawn for the whole view: 4 s of a 230 s run were five segments. Where even the whole run's rows
+// are coarser than the view, the window bar says so.
+void PlotPanel::refillZoomed(int c) {
+  if (c < 0 || c >= charts_.size()) return;
+  if (!charts_[c]->isZoomed()) {  // a reset: the view follows the data again
+    if (window_bar_) window_bar_->showZoomResolution(0.0);
+    return refreshCharts(c);
+  }
+  redrawKeepingView(charts_[c], [&](double t0, double t1) {
+    const std::deque<Point>& pts = buffers_.sourceFor(t0);
+    if (pts.empty()) return;
+    fill(pts, t0, t1, c);
+    fillPrevious(t0, t1, c);
+    fillKept(t0, t1, c);
+    fillReference(t0, t1, c);
+    if (window_bar_) window_bar_->showZoomResolution(buffers_.coarseFor(t0, t1, kPlotBuckets));
+  });
+  placeCursor(c);  // across the user's Y range
 }
 
 // The previous branch over [t0, t1], min/max per bucket like the live series.
@@ -325,7 +351,7 @@ void PlotPanel::fill(const std::deque<Point>& pts, double t0, double t1, int onl
                         &tr.ymin, &tr.ymax);
                   if (predict) pred.append({begin->t, begin->f_pred});
                   any_ghost = any_ghost || (ghost_shown_ && begin->ghost);
-                  return true;
+                  return !(begin->t > t1);  // up to the first bucket past t1, to the edge
                 });
   for (Track& tr : tracks)
     if (kind_only < 0 || kind_only == tr.kind) tr.series->replace(tr.out);

@@ -131,6 +131,7 @@ class PlotPanel : public QWidget {
   QChartView* addChart(const QString& title, const QString& y_title,
                        std::initializer_list<QLineSeries*> series);
   void refreshCharts(int only);  // −1: all
+  void refillZoomed(int chart);  // after the user zoomed, panned or reset chart
   void fill(const std::deque<Point>& pts, double t0, double t1, int only);
   void fillPrevious(double t0, double t1, int only);
   void placeCursor(int chart);

@@ -99,6 +99,25 @@ void TimeWindowBar::showCursor(const QString& text) {
 QString TimeWindowBar::cursorText() const { return cursor_label_->text(); }
 
 void TimeWindowBar::setNote(const QString& text) {
+  legend_note_ = text;
+  showNote();
+}
+
+void TimeWindowBar::showZoomResolution(double period_s) {
+  const QString note = period_s > 0.0
+                           ? tr("zoomed past the whole run's resolution: a point every %1 ms")
+                                 .arg(period_s * 1e3, 0, 'g', 3)
+                           : QString();
+  if (note == zoom_note_) return;  // every frame while running
+  zoom_note_ = note;
+  showNote();
+}
+
+void TimeWindowBar::showNote() {
+  QStringList parts;
+  for (const QString& p : {legend_note_, zoom_note_})
+    if (!p.isEmpty()) parts << p;
+  const QString text = parts.join(QStringLiteral(" · "));
   note_->setText(text);
   note_->setVisible(!text.isEmpty());
 }

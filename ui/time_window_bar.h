@@ -25,7 +25,10 @@ class TimeWindowBar : public QWidget {
   // A legend note beside the controls, for what the charts' one-row legends have no room for
   // ("dashed: the previous branch"); empty: none.
   void setNote(const QString& text);
-  QString note() const;
+  // A zoomed chart finer than the rows it draws from (a point every period_s seconds) says so,
+  // after the note; period_s <= 0 clears it.
+  void showZoomResolution(double period_s);
+  QString note() const;  // the note and the zoom's resolution, as shown
 
  signals:
   void windowEdited(double seconds);
@@ -36,6 +39,8 @@ class TimeWindowBar : public QWidget {
   QCheckBox* whole_box_;
   QLabel* info_;
   QLabel* note_;
+  QString legend_note_, zoom_note_;
+  void showNote();
   QLabel* cursor_label_;
 };
 

@@ -19,10 +19,15 @@ void ZoomChartView::setInteractive(bool on) {
   if (!on) resetZoom(chart());
 }
 
+void ZoomChartView::viewChanged() {
+  if (on_view_changed_) on_view_changed_();
+}
+
 void ZoomChartView::wheelEvent(QWheelEvent* e) {
   if (!interactive_) return;
   chart()->zoom(e->angleDelta().y() > 0 ? 1.25 : 0.8);
   niceTicks();
+  viewChanged();
 }
 
 // Shift+drag or the middle button pans; a plain drag draws the zoom rectangle.
@@ -39,6 +44,7 @@ void ZoomChartView::mouseMoveEvent(QMouseEvent* e) {
   const QPointF d = e->position() - last_;
   chart()->scroll(-d.x(), d.y());
   last_ = e->position();
+  viewChanged();
 }
 
 void ZoomChartView::mouseReleaseEvent(QMouseEvent* e) {
@@ -48,10 +54,13 @@ void ZoomChartView::mouseReleaseEvent(QMouseEvent* e) {
   }
   if (interactive_ && e->button() == Qt::RightButton) {
     resetZoom(chart());
+    viewChanged();
     return;
   }
   QChartView::mouseReleaseEvent(e);  // the rubber band's zoom
-  if (interactive_) niceTicks();
+  if (!interactive_) return;
+  niceTicks();
+  viewChanged();
 }
 
 // A zoom keeps the axes' tick intervals: zoomed far in, a time axis showed one label or none.

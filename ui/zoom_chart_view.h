@@ -4,6 +4,7 @@
 #pragma once
 
 #include <QtCharts/QChartView>
+#include <functional>
 
 namespace implab::ui {
 
@@ -12,6 +13,10 @@ class ZoomChartView : public QChartView {
   explicit ZoomChartView(QChart* c, QWidget* parent);
   void setInteractive(bool on);
   bool interactive() const { return interactive_; }
+  // Called after the user zoomed, panned or reset the view, with the axes at their new ranges:
+  // the owner redraws the curves over them from its full data (a zoom alone only magnifies the
+  // points drawn for the whole view).
+  void setOnViewChanged(std::function<void()> f) { on_view_changed_ = std::move(f); }
 
  protected:
   void wheelEvent(QWheelEvent* e) override;
@@ -21,6 +26,8 @@ class ZoomChartView : public QChartView {
 
  private:
   void niceTicks();
+  void viewChanged();
+  std::function<void()> on_view_changed_;
   bool interactive_ = false;
   bool panning_ = false;
   QPointF last_;

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <QMouseEvent>
 #include <QTemporaryDir>
 #include <QtCharts/QAreaSeries>
 #include <QtCharts/QChart>
@@ -13,6 +14,7 @@
 #include <QtCharts/QLegend>
 #include <QtCharts/QLegendMarker>
 #include <QtCharts/QLineSeries>
+#include <QtCharts/QValueAxis>
 #include <cmath>
 #include <map>
 
@@ -229,6 +231,47 @@ TEST(EnergyPlot, AStiffeningRaisesTheFlagWhereCoreSaysInThePlotAndTheStabilityPa
   steps(*w, 100);
   EXPECT_EQ(w->stability()->passivityText(), "Passivity: ok");
   EXPECT_FALSE(plot->flagTime());
+}
+
+// A zoom into a paused whole-run energy plot draws the zoomed second again from the rows held (the
+// full-rate buffer there), not a magnified view of the 300 buckets drawn for the whole 20 s; the
+// frames leave the zoom alone, and a reset follows the data again.
+TEST(EnergyPlot, AZoomDrawsTheZoomedTimeFromTheRowsHeld) {
+  auto w = test::makeWindow(/*paused=*/true);
+  w->showEnergyPlot();
+  steps(*w, 200000);  // 20 s
+  EnergyPlot* plot = w->energyPlot();
+  plot->setWholeRun(true);
+  plot->refresh();
+  settle(*w);
+  QLineSeries* work = plot->series(Curve::kWorkU);
+  QChartView* view = plot->views()[0];
+  ASSERT_TRUE(view->chart()->series().contains(work));
+  auto pointsIn = [&](double t0, double t1) {
+    int n = 0;
+    for (const QPointF& p : work->points()) n += p.x() >= t0 && p.x() <= t1;
+    return n;
+  };
+  EXPECT_LT(pointsIn(10.0, 11.0), 40);  // 300 buckets over 20 s: 15 in a second, twice
+  auto* ax = static_cast<QValueAxis*>(view->chart()->axes(Qt::Horizontal).front());
+  const QRectF area = view->chart()->plotArea();
+  const double px = area.width() / (ax->max() - ax->min());
+  view->chart()->zoomIn(
+      QRectF(area.left() + (10.0 - ax->min()) * px, area.top(), 1.0 * px, area.height()));
+  QMouseEvent release(QEvent::MouseButtonRelease, area.center(), area.center(), Qt::LeftButton,
+                      Qt::NoButton, Qt::NoModifier);
+  QCoreApplication::sendEvent(view->viewport(), &release);
+  const double t0 = ax->min(), t1 = ax->max();
+  ASSERT_NEAR(t1 - t0, 1.0, 0.05);
+  EXPECT_GE(pointsIn(t0, t1), 300);  // a row every 1 ms, min/max per 3.3 ms bucket
+  EXPECT_EQ(plot->legendNote(), "");
+  for (int i = 0; i < 6; ++i) plot->refreshNext();
+  EXPECT_DOUBLE_EQ(ax->min(), t0);
+  EXPECT_DOUBLE_EQ(ax->max(), t1);
+  QMouseEvent right(QEvent::MouseButtonRelease, area.center(), area.center(), Qt::RightButton,
+                    Qt::NoButton, Qt::NoModifier);
+  QCoreApplication::sendEvent(view->viewport(), &right);  // reset: the whole run again
+  EXPECT_NEAR(ax->max() - ax->min(), 20.0, 2.0);
 }
 
 }  // namespace

@@ -9,7 +9,12 @@
 #include <QChart>
 #include <QChartView>
 #include <QLineSeries>
+#include <QMouseEvent>
+#include <QValueAxis>
+#include <cmath>
+#include <utility>
 
+#include "chart_style.h"
 #include "implab/scenario_io.h"
 
 namespace implab::ui {
@@ -133,6 +138,95 @@ TEST(PlotPanel, TheStackedChartsTimeAxesLineUp) {
     labels_differ |= v->chart()->margins().left() != views[0]->chart()->margins().left();
   }
   EXPECT_TRUE(labels_differ) << "the test's labels should need different margins";
+}
+
+// Zooming a paused whole-run plot draws the zoomed time again from the data held, not a magnified
+// view of the 300 buckets drawn for the whole run (4 s of a 230 s run were five segments): from
+// the full-rate buffer in its last 120 s, else from the whole run's (a point every 10 ms), and the
+// window bar says when even that is coarser than the view. The frame's refresh leaves a zoomed
+// chart alone, whichever chart it is.
+TEST(PlotPanel, AZoomDrawsTheZoomedTimeFromTheDataHeld) {
+  PlotPanel plots;
+  plots.setScenario(builtinScenario("paper"));
+  constexpr double kPi = 3.14159265358979323846;
+  auto x_of = [&](double t) { return 0.2 + 0.01 * std::sin(2.0 * kPi * t); };  // 1 Hz
+  std::vector<RunnerSample> run;
+  for (long i = 0; i <= 230000; ++i) {  // 230 s, a row every 1 ms
+    RunnerSample r = heldInside(i * 1e-3);
+    r.main.x = Eigen::Vector2d(x_of(r.main.t), 0.0);
+    r.main.f = Eigen::Vector2d(1.0 + std::sin(r.main.t), 0.0);
+    run.push_back(r);
+    if (run.size() == 10000) plots.append(std::exchange(run, {}));
+  }
+  plots.append(run);
+  plots.resize(900, 900);
+  plots.show();
+  plots.setWholeRun(true);
+  plots.setPaused(true);
+  plots.refresh();
+  for (int i = 0; i < 10; ++i) QApplication::processEvents();
+  QLineSeries* x = seriesNamed(plots, "X");
+  ASSERT_NE(x, nullptr);
+  QChart* chart = plots.views()[0]->chart();
+  auto* ax = static_cast<QValueAxis*>(chart->axes(Qt::Horizontal).front());
+  ASSERT_NEAR(ax->max(), 230.0, 10.0);
+  // A rubber band's zoom into [from, from + span] of the time axis, as a release ends it.
+  auto zoom = [&](QChartView* v, double from, double span) {
+    QChart* c = v->chart();
+    auto* a = static_cast<QValueAxis*>(c->axes(Qt::Horizontal).front());
+    const QRectF area = c->plotArea();
+    const double px = area.width() / (a->max() - a->min());
+    c->zoomIn(QRectF(area.left() + (from - a->min()) * px, area.top(), span * px, area.height()));
+    QMouseEvent release(QEvent::MouseButtonRelease, area.center(), area.center(), Qt::LeftButton,
+                        Qt::NoButton, Qt::NoModifier);
+    QCoreApplication::sendEvent(v->viewport(), &release);
+  };
+  auto pointsIn = [](QLineSeries* s, double t0, double t1) {
+    int n = 0;
+    for (const QPointF& p : s->points()) n += p.x() >= t0 && p.x() <= t1;
+    return n;
+  };
+  EXPECT_LT(pointsIn(x, 44.0, 48.0), 12);  // the whole run's 300 buckets: a few points in 4 s
+
+  zoom(plots.views()[0], 44.0, 4.0);  // before the last 120 s: the whole run's 10 ms points
+  const double t0 = ax->min(), t1 = ax->max();
+  EXPECT_NEAR(t0, 44.0, 0.1);
+  EXPECT_NEAR(t1, 48.0, 0.1);
+  EXPECT_GE(pointsIn(x, t0, t1), 300);  // 400 rows of 10 ms, min/max per 13 ms bucket
+  for (const QPointF& p : x->points())  // each point a row's own value, at its own time
+    if (p.x() >= t0 && p.x() <= t1) {
+      ASSERT_NEAR(p.y(), x_of(p.x()), 2e-6) << "t = " << p.x();
+    }
+  EXPECT_EQ(plots.legendNote(), "");  // 10 ms rows under 13 ms buckets: nothing hidden
+  for (int i = 0; i < 3; ++i) plots.refreshNext();  // frames while paused
+  EXPECT_DOUBLE_EQ(ax->min(), t0);                  // the user's zoom stays
+  EXPECT_DOUBLE_EQ(ax->max(), t1);
+
+  zoom(plots.views()[0], 46.0, 0.5);  // finer than the whole run's rows: said
+  EXPECT_GE(pointsIn(x, ax->min(), ax->max()), 40);
+  EXPECT_EQ(plots.legendNote(), "zoomed past the whole run's resolution: a point every 10 ms");
+
+  // The force chart zoomed into the last 120 s, the X chart not: full rate there, and the frames
+  // leave that zoom alone too (they checked the first chart only and reset it).
+  QChartView* force = plots.views()[2];
+  auto* fax = static_cast<QValueAxis*>(force->chart()->axes(Qt::Horizontal).front());
+  resetZoom(chart);
+  zoom(force, 200.0, 0.5);
+  const double f0 = fax->min(), f1 = fax->max();
+  QLineSeries* fx = seriesNamed(plots, "fx");
+  EXPECT_GE(pointsIn(fx, f0, f1), 400);  // 500 rows of 1 ms
+  for (const QPointF& p : fx->points())
+    if (p.x() >= f0 && p.x() <= f1) {
+      ASSERT_NEAR(p.y(), 1.0 + std::sin(p.x()), 2e-6) << "t = " << p.x();
+    }
+  for (int i = 0; i < 6; ++i) plots.refreshNext();
+  EXPECT_DOUBLE_EQ(fax->min(), f0);
+  EXPECT_DOUBLE_EQ(fax->max(), f1);
+  EXPECT_EQ(plots.legendNote(), "");
+  // Running again: every chart follows the data.
+  plots.setPaused(false);
+  plots.refresh();
+  EXPECT_NEAR(fax->max(), 230.0, 10.0);
 }
 
 }  // namespace
