@@ -46,4 +46,15 @@ void AppSettings::save(const QByteArray& geometry, const QByteArray& state, cons
 
 void AppSettings::setLastFolder(const QString& folder) { store().setValue("files/folder", folder); }
 
+QStringList AppSettings::hiddenRunColumns() const {
+  return store().value("runs/hidden_columns").toStringList();
+}
+
+void AppSettings::setHiddenRunColumns(const QStringList& keys) {
+  if (keys.isEmpty())
+    store().remove("runs/hidden_columns");
+  else
+    store().setValue("runs/hidden_columns", keys);
+}
+
 }  // namespace implab::ui

@@ -4,6 +4,7 @@
 
 #include <QByteArray>
 #include <QString>
+#include <QStringList>
 #include <optional>
 
 #include "implab/scenario.h"
@@ -20,10 +21,13 @@ class AppSettings {
   bool dark() const;
   double plotWindow() const;
   QString lastFolder() const;
+  // The Runs table's columns the user hid, by key (length_s, a parameter key, a metric name).
+  QStringList hiddenRunColumns() const;
 
   void save(const QByteArray& geometry, const QByteArray& state, const Scenario& sc, double speed,
             bool dark, double plot_window);
   void setLastFolder(const QString& folder);
+  void setHiddenRunColumns(const QStringList& keys);
 };
 
 }  // namespace implab::ui

@@ -8,6 +8,7 @@
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
+#include <QMenu>
 #include <QMessageBox>
 #include <QPushButton>
 #include <QShortcut>
@@ -110,6 +111,12 @@ class KeptRunsModel : public QAbstractTableModel {
       for (int r = 0; r < rowCount({}); ++r)
         if (runs_->runs()[r].id == id) emit dataChanged(index(r, 0), index(r, 0));
     });
+  }
+  std::string keyOf(int column) const {
+    if (column == RunsTable::kLengthColumn) return "length_s";
+    if (const std::string* p = param(column)) return *p;
+    if (const std::string* m = metric(column)) return *m;
+    return {};
   }
   int columnOf(const std::string& key) const {
     if (key == "length_s") return RunsTable::kLengthColumn;
@@ -303,6 +310,13 @@ RunsTable::RunsTable(KeptRuns* runs, QAction* keep, QAction* auto_keep, QWidget*
     if (section != kRunColumn) fitNameColumn();
   });
   view_->viewport()->installEventFilter(this);
+  // Right-click a header: show or hide columns (a narrow pane need not scroll sideways).
+  view_->horizontalHeader()->setContextMenuPolicy(Qt::CustomContextMenu);
+  connect(view_->horizontalHeader(), &QHeaderView::customContextMenuRequested, this,
+          &RunsTable::chooseColumns);
+  for (const QString& k : AppSettings().hiddenRunColumns()) hidden_.insert(k);
+  connect(proxy_, &QAbstractItemModel::modelReset, this, &RunsTable::applyHiddenColumns);
+  applyHiddenColumns();
   fitNameColumn();
   view_->setAlternatingRowColors(true);
   root->addWidget(view_, 1);
@@ -339,6 +353,60 @@ void RunsTable::fitNameColumn() {
 }
 
 int RunsTable::columnOf(const std::string& key) const { return model_->columnOf(key); }
+
+std::string RunsTable::keyOf(int column) const { return model_->keyOf(column); }
+
+bool RunsTable::columnShown(const std::string& key) const {
+  const int c = columnOf(key);
+  return c >= 0 && !view_->isColumnHidden(c);
+}
+
+void RunsTable::setColumnShown(const std::string& key, bool shown) {
+  const QString k = QString::fromStdString(key);
+  if (key.empty() || shown == !hidden_.contains(k)) return;
+  if (shown)
+    hidden_.remove(k);
+  else
+    hidden_.insert(k);
+  QStringList keys(hidden_.begin(), hidden_.end());
+  keys.sort();
+  AppSettings().setHiddenRunColumns(keys);
+  applyHiddenColumns();
+}
+
+void RunsTable::applyHiddenColumns() {
+  for (int c = 0; c < model_->columnCount({}); ++c)
+    view_->setColumnHidden(
+        c, c != kRunColumn && hidden_.contains(QString::fromStdString(model_->keyOf(c))));
+  fitNameColumn();
+}
+
+void RunsTable::chooseColumns(const QPoint& at) {
+  QMenu menu(this);
+  bool any_hidden = false;
+  for (int c = 0; c < model_->columnCount({}); ++c) {
+    const std::string key = model_->keyOf(c);
+    if (key.empty()) continue;  // the run's own column stays
+    QString label = model_->headerData(c, Qt::Horizontal, Qt::DisplayRole).toString();
+    label.replace('\n', ' ');
+    QAction* a = menu.addAction(label);
+    a->setCheckable(true);
+    a->setChecked(!view_->isColumnHidden(c));
+    a->setToolTip(model_->headerData(c, Qt::Horizontal, Qt::ToolTipRole).toString());
+    any_hidden = any_hidden || view_->isColumnHidden(c);
+    connect(a, &QAction::toggled, this, [this, key](bool on) { setColumnShown(key, on); });
+  }
+  menu.addSeparator();
+  QAction* all = menu.addAction(tr("Show all columns"));
+  all->setEnabled(any_hidden);
+  connect(all, &QAction::triggered, this, [this] {
+    hidden_.clear();
+    AppSettings().setHiddenRunColumns({});
+    applyHiddenColumns();
+  });
+  menu.setToolTipsVisible(true);
+  menu.exec(view_->horizontalHeader()->mapToGlobal(at));
+}
 
 int RunsTable::idAtRow(int row) const {
   const QModelIndex src = proxy_->mapToSource(proxy_->index(row, 0));

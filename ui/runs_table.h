@@ -6,7 +6,10 @@
 // switch keeping at each slider release (actions the main window owns and hands in).
 #pragma once
 
+#include <QSet>
+#include <QString>
 #include <QWidget>
+#include <string>
 
 class QAction;
 class QLabel;
@@ -35,6 +38,11 @@ class RunsTable : public QWidget {
   int idAtRow(int row) const;  // the kept run shown in a (sorted) row
   void removeSelected();
   void exportCsv();  // asks for a path
+  // A column shown or hidden by its key (as columnOf), as the header's right-click menu does;
+  // remembered between sessions, and kept when the columns change. The CSV keeps every column.
+  void setColumnShown(const std::string& key, bool shown);
+  bool columnShown(const std::string& key) const;
+  std::string keyOf(int column) const;  // columnOf's inverse; empty for the run's column
 
  protected:
   bool eventFilter(QObject* watched, QEvent* event) override;  // the viewport's resizes
@@ -44,11 +52,14 @@ class RunsTable : public QWidget {
   // leave, down to what a name of two gains needs ("Kt=1000 Dt=20"); a longer name elides, and
   // its tooltip has it whole.
   void fitNameColumn();
+  void chooseColumns(const QPoint& at);  // the header's menu
+  void applyHiddenColumns();             // after the model's columns changed
   KeptRuns* runs_;
   KeptRunsModel* model_;
   QSortFilterProxyModel* proxy_;
   QTableView* view_;
   QLabel* status_;
+  QSet<QString> hidden_;  // the hidden columns' keys
 };
 
 }  // namespace implab::ui

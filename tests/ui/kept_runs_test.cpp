@@ -29,6 +29,7 @@
 #include <set>
 #include <sstream>
 
+#include "app_settings.h"
 #include "implab/atomic_file.h"
 #include "implab/scenario_io.h"
 #include "implab/sweep.h"
@@ -508,6 +509,68 @@ TEST_F(KeptRunsTable, SortingByAMetricOrdersRowsNumerically) {
   for (int r = 0; r < 4; ++r)
     kts.push_back(w_->keptRuns()->find(t->idAtRow(r))->final_values.impedance.kt(0));
   EXPECT_EQ(kts, (std::vector<double>{9, 45, 300, 1000}));
+}
+
+// The header's menu shows and hides columns, so a narrow pane need not scroll sideways: a hidden
+// column stays hidden when the columns change (a run kept with another parameter) and in the next
+// session's table, and the table's CSV keeps every column.
+TEST_F(KeptRunsTable, AColumnHiddenStaysHiddenAndTheCsvKeepsIt) {
+  RunsTable* t = w_->runsTable();
+  struct ShowAllAfter {  // the settings are the user's: leave them as they were
+    ~ShowAllAfter() { AppSettings().setHiddenRunColumns({}); }
+  } restore;
+  AppSettings().setHiddenRunColumns({});
+  t->setColumnShown("overshoot_n", true);
+  const int overshoot = t->columnOf("overshoot_n"), kt = t->columnOf("impedance.kt");
+  ASSERT_GE(overshoot, 0);
+  EXPECT_EQ(t->keyOf(overshoot), "overshoot_n");
+  EXPECT_EQ(t->keyOf(RunsTable::kLengthColumn), "length_s");
+  EXPECT_EQ(t->keyOf(kt), "impedance.kt");
+  EXPECT_EQ(t->keyOf(RunsTable::kRunColumn), "");
+  EXPECT_FALSE(t->view()->isColumnHidden(overshoot));
+  const int before = t->view()->horizontalHeader()->length();
+
+  t->setColumnShown("overshoot_n", false);
+  t->setColumnShown("length_s", false);
+  EXPECT_TRUE(t->view()->isColumnHidden(overshoot));
+  EXPECT_TRUE(t->view()->isColumnHidden(RunsTable::kLengthColumn));
+  EXPECT_FALSE(t->columnShown("overshoot_n"));
+  EXPECT_TRUE(t->columnShown("peak_force_n"));
+  EXPECT_LT(t->view()->horizontalHeader()->length(), before);
+  EXPECT_EQ(AppSettings().hiddenRunColumns(), (QStringList{"length_s", "overshoot_n"}));
+
+  // A run with another parameter adds a column before the metrics: overshoot moves, and stays
+  // hidden by its key.
+  Experiment e{contactScenario(90.0), {}};
+  e.scenario.impedance.dt.setConstant(20.0);
+  w_->keptRuns()->keep(e);
+  ASSERT_TRUE(waitUntil([&] { return w_->keptRuns()->runs().size() == 5; }));
+  ASSERT_GE(t->columnOf("impedance.dt"), 0);
+  EXPECT_EQ(t->columnOf("overshoot_n"), overshoot + 1);
+  EXPECT_TRUE(t->view()->isColumnHidden(t->columnOf("overshoot_n")));
+  EXPECT_FALSE(t->view()->isColumnHidden(overshoot));  // what is there now: another metric
+  EXPECT_TRUE(t->view()->isColumnHidden(RunsTable::kLengthColumn));
+
+  // The next session's table.
+  QAction keep, auto_keep;
+  RunsTable next(w_->keptRuns(), &keep, &auto_keep);
+  EXPECT_FALSE(next.columnShown("overshoot_n"));
+  EXPECT_FALSE(next.columnShown("length_s"));
+  EXPECT_TRUE(next.columnShown("impedance.dt"));
+
+  // The CSV has them all.
+  QTemporaryDir dir;
+  w_->exportRun({dir.path(), "k", 400, false, false, false, false});
+  std::ifstream in((dir.path() + "/k-runs.csv").toStdString());
+  std::string header;
+  ASSERT_TRUE(std::getline(in, header));
+  EXPECT_NE(header.find(",overshoot_n,"), std::string::npos) << header;
+  EXPECT_NE(header.find(",length_s,"), std::string::npos) << header;
+
+  t->setColumnShown("overshoot_n", true);
+  t->setColumnShown("length_s", true);
+  EXPECT_FALSE(t->view()->isColumnHidden(t->columnOf("overshoot_n")));
+  EXPECT_TRUE(AppSettings().hiddenRunColumns().isEmpty());
 }
 
 TEST_F(KeptRunsTable, ExportedCsvHoldsTheMetrics) {
