@@ -85,12 +85,8 @@ void FrameRenderer::add(const Snapshot& s) {
 
 const QImage& FrameRenderer::render() {
   if (plot_panel_) {
-    plot_panel_->append(pending_);
+    plot_panel_->append(pending_);  // renderTo below refreshes the charts and lays them out
     pending_.clear();
-    plot_panel_->refresh();
-    // The charts lay out their axes (and align them) on posted events: now, not at the next
-    // event loop, which a video rendered headless has not.
-    plot_panel_->settleLayout();
   }
   arm_->setFrame(last_, std::nullopt);
 

@@ -81,9 +81,10 @@ class PlotPanel : public QWidget {
   void setTimeRange(double t0, double t1);
   double windowSeconds() const { return window_s_; }
   void setDark(bool dark);
-  // The charts drawn into a painter over a rectangle, stacked (PNG or SVG export), or one chart.
-  // An export has no kept runs' strip or window bar: a legend on top names the kept runs and the
-  // previous branch (sharedLegend), each name whole, in rows that wrap.
+  // The charts drawn into a painter over a rectangle, stacked (PNG or SVG export, a video's
+  // frame), or one chart; each chart refreshed from the buffers and laid out first. An export has
+  // no kept runs' strip or window bar: a legend on top names the kept runs and the previous branch
+  // (sharedLegend), each name whole, in rows that wrap.
   void renderTo(QPainter* painter, const QRectF& target);
   void renderChartTo(int chart, QPainter* painter, const QRectF& target);
   // The scale renderTo (charts > 1: renderChartTo) draws the charts' fonts at in `target`, each
