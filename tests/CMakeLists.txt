@@ -96,7 +96,7 @@ if(IMPLAB_BUILD_UI)
     ui/frame_renderer_test.cpp ui/timeline_test.cpp ui/kept_runs_test.cpp ui/undo_test.cpp
     ui/reference_test.cpp ui/energy_plot_test.cpp ui/measure_dialog_test.cpp
     ui/live_policy_panel_test.cpp ui/plot_buffers_test.cpp ui/labeled_slider_test.cpp
-    ui/plot_panel_test.cpp ui/zoom_chart_view_test.cpp)
+    ui/plot_panel_test.cpp ui/zoom_chart_view_test.cpp ui/arm_view_test.cpp)
   target_link_libraries(ui_test PRIVATE implab_ui Qt6::Test GTest::gtest implab_warnings)
   set_target_properties(ui_test PROPERTIES AUTOMOC ON)
   implab_unity_build(ui_test)

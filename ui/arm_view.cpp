@@ -5,6 +5,7 @@
 #include <QPainter>
 #include <QPainterPath>
 #include <QWheelEvent>
+#include <algorithm>
 #include <cmath>
 
 #include "chart_style.h"
@@ -169,6 +170,7 @@ void ArmView::paintScene(QPainter& p, qreal dpr) {
   drawArm(p, snap_, 1.0, false);
   drawMarkers(p);
   drawForce(p);
+  drawWallLabel(p);
   if (ghost_) drawGhostLabel(p);
   if (perturbation_.active) {
     const QPointF ee = view_.toScreen(qp(snap_.x)), a = view_.toScreen(qp(perturbation_.anchor));
@@ -258,11 +260,51 @@ void ArmView::drawWall(QPainter& p) {
   p.drawRect(QRectF(face - QPointF(4, 4), QSizeF(8, 8)));
   p.drawEllipse(handle, 6, 6);
   p.drawLine(face, handle);
-  p.setPen(pal_.text);
+}
+
+// The wall's label beside its rotate handle, on the first side the arm, the force's label and
+// the ghost's arm leave free (above right, below right, above left, below left): drawn with the
+// static wall, the arm passed over it when the end effector worked near the handle.
+void ArmView::drawWallLabel(QPainter& p) {
+  wall_label_ = {};
   const QString label = sc_.wall.enabled
                             ? QStringLiteral("wall  Ke = %1 N/m").arg(sc_.wall.ke, 0, 'g', 4)
                             : QStringLiteral("wall removed (double-click to restore)");
-  p.drawText(handle + QPointF(12, -8), label);
+  const QFontMetricsF fm(p.font());
+  const QSizeF size(fm.horizontalAdvance(label), fm.height());
+  const QPointF h = rotateHandleOnScreen();
+  const double r = std::max(6.0, 0.012 * view_.scale);  // the links' drawn width
+  // The links as points every few pixels, each with the links' half width around it.
+  QList<QPointF> arm;
+  auto sample = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const QPointF sa = view_.toScreen(qp(a)), sb = view_.toScreen(qp(b));
+    const int n = std::max(1, int(std::hypot(sb.x() - sa.x(), sb.y() - sa.y()) / 3.0));
+    for (int i = 0; i <= n; ++i) arm.append(sa + (sb - sa) * (double(i) / n));
+  };
+  sample(Eigen::Vector2d::Zero(), snap_.elbow);
+  sample(snap_.elbow, snap_.x);
+  if (ghost_) {
+    sample(Eigen::Vector2d::Zero(), ghost_->elbow);
+    sample(ghost_->elbow, ghost_->x);
+  }
+  auto clear = [&](const QRectF& box) {
+    if (!force_label_.isEmpty() && force_label_.intersects(box)) return false;
+    const QRectF near = box.adjusted(-r, -r, r, r);
+    return std::none_of(arm.begin(), arm.end(), [&](const QPointF& q) { return near.contains(q); });
+  };
+  const double up = -8 - fm.ascent(), down = 8;
+  const QList<QPointF> corners = {h + QPointF(12, up), h + QPointF(12, down),
+                                  h + QPointF(-12 - size.width(), up),
+                                  h + QPointF(-12 - size.width(), down)};
+  QRectF box(corners.front(), size);
+  for (const QPointF& c : corners)
+    if (clear(QRectF(c, size))) {
+      box = QRectF(c, size);
+      break;
+    }
+  p.setPen(pal_.text);
+  p.drawText(QPointF(box.left(), box.top() + fm.ascent()), label);
+  wall_label_ = box;
 }
 
 void ArmView::drawArm(QPainter& p, const Snapshot& s, double alpha, bool ghost) {
@@ -307,7 +349,7 @@ void ArmView::drawGhostLabel(QPainter& p) {
     const QPointF c = view_.toScreen(qp(x));
     return QRectF(c - QPointF(2 * r, 2 * r), QSizeF(4 * r, 4 * r));
   };
-  const QList<QRectF> taken = {force_label_, around(snap_.x), around(snap_.elbow)};
+  const QList<QRectF> taken = {force_label_, wall_label_, around(snap_.x), around(snap_.elbow)};
   auto clear = [&](const QRectF& box) {
     for (const QRectF& t : taken)
       if (!t.isEmpty() && t.intersects(box)) return false;

@@ -44,6 +44,7 @@ class ArmView : public QWidget {
   // Screen position of the wall's face point (for tests and the help overlay).
   QPointF wallFaceOnScreen() const;
   QPointF rotateHandleOnScreen() const;
+  QRectF wallLabelRect() const { return wall_label_; }  // where the last paint wrote the label
 
   QSize sizeHint() const override { return {760, 640}; }
 
@@ -73,11 +74,13 @@ class ArmView : public QWidget {
   bool onWall(QPointF screen) const;  // on the face line or inside the hatched region
   void drawGrid(QPainter& p);
   void drawWall(QPainter& p);
+  void drawWallLabel(QPainter& p);  // per frame: it keeps clear of the arm
   void drawArm(QPainter& p, const Snapshot& s, double alpha, bool ghost);
   void drawMarkers(QPainter& p);
   void drawForce(QPainter& p);
   void drawGhostLabel(QPainter& p);
   QRectF force_label_;  // where drawForce wrote |f| in this paint (empty: no arrow)
+  QRectF wall_label_;   // where drawWallLabel wrote the wall's label in this paint
   void drawLegend(QPainter& p);
   double forceScale();  // [N per cm of screen-world], a 1-2-5 value that keeps the arrow short
 
