@@ -196,8 +196,13 @@ void MainWindow::buildLayout() {
   dock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
   addDockWidget(Qt::LeftDockWidgetArea, dock);
   connect(sweep_, &SweepPanel::pointChosen, this, &MainWindow::apply);
-  connect(kept_, &KeptRuns::changed, this, [this] { plots_->setKeptRuns(kept_->traces()); });
+  connect(kept_, &KeptRuns::changed, this, [this] {
+    const std::vector<OverlayTrace> traces = kept_->traces();
+    plots_->setKeptRuns(traces);
+    xy_->setKeptRuns(traces);
+  });
   connect(kept_, &KeptRuns::visibilityChanged, plots_, &PlotPanel::setKeptVisible);
+  connect(kept_, &KeptRuns::visibilityChanged, xy_, &XyPathPlot::setKeptVisible);
   connect(plots_, &PlotPanel::keptVisibilityToggled, kept_, &KeptRuns::setVisible);
   connect(params_, &ParameterPanel::sliderReleased, this, [this] {
     if (auto_keep_action_->isChecked()) keepRun();

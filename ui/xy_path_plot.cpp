@@ -57,6 +57,44 @@ void XyPathPlot::setScenario(const Scenario& sc) {
   dirty_ = true;
 }
 
+void XyPathPlot::setKeptRuns(const std::vector<OverlayTrace>& runs) {
+  runs_.clear();
+  for (const OverlayTrace& t : runs) {
+    KeptRun k{t.id, t.name, t.colour, t.visible, {}};
+    if (t.points) {
+      // The path as the live one is kept: a point when X has moved kInitialSpacing, and the last.
+      for (const OverlayPoint& o : *t.points) {
+        const QPointF q(o.x, o.y);
+        if (k.path.isEmpty() ||
+            std::hypot(q.x() - k.path.back().x(), q.y() - k.path.back().y()) >= kInitialSpacing)
+          k.path.append(q);
+      }
+      if (!t.points->empty()) {
+        const QPointF end(t.points->back().x, t.points->back().y);
+        if (k.path.back() != end) k.path.append(end);
+      }
+    }
+    runs_.push_back(std::move(k));
+  }
+  dirty_ = true;
+  update();
+}
+
+void XyPathPlot::setKeptVisible(int id, bool visible) {
+  for (KeptRun& k : runs_)
+    if (k.id == id && k.visible != visible) {
+      k.visible = visible;
+      dirty_ = true;
+      update();
+    }
+}
+
+QList<QPointF> XyPathPlot::keptPath(int id) const {
+  for (const KeptRun& k : runs_)
+    if (k.id == id && k.visible) return k.path;
+  return {};
+}
+
 void XyPathPlot::append(const std::vector<RunnerSample>& samples) {
   for (const RunnerSample& r : samples) {
     const Snapshot& s = r.main;
@@ -155,6 +193,8 @@ std::vector<XyPathPlot::LegendEntry> XyPathPlot::legend(const QRectF& target) co
       {tr("Pr"), QPen(colours::kModified, 1.5), {}},
       {tr("wall face"), QPen(dark_ ? QColor("#d7bfa6") : kWall(), 2.5), {}},
       {reachLabel(reachRadii()), QPen(kReach(), 1.4, Qt::DashLine), {}}};
+  for (const KeptRun& k : runs_)
+    if (k.visible && !k.path.isEmpty()) entries.push_back({k.name, QPen(k.colour, 1.6), {}});
   const QFontMetricsF fm(labelFont());
   const double row = fm.height() + 4, right = target.width() - kRight;
   double x = kLeft, y = kTop / 2;
@@ -182,6 +222,9 @@ QRectF XyPathPlot::worldBounds() const {
   };
   for (Track k : {Track::kX, Track::kPd, Track::kPr})
     for (QPointF p : path(k)) grow(p);
+  for (const KeptRun& k : runs_)
+    if (k.visible)
+      for (QPointF p : k.path) grow(p);
   const double r = sc_.arm.l1 + sc_.arm.l2;
   if (whole_ || x0 > x1) {
     grow({-r, -r});
@@ -409,6 +452,15 @@ void XyPathPlot::paint(QPainter& p, const QRectF& target, bool layer) const {
   p.drawLine(base - QPointF(5, 0), base + QPointF(5, 0));
   p.drawLine(base - QPointF(0, 5), base + QPointF(0, 5));
 
+  // The kept runs' paths under the live ones.
+  for (const KeptRun& k : runs_) {
+    if (!k.visible || k.path.size() < 2) continue;
+    QPolygonF line;
+    line.reserve(k.path.size());
+    for (const QPointF& q : k.path) line << screen(q);
+    p.setPen(QPen(k.colour, 1.6, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+    p.drawPolyline(line);
+  }
   // The paths, Pd under Pr under X: the widget keeps what it drew in a layer and strokes only
   // the new samples; an export strokes them all.
   if (layer) {

@@ -23,6 +23,7 @@
 
 #include "implab/scenario.h"
 #include "implab/sim_runner.h"
+#include "overlay_trace.h"
 #include "view_transform.h"
 
 class QCheckBox;
@@ -46,6 +47,11 @@ class XyPathPlot : public QWidget {
   void refresh();
   void setDark(bool dark);
   void setWholeWorkspace(bool on);
+  // The kept runs' end-effector paths, under the live paths in each run's colour and named in the
+  // legend, as the time plots draw them; a run's check box shows or hides its path.
+  void setKeptRuns(const std::vector<OverlayTrace>& runs);
+  void setKeptVisible(int id, bool visible);
+  QList<QPointF> keptPath(int id) const;  // as drawn [m]; empty when hidden or unknown
 
   // The plot drawn into any painter over a rectangle (the widget, PNG or SVG export), its text and
   // lines `scale` times their size on screen (a figure's charts beside it are drawn scaled).
@@ -103,6 +109,15 @@ class XyPathPlot : public QWidget {
     size_t drawn = 0;  // kept samples stroked
     std::array<size_t, 3> last{0, 0, 0};
   };
+
+  struct KeptRun {
+    int id;
+    QString name;
+    QColor colour;
+    bool visible;
+    QList<QPointF> path;  // [m], a point each kInitialSpacing moved, and the last
+  };
+  std::vector<KeptRun> runs_;
 
   Scenario sc_;
   std::vector<Sample> kept_;

@@ -40,6 +40,7 @@
 #include "runs_table.h"
 #include "timeline_bar.h"
 #include "window_fixture.h"
+#include "xy_path_plot.h"
 
 namespace implab::ui {
 namespace {
@@ -571,6 +572,48 @@ TEST_F(KeptRunsTable, AColumnHiddenStaysHiddenAndTheCsvKeepsIt) {
   t->setColumnShown("length_s", true);
   EXPECT_FALSE(t->view()->isColumnHidden(t->columnOf("overshoot_n")));
   EXPECT_TRUE(AppSettings().hiddenRunColumns().isEmpty());
+}
+
+// The XY path draws each kept run's end-effector path under the live one, in its colour and named
+// in its legend: every point drawn is one of the run's own points, a point each 0.1 mm moved and
+// the last; its check box hides it, and the export's XY figure names it.
+TEST_F(KeptRunsTable, TheXyPathDrawsTheKeptRunsPaths) {
+  XyPathPlot* xy = w_->xyPath();
+  const KeptRun& run = w_->keptRuns()->runs()[1];  // Kt = 300
+  const std::vector<OverlayPoint>& pts = *run.points;
+  ASSERT_GT(pts.size(), 1000u);
+  const QList<QPointF> path = xy->keptPath(run.id);
+  ASSERT_GE(path.size(), 10);
+  size_t next = 0;  // the points drawn are the run's, in its order
+  for (int i = 0; i < path.size(); ++i) {
+    while (next < pts.size() &&
+           (pts[next].x != float(path[i].x()) || pts[next].y != float(path[i].y())))
+      ++next;
+    ASSERT_LT(next, pts.size()) << "point " << i << " is not one of the run's";
+    if (i > 0 && i + 1 < path.size()) {
+      EXPECT_GE(std::hypot(path[i].x() - path[i - 1].x(), path[i].y() - path[i - 1].y()),
+                XyPathPlot::kInitialSpacing * (1 - 1e-6));
+    }
+  }
+  EXPECT_EQ(path.back(), QPointF(pts.back().x, pts.back().y));
+  auto named = [&] {
+    for (const auto& e : xy->legend(QRectF(0, 0, 800, 600)))
+      if (e.name == run.name) return true;
+    return false;
+  };
+  EXPECT_TRUE(named());
+  QTemporaryDir dir;
+  w_->exportRun({dir.path(), "k", 800, false, true, true, false});
+  EXPECT_TRUE(test::readAll(dir.filePath("k-xy.svg")).contains(run.name.toUtf8()));
+
+  w_->keptRuns()->setVisible(run.id, false);
+  EXPECT_TRUE(xy->keptPath(run.id).isEmpty());
+  EXPECT_FALSE(named());
+  w_->keptRuns()->setVisible(run.id, true);
+  EXPECT_EQ(xy->keptPath(run.id), path);
+  const int id = run.id;  // run goes with it
+  w_->keptRuns()->remove(id);
+  EXPECT_TRUE(xy->keptPath(id).isEmpty());
 }
 
 TEST_F(KeptRunsTable, ExportedCsvHoldsTheMetrics) {
