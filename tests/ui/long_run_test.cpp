@@ -52,25 +52,41 @@ TEST(LongRun, OneSimulatedHourKeepsMemoryFlat) {
   w.runner().setUnpaced(true);
   double rss_10min = 0.0, hist_10min = 0.0, heap_10min = 0.0, heap_30min = 0.0, hist_30min = 0.0;
   auto historyMegabytes = [&] { return double(w.runner().status().history_bytes) / (1 << 20); };
+  // The figures are taken paused, with every sample drained into the window: what the program
+  // keeps, not what is in flight from an unpaced simulation thread to a window that a loaded
+  // machine starves for a moment (up to SimRunner::kMaxBufferedSamples, 736 bytes each; one
+  // second's stall at 50,000 samples a second was 37 MB, and once failed the bound below).
+  auto drained = [&](auto&& measure) {
+    w.runner().setPaused(true);
+    w.runner().sync();
+    w.tick();
+    QApplication::processEvents();
+    measure();
+    w.runner().setPaused(false);
+  };
   int next_print = 600;
   while (w.runner().status().t < 3600.0) {
     w.tick();
     QApplication::processEvents();
     const double t = w.runner().status().t;
     if (rss_10min == 0.0 && t >= 600.0)
-      rss_10min = residentMegabytes(), heap_10min = heapInUseMegabytes(),
-      hist_10min = historyMegabytes();
+      drained([&] {
+        rss_10min = residentMegabytes(), heap_10min = heapInUseMegabytes(),
+        hist_10min = historyMegabytes();
+      });
     if (heap_30min == 0.0 && t >= 1800.0)
-      heap_30min = heapInUseMegabytes(), hist_30min = historyMegabytes();
+      drained([&] { heap_30min = heapInUseMegabytes(), hist_30min = historyMegabytes(); });
     if (t >= next_print) {
       std::printf("  t = %4d s: resident %.1f MB, heap in use %.1f MB, history %.1f MB\n",
                   next_print, residentMegabytes(), heapInUseMegabytes(), historyMegabytes());
       next_print += 600;
     }
   }
-  w.tick();
-  const double rss_hour = residentMegabytes(), heap_hour = heapInUseMegabytes(),
-               hist_hour = historyMegabytes();
+  double rss_hour = 0.0, heap_hour = 0.0, hist_hour = 0.0;
+  drained([&] {
+    rss_hour = residentMegabytes(), heap_hour = heapInUseMegabytes(),
+    hist_hour = historyMegabytes();
+  });
   std::printf(
       "resident memory: %.1f MB at 10 min, %.1f MB at 60 min; heap in use %.1f, %.1f, %.1f MB at "
       "10, 30 and 60 min; %zu rows kept for export, %zu plot points; the timeline's history "
