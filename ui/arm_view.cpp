@@ -270,7 +270,11 @@ void ArmView::drawWallLabel(QPainter& p) {
   const QString label = sc_.wall.enabled
                             ? QStringLiteral("wall  Ke = %1 N/m").arg(sc_.wall.ke, 0, 'g', 4)
                             : QStringLiteral("wall removed (double-click to restore)");
-  const QFontMetricsF fm(p.font());
+  p.save();
+  QFont small = font();  // the grid labels' size, as when the label was drawn with the grid
+  small.setPointSizeF(small.pointSizeF() * 0.85);
+  p.setFont(small);
+  const QFontMetricsF fm(small);
   const QSizeF size(fm.horizontalAdvance(label), fm.height());
   const QPointF h = rotateHandleOnScreen();
   const double r = std::max(6.0, 0.012 * view_.scale);  // the links' drawn width
@@ -304,6 +308,7 @@ void ArmView::drawWallLabel(QPainter& p) {
     }
   p.setPen(pal_.text);
   p.drawText(QPointF(box.left(), box.top() + fm.ascent()), label);
+  p.restore();
   wall_label_ = box;
 }
 

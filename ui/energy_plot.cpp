@@ -254,7 +254,10 @@ void EnergyPlot::setPaused(bool paused) {
   paused_ = paused;
   if (window_bar_) window_bar_->setPaused(paused);
   for (QChartView* v : views_) static_cast<ZoomChartView*>(v)->setInteractive(paused);
-  if (!paused) window_bar_->showZoomResolution(0.0);  // running: no zoom
+  if (!paused) {  // running: no zoom
+    std::fill(zoom_period_.begin(), zoom_period_.end(), 0.0);
+    window_bar_->showZoomResolution(0.0);
+  }
 }
 
 void EnergyPlot::setWholeRun(bool whole) {
@@ -293,8 +296,9 @@ void EnergyPlot::refreshCharts(int only) {
     for (int c = 0; c < charts_.size(); ++c) refreshCharts(c);
     return;
   }
-  // While paused the user may have zoomed a chart: its axes are the user's (refillZoomed).
-  if (paused_ && charts_[only]->isZoomed()) return;
+  // While paused the user may have zoomed a chart: it is drawn over the user's axes.
+  if (paused_ && charts_[only]->isZoomed()) return refillZoomed(only);
+  setZoomPeriod(only, 0.0);  // not zoomed (a reset by code, or running)
   const std::deque<Point>& pts =
       (whole_run_ && !buffers_.whole.empty()) ? buffers_.whole : buffers_.recent;
   if (pts.empty()) {
@@ -311,16 +315,25 @@ void EnergyPlot::refreshCharts(int only) {
 // as the plot panel does (PlotPanel::refillZoomed).
 void EnergyPlot::refillZoomed(int c) {
   if (c < 0 || c >= charts_.size()) return;
-  if (!charts_[c]->isZoomed()) {
-    window_bar_->showZoomResolution(0.0);
-    return refreshCharts(c);
-  }
-  redrawKeepingView(charts_[c], [&](double t0, double t1) {
+  double period = 0.0;
+  if (charts_[c]->isZoomed()) {
+    QValueAxis* ax = axisOf(charts_[c], Qt::Horizontal);
+    const double t0 = ax->min(), t1 = ax->max();
     const std::deque<Point>& pts = buffers_.sourceFor(t0);
-    if (pts.empty()) return;
-    fill(pts, t0, t1, c);
-    window_bar_->showZoomResolution(buffers_.coarseFor(t0, t1, kPlotBuckets));
-  });
+    if (!pts.empty()) fill(pts, t0, t1, c, /*keep_axes=*/true);
+    period = buffers_.coarseFor(t0, t1, kPlotBuckets);
+  }
+  setZoomPeriod(c, period);
+  if (!charts_[c]->isZoomed()) refreshCharts(c);  // a reset: the view follows the data again
+}
+
+// Chart c's rows' period when coarser than its zoom (0: not); the bar names the coarsest.
+void EnergyPlot::setZoomPeriod(int c, double period) {
+  zoom_period_.resize(size_t(charts_.size()), 0.0);
+  if (c < 0 || size_t(c) >= zoom_period_.size() || zoom_period_[size_t(c)] == period) return;
+  zoom_period_[size_t(c)] = period;
+  if (window_bar_)
+    window_bar_->showZoomResolution(*std::max_element(zoom_period_.begin(), zoom_period_.end()));
 }
 
 // From the first point at or after t0, min/max per bucket (plot_buffers.h), so peaks (impacts,
@@ -346,7 +359,8 @@ void EnergyPlot::bucket(const std::deque<Point>& pts, double t0, double t1, cons
   });
 }
 
-void EnergyPlot::fill(const std::deque<Point>& pts, double t0, double t1, int only) {
+void EnergyPlot::fill(const std::deque<Point>& pts, double t0, double t1, int only,
+                      bool keep_axes) {
   QList<QPointF> out[kCurves], previous[kCurves];
   double lo[kCurves], hi[kCurves];
   std::fill(std::begin(lo), std::end(lo), 1e300);
@@ -377,8 +391,10 @@ void EnergyPlot::fill(const std::deque<Point>& pts, double t0, double t1, int on
     const double min_span = c == 2 ? 1e-3 : 1e-4;  // [W], [J]: flat curves stay flat
     const double span = std::max(yhi - ylo, min_span), mid = 0.5 * (ylo + yhi);
     QValueAxis* ay = axisOf(charts_[c], Qt::Vertical);
-    setNiceRange(axisOf(charts_[c], Qt::Horizontal), t0, t1);
-    setNiceRange(ay, mid - 0.55 * span, mid + 0.55 * span);
+    if (!keep_axes) {  // a zoomed chart keeps the user's axes, and its lines span them
+      setNiceRange(axisOf(charts_[c], Qt::Horizontal), t0, t1);
+      setNiceRange(ay, mid - 0.55 * span, mid + 0.55 * span);
+    }
     const double y0 = ay->min(), y1 = ay->max();
     // The flag: a vertical line at its time, and the band over the failing steps.
     if (flag_t_ && *flag_t_ >= t0 && *flag_t_ <= t1)

@@ -134,7 +134,7 @@ void MainWindow::buildLayout() {
   keep_action_->setToolTip(tr("Keep the current run as a trace to compare with (K)"));
   auto_keep_action_ = new QAction(tr("Keep at each slider release"), this);
   auto_keep_action_->setCheckable(true);
-  runs_table_ = new RunsTable(kept_, keep_action_, auto_keep_action_, this);
+  runs_table_ = new RunsTable(kept_, keep_action_, auto_keep_action_, this, opts_.use_settings);
   auto* plots_split = new QSplitter(Qt::Vertical, this);
   plots_split->addWidget(plots_page);  // the plots and the reference strip
   plots_split->addWidget(runs_table_);
@@ -711,7 +711,8 @@ QStringList MainWindow::exportRun(const ExportRequest& req) {
       written << files.each[size_t(i)].png << files.each[size_t(i)].svg;
     }
     // At the scale of the single charts' figures (w × w/3), for the same type size.
-    const double xy_scale = plots_->renderScale(QRectF(0, 0, w, w / 3.0), 1);
+    const double xy_scale = plots_->renderScale(
+        QRectF(QPointF(0, 0), QSizeF(plots_->chartFigureSize(QSize(w, w / 3)))), 1);
     auto paint_xy = [this, xy_scale, w](QPainter* p, const QRectF& r) {
       xy_->renderTo(p, r, xy_scale * r.width() / w);
     };

@@ -52,8 +52,10 @@ struct PlotBuffers {
   // The buffer a view from t0 on draws from: the full-rate one where it reaches back to t0, else
   // the whole run's (a point every whole_period).
   const std::deque<Point>& sourceFor(double t0) const {
-    const bool covers = !recent.empty() && recent.front().t <= t0 + 1e-9;
-    return covers || whole.empty() ? recent : whole;
+    if (recent.empty() || whole.empty()) return recent;
+    // Before the run's first row (a view panned left of t = 0) the recent buffer still has all.
+    const bool covers = recent.front().t <= std::max(t0, whole.front().t) + 1e-9;
+    return covers ? recent : whole;
   }
   // The rows' period when a view of [t0, t1] in `buckets` buckets is finer than the rows it draws
   // from (only the whole run's can be); 0 when it is not.

@@ -54,8 +54,7 @@ PlotPanel::PlotPanel(const Options& opts, QWidget* parent) : QWidget(parent), op
   fpred_ = makeSeries("predicted", kPredicted, Qt::DashLine);
   fpred_->setName(QString::fromUtf8("Kt·Ke/(Kt+Ke)·δref"));
   gfx_ = makeSeries("ghost fx", kGhost, Qt::DashLine, 1.6);
-  // One legend entry per chart for the previous branch, where a figure names it (the window's
-  // bar does): fy's dashed curve goes without one, which would crowd the force legend out.
+  // The previous branch: named by the window's bar, and by a figure's shared legend.
   px_ = makeSeries(tr("previous branch"), kActual, Qt::DashLine, 1.4);
   py_ = makeSeries(tr("previous branch"), kActual, Qt::DashLine, 1.4);
   pfx_ = makeSeries(tr("previous branch"), kForceX, Qt::DashLine, 1.4);
@@ -191,7 +190,10 @@ void PlotPanel::setPaused(bool paused) {
   paused_ = paused;
   if (window_bar_) window_bar_->setPaused(paused);
   for (QChartView* v : views_) static_cast<ZoomChartView*>(v)->setInteractive(paused);
-  if (!paused && window_bar_) window_bar_->showZoomResolution(0.0);  // running: no zoom
+  if (!paused && window_bar_) {  // running: no zoom
+    std::fill(zoom_period_.begin(), zoom_period_.end(), 0.0);
+    window_bar_->showZoomResolution(0.0);
+  }
 }
 
 void PlotPanel::setWholeRun(bool whole) {
@@ -238,8 +240,9 @@ void PlotPanel::refreshCharts(int only) {
     for (int c = 0; c < charts_.size(); ++c) refreshCharts(c);
     return;
   }
-  // While paused the user may have zoomed a chart: its axes are the user's (refillZoomed).
-  if (paused_ && charts_[only]->isZoomed()) return;
+  // While paused the user may have zoomed a chart: it is drawn over the user's axes.
+  if (paused_ && charts_[only]->isZoomed()) return refillZoomed(only);
+  setZoomPeriod(only, 0.0);  // not zoomed (a reset by code, or running)
   if (fixed_t1_ > fixed_t0_) {
     const std::deque<Point>& pts = buffers_.sourceFor(fixed_t0_);
     if (!pts.empty()) fill(pts, fixed_t0_, fixed_t1_, only);
@@ -264,20 +267,30 @@ void PlotPanel::refreshCharts(int only) {
 // are coarser than the view, the window bar says so.
 void PlotPanel::refillZoomed(int c) {
   if (c < 0 || c >= charts_.size()) return;
-  if (!charts_[c]->isZoomed()) {  // a reset: the view follows the data again
-    if (window_bar_) window_bar_->showZoomResolution(0.0);
-    return refreshCharts(c);
+  double period = 0.0;
+  if (charts_[c]->isZoomed()) {
+    redrawKeepingView(charts_[c], [&](double t0, double t1) {
+      const std::deque<Point>& pts = buffers_.sourceFor(t0);
+      if (pts.empty()) return;
+      fill(pts, t0, t1, c);
+      fillPrevious(t0, t1, c);
+      fillKept(t0, t1, c);
+      fillReference(t0, t1, c);
+      period = buffers_.coarseFor(t0, t1, kPlotBuckets);
+    });
+    placeCursor(c);  // across the user's Y range
   }
-  redrawKeepingView(charts_[c], [&](double t0, double t1) {
-    const std::deque<Point>& pts = buffers_.sourceFor(t0);
-    if (pts.empty()) return;
-    fill(pts, t0, t1, c);
-    fillPrevious(t0, t1, c);
-    fillKept(t0, t1, c);
-    fillReference(t0, t1, c);
-    if (window_bar_) window_bar_->showZoomResolution(buffers_.coarseFor(t0, t1, kPlotBuckets));
-  });
-  placeCursor(c);  // across the user's Y range
+  setZoomPeriod(c, period);
+  if (!charts_[c]->isZoomed()) refreshCharts(c);  // a reset: the view follows the data again
+}
+
+// Chart c's rows' period when coarser than its zoom (0: not); the bar names the coarsest.
+void PlotPanel::setZoomPeriod(int c, double period) {
+  zoom_period_.resize(size_t(charts_.size()), 0.0);
+  if (c < 0 || size_t(c) >= zoom_period_.size() || zoom_period_[size_t(c)] == period) return;
+  zoom_period_[size_t(c)] = period;
+  if (window_bar_)
+    window_bar_->showZoomResolution(*std::max_element(zoom_period_.begin(), zoom_period_.end()));
 }
 
 // The previous branch over [t0, t1], min/max per bucket like the live series.
@@ -346,9 +359,10 @@ void PlotPanel::fill(const std::deque<Point>& pts, double t0, double t1, int onl
   forEachBucket(first, pts.end(), t0, (t1 - t0) / kPlotBuckets, pointTime,
                 [&](auto begin, auto end) {
                   for (Track& tr : tracks)
-                    appendMinMax(
-                        begin, end, pointTime, [&](const Point& p) { return p.*tr.field; }, &tr.out,
-                        &tr.ymin, &tr.ymax);
+                    if (kind_only < 0 || tr.kind == kind_only)  // one chart: its tracks only
+                      appendMinMax(
+                          begin, end, pointTime, [&](const Point& p) { return p.*tr.field; },
+                          &tr.out, &tr.ymin, &tr.ymax);
                   if (predict) pred.append({begin->t, begin->f_pred});
                   any_ghost = any_ghost || (ghost_shown_ && begin->ghost);
                   return !(begin->t > t1);  // up to the first bucket past t1, to the edge
@@ -467,7 +481,7 @@ FigureLegend PlotPanel::sharedLegend() const {
   }
   for (const Kept& k : kept_)
     if (!k.series.isEmpty() && k.series.front()->isVisible())
-      entries.append({k.series.front()->name(), k.series.front()->pen()});
+      entries.append({k.trace.name, k.series.front()->pen()});
   return FigureLegend(entries, legend ? legend->font() : font(), text);
 }
 
@@ -480,27 +494,33 @@ double PlotPanel::chartsScale(const QRectF& target, int charts) const {
                   target.height() / std::max(1, charts) / view.height());
 }
 
-// The shared legend's strip on top, at the charts' scale, and the charts below it. The strip's
-// rows depend on the scale and the scale on the strip's height: two rounds settle both.
+// The shared legend's strip on top and the charts below it, both as wide as the charts are drawn:
+// the legend is laid out over a chart view's width, so its height in view units (L) does not
+// depend on the scale, and the scale s is the largest at which the strip (s·L) and the stacked
+// charts (s·n·view height) fit the target's height and the charts its width.
 PlotPanel::FigureParts PlotPanel::figureParts(const QRectF& target, int charts) const {
-  const FigureLegend legend = sharedLegend();
   FigureParts parts{QRectF(target.topLeft(), QSizeF(target.width(), 0.0)), target,
                     chartsScale(target, charts)};
-  if (legend.isEmpty()) return parts;
-  for (int round = 0; round < 2; ++round) {
-    const double h = legend.height(target.width() / parts.scale) * parts.scale;
-    parts.legend.setHeight(h);
-    parts.charts = target.adjusted(0.0, h, 0.0, 0.0);
-    parts.scale = chartsScale(parts.charts, charts);
-  }
+  const FigureLegend legend = sharedLegend();
+  if (legend.isEmpty() || views_.isEmpty()) return parts;
+  const QRect view = views_.front()->viewport()->rect();
+  if (view.width() <= 0 || view.height() <= 0) return parts;
+  const double l = legend.height(view.width());
+  const double s = std::min(target.width() / view.width(),
+                            target.height() / (std::max(1, charts) * view.height() + l));
+  parts.scale = s;
+  parts.legend = QRectF(target.topLeft(), QSizeF(s * view.width(), s * l));
+  parts.charts = QRectF(target.left(), target.top() + s * l, s * view.width(),
+                        s * std::max(1, charts) * view.height());
   return parts;
 }
 
 QSize PlotPanel::chartFigureSize(QSize chart) const {
   const FigureLegend legend = sharedLegend();
-  if (legend.isEmpty()) return chart;
+  if (legend.isEmpty() || views_.isEmpty()) return chart;
   const double scale = chartsScale(QRectF(QPointF(0, 0), QSizeF(chart)), 1);
-  return chart + QSize(0, int(std::ceil(legend.height(chart.width() / scale) * scale)));
+  const double l = legend.height(views_.front()->viewport()->width());
+  return chart + QSize(0, int(std::ceil(scale * l)));
 }
 
 void PlotPanel::paintSharedLegend(QPainter* painter, const FigureParts& parts) const {

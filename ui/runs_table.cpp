@@ -254,8 +254,9 @@ class KeptRunsModel : public QAbstractTableModel {
   std::vector<std::string> params_;
 };
 
-RunsTable::RunsTable(KeptRuns* runs, QAction* keep, QAction* auto_keep, QWidget* parent)
-    : QWidget(parent), runs_(runs) {
+RunsTable::RunsTable(KeptRuns* runs, QAction* keep, QAction* auto_keep, QWidget* parent,
+                     bool remember_columns)
+    : QWidget(parent), runs_(runs), remember_columns_(remember_columns) {
   auto* root = new QVBoxLayout(this);
   root->setContentsMargins(2, 2, 2, 2);
   root->setSpacing(2);
@@ -314,7 +315,8 @@ RunsTable::RunsTable(KeptRuns* runs, QAction* keep, QAction* auto_keep, QWidget*
   view_->horizontalHeader()->setContextMenuPolicy(Qt::CustomContextMenu);
   connect(view_->horizontalHeader(), &QHeaderView::customContextMenuRequested, this,
           &RunsTable::chooseColumns);
-  for (const QString& k : AppSettings().hiddenRunColumns()) hidden_.insert(k);
+  if (remember_columns_)
+    for (const QString& k : AppSettings().hiddenRunColumns()) hidden_.insert(k);
   connect(proxy_, &QAbstractItemModel::modelReset, this, &RunsTable::applyHiddenColumns);
   applyHiddenColumns();
   fitNameColumn();
@@ -368,10 +370,15 @@ void RunsTable::setColumnShown(const std::string& key, bool shown) {
     hidden_.remove(k);
   else
     hidden_.insert(k);
+  saveHiddenColumns();
+  applyHiddenColumns();
+}
+
+void RunsTable::saveHiddenColumns() const {
+  if (!remember_columns_) return;
   QStringList keys(hidden_.begin(), hidden_.end());
   keys.sort();
   AppSettings().setHiddenRunColumns(keys);
-  applyHiddenColumns();
 }
 
 void RunsTable::applyHiddenColumns() {
@@ -401,7 +408,7 @@ void RunsTable::chooseColumns(const QPoint& at) {
   all->setEnabled(any_hidden);
   connect(all, &QAction::triggered, this, [this] {
     hidden_.clear();
-    AppSettings().setHiddenRunColumns({});
+    saveHiddenColumns();
     applyHiddenColumns();
   });
   menu.setToolTipsVisible(true);

@@ -29,7 +29,10 @@ class RunsTable : public QWidget {
   static constexpr int kLengthColumn = 1;  // the run's length [s] (columnOf("length_s"))
   static constexpr int kFirstParameterColumn = 2;
 
-  RunsTable(KeptRuns* runs, QAction* keep, QAction* auto_keep, QWidget* parent = nullptr);
+  // remember_columns: the hidden columns come from, and go to, the settings (AppSettings); off in
+  // a window that does not use them (tests, profiling, screenshots).
+  RunsTable(KeptRuns* runs, QAction* keep, QAction* auto_keep, QWidget* parent = nullptr,
+            bool remember_columns = true);
   QTableView* view() const { return view_; }
   QSortFilterProxyModel* proxy() const { return proxy_; }
   // The column of a header key: "length_s", a parameter key (impedance.kt) or a metric
@@ -54,12 +57,14 @@ class RunsTable : public QWidget {
   void fitNameColumn();
   void chooseColumns(const QPoint& at);  // the header's menu
   void applyHiddenColumns();             // after the model's columns changed
+  void saveHiddenColumns() const;
   KeptRuns* runs_;
   KeptRunsModel* model_;
   QSortFilterProxyModel* proxy_;
   QTableView* view_;
   QLabel* status_;
   QSet<QString> hidden_;  // the hidden columns' keys
+  bool remember_columns_;
 };
 
 }  // namespace implab::ui

@@ -73,6 +73,14 @@ void XyPathPlot::setKeptRuns(const std::vector<OverlayTrace>& runs) {
         const QPointF end(t.points->back().x, t.points->back().y);
         if (k.path.back() != end) k.path.append(end);
       }
+      // At most kMaxPoints, as the live path: every other point (the last kept), so that a
+      // frame's cost stays bounded however long the run.
+      while (k.path.size() > qsizetype(kMaxPoints)) {
+        QList<QPointF> thin;
+        for (qsizetype i = 0; i < k.path.size(); i += 2) thin.append(k.path[i]);
+        if (thin.back() != k.path.back()) thin.append(k.path.back());
+        k.path.swap(thin);
+      }
     }
     runs_.push_back(std::move(k));
   }

@@ -17,6 +17,7 @@
 #include <QSvgRenderer>
 #include <QTemporaryDir>
 #include <filesystem>
+#include <string_view>
 #include <thread>
 
 #include "implab/scenario_io.h"
@@ -219,7 +220,11 @@ TEST(Export, TheFiguresLegendsNameTheKeptRuns) {
     ASSERT_FALSE(svg.isEmpty()) << name;
     EXPECT_TRUE(svg.contains("keptA")) << name;
     EXPECT_TRUE(svg.contains("keptB")) << name;
-    EXPECT_TRUE(svg.contains(long_name.toUtf8())) << name;  // not "wall.x 0.2→0.11…"
+    // Whole, not "wall.x 0.2→0.11…": in the legend above the charts (and in the all-plots
+    // figure also in the XY path's legend beside them).
+    EXPECT_EQ(svg.count(">" + long_name.toUtf8() + "<"),
+              std::string_view(name) == "k-plots.svg" ? 2 : 1)
+        << name;
   }
 }
 

@@ -513,15 +513,16 @@ TEST_F(KeptRunsTable, SortingByAMetricOrdersRowsNumerically) {
 }
 
 // The header's menu shows and hides columns, so a narrow pane need not scroll sideways: a hidden
-// column stays hidden when the columns change (a run kept with another parameter) and in the next
-// session's table, and the table's CSV keeps every column.
+// column stays hidden when the columns change (a run kept with another parameter), a table that
+// remembers its columns (the program's, with settings) gives them to the next session's, and the
+// table's CSV keeps every column. A window without settings (this test's) leaves them alone.
 TEST_F(KeptRunsTable, AColumnHiddenStaysHiddenAndTheCsvKeepsIt) {
-  RunsTable* t = w_->runsTable();
-  struct ShowAllAfter {  // the settings are the user's: leave them as they were
-    ~ShowAllAfter() { AppSettings().setHiddenRunColumns({}); }
+  struct RestoreSettings {  // the settings are the user's: leave them as they were
+    QStringList before = AppSettings().hiddenRunColumns();
+    ~RestoreSettings() { AppSettings().setHiddenRunColumns(before); }
   } restore;
   AppSettings().setHiddenRunColumns({});
-  t->setColumnShown("overshoot_n", true);
+  RunsTable* t = w_->runsTable();
   const int overshoot = t->columnOf("overshoot_n"), kt = t->columnOf("impedance.kt");
   ASSERT_GE(overshoot, 0);
   EXPECT_EQ(t->keyOf(overshoot), "overshoot_n");
@@ -538,7 +539,7 @@ TEST_F(KeptRunsTable, AColumnHiddenStaysHiddenAndTheCsvKeepsIt) {
   EXPECT_FALSE(t->columnShown("overshoot_n"));
   EXPECT_TRUE(t->columnShown("peak_force_n"));
   EXPECT_LT(t->view()->horizontalHeader()->length(), before);
-  EXPECT_EQ(AppSettings().hiddenRunColumns(), (QStringList{"length_s", "overshoot_n"}));
+  EXPECT_TRUE(AppSettings().hiddenRunColumns().isEmpty());  // this window uses no settings
 
   // A run with another parameter adds a column before the metrics: overshoot moves, and stays
   // hidden by its key.
@@ -552,12 +553,22 @@ TEST_F(KeptRunsTable, AColumnHiddenStaysHiddenAndTheCsvKeepsIt) {
   EXPECT_FALSE(t->view()->isColumnHidden(overshoot));  // what is there now: another metric
   EXPECT_TRUE(t->view()->isColumnHidden(RunsTable::kLengthColumn));
 
-  // The next session's table.
+  // A table that remembers: what it hides, the next session's table hides.
   QAction keep, auto_keep;
-  RunsTable next(w_->keptRuns(), &keep, &auto_keep);
+  {
+    RunsTable program(w_->keptRuns(), &keep, &auto_keep, nullptr, /*remember_columns=*/true);
+    EXPECT_TRUE(program.columnShown("overshoot_n"));
+    program.setColumnShown("overshoot_n", false);
+    program.setColumnShown("length_s", false);
+    EXPECT_EQ(AppSettings().hiddenRunColumns(), (QStringList{"length_s", "overshoot_n"}));
+  }
+  RunsTable next(w_->keptRuns(), &keep, &auto_keep, nullptr, /*remember_columns=*/true);
   EXPECT_FALSE(next.columnShown("overshoot_n"));
   EXPECT_FALSE(next.columnShown("length_s"));
   EXPECT_TRUE(next.columnShown("impedance.dt"));
+  next.setColumnShown("overshoot_n", true);
+  next.setColumnShown("length_s", true);
+  EXPECT_TRUE(AppSettings().hiddenRunColumns().isEmpty());
 
   // The CSV has them all.
   QTemporaryDir dir;
@@ -569,9 +580,7 @@ TEST_F(KeptRunsTable, AColumnHiddenStaysHiddenAndTheCsvKeepsIt) {
   EXPECT_NE(header.find(",length_s,"), std::string::npos) << header;
 
   t->setColumnShown("overshoot_n", true);
-  t->setColumnShown("length_s", true);
   EXPECT_FALSE(t->view()->isColumnHidden(t->columnOf("overshoot_n")));
-  EXPECT_TRUE(AppSettings().hiddenRunColumns().isEmpty());
 }
 
 // The XY path draws each kept run's end-effector path under the live one, in its colour and named

@@ -8,8 +8,10 @@
 #include <QApplication>
 #include <QChart>
 #include <QChartView>
+#include <QImage>
 #include <QLineSeries>
 #include <QMouseEvent>
+#include <QPainter>
 #include <QValueAxis>
 #include <cmath>
 #include <utility>
@@ -227,6 +229,35 @@ TEST(PlotPanel, AZoomDrawsTheZoomedTimeFromTheDataHeld) {
   plots.setPaused(false);
   plots.refresh();
   EXPECT_NEAR(fax->max(), 230.0, 10.0);
+}
+
+// A figure draws every chart from the data as it is when drawn: the window refreshes one chart a
+// frame, and an export made between frames showed X at the latest time and the force a second
+// earlier.
+TEST(PlotPanel, AFigureDrawsEveryChartFromTheDataAsItIsNow) {
+  PlotPanel plots;
+  plots.setScenario(builtinScenario("paper"));
+  std::vector<RunnerSample> run;
+  for (int i = 0; i <= 200; ++i) {
+    RunnerSample r = heldInside(i * 0.01);
+    r.main.f = Eigen::Vector2d(1.0 + r.main.t, 0.0);
+    run.push_back(r);
+  }
+  plots.append(run);
+  plots.resize(700, 800);
+  plots.show();
+  plots.refreshNext();  // one frame: the X chart only
+  QLineSeries* fx = seriesNamed(plots, "fx");
+  ASSERT_NE(fx, nullptr);
+  EXPECT_TRUE(fx->points().isEmpty());
+  QImage img(700, 800, QImage::Format_ARGB32);
+  {
+    QPainter p(&img);
+    plots.renderTo(&p, QRectF(0, 0, 700, 800));
+  }
+  ASSERT_FALSE(fx->points().isEmpty());
+  EXPECT_NEAR(fx->points().back().x(), 2.0, 1e-9);
+  EXPECT_NEAR(fx->points().back().y(), 3.0, 1e-6);
 }
 
 }  // namespace
