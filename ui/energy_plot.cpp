@@ -254,10 +254,7 @@ void EnergyPlot::setPaused(bool paused) {
   paused_ = paused;
   if (window_bar_) window_bar_->setPaused(paused);
   for (QChartView* v : views_) static_cast<ZoomChartView*>(v)->setInteractive(paused);
-  if (!paused) {  // running: no zoom
-    std::fill(zoom_period_.begin(), zoom_period_.end(), 0.0);
-    window_bar_->showZoomResolution(0.0);
-  }
+  if (!paused) window_bar_->showZoomResolution(-1, 0.0);  // running: no zoom
 }
 
 void EnergyPlot::setWholeRun(bool whole) {
@@ -298,7 +295,7 @@ void EnergyPlot::refreshCharts(int only) {
   }
   // While paused the user may have zoomed a chart: it is drawn over the user's axes.
   if (paused_ && charts_[only]->isZoomed()) return refillZoomed(only);
-  setZoomPeriod(only, 0.0);  // not zoomed (a reset by code, or running)
+  window_bar_->showZoomResolution(only, 0.0);  // not zoomed
   const std::deque<Point>& pts =
       (whole_run_ && !buffers_.whole.empty()) ? buffers_.whole : buffers_.recent;
   if (pts.empty()) {
@@ -323,17 +320,8 @@ void EnergyPlot::refillZoomed(int c) {
     if (!pts.empty()) fill(pts, t0, t1, c, /*keep_axes=*/true);
     period = buffers_.coarseFor(t0, t1, kPlotBuckets);
   }
-  setZoomPeriod(c, period);
+  window_bar_->showZoomResolution(c, period);
   if (!charts_[c]->isZoomed()) refreshCharts(c);  // a reset: the view follows the data again
-}
-
-// Chart c's rows' period when coarser than its zoom (0: not); the bar names the coarsest.
-void EnergyPlot::setZoomPeriod(int c, double period) {
-  zoom_period_.resize(size_t(charts_.size()), 0.0);
-  if (c < 0 || size_t(c) >= zoom_period_.size() || zoom_period_[size_t(c)] == period) return;
-  zoom_period_[size_t(c)] = period;
-  if (window_bar_)
-    window_bar_->showZoomResolution(*std::max_element(zoom_period_.begin(), zoom_period_.end()));
 }
 
 // From the first point at or after t0, min/max per bucket (plot_buffers.h), so peaks (impacts,

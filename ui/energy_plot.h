@@ -104,9 +104,7 @@ class EnergyPlot : public QWidget {
   void addChart(const QString& title, const QString& y_title, const QList<int>& curves);
   void refreshCharts(int only);  // −1: all
   void refillZoomed(int chart);  // after the user zoomed, panned or reset chart
-  void setZoomPeriod(int chart, double period);
   void fill(const std::deque<Point>& pts, double t0, double t1, int only, bool keep_axes = false);
-  std::vector<double> zoom_period_;  // per chart: its rows' period when coarser than its zoom
   struct Span {
     double a, b;
   };

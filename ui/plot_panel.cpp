@@ -190,10 +190,7 @@ void PlotPanel::setPaused(bool paused) {
   paused_ = paused;
   if (window_bar_) window_bar_->setPaused(paused);
   for (QChartView* v : views_) static_cast<ZoomChartView*>(v)->setInteractive(paused);
-  if (!paused && window_bar_) {  // running: no zoom
-    std::fill(zoom_period_.begin(), zoom_period_.end(), 0.0);
-    window_bar_->showZoomResolution(0.0);
-  }
+  if (!paused && window_bar_) window_bar_->showZoomResolution(-1, 0.0);  // running: no zoom
 }
 
 void PlotPanel::setWholeRun(bool whole) {
@@ -242,7 +239,7 @@ void PlotPanel::refreshCharts(int only) {
   }
   // While paused the user may have zoomed a chart: it is drawn over the user's axes.
   if (paused_ && charts_[only]->isZoomed()) return refillZoomed(only);
-  setZoomPeriod(only, 0.0);  // not zoomed (a reset by code, or running)
+  if (window_bar_) window_bar_->showZoomResolution(only, 0.0);  // not zoomed
   if (fixed_t1_ > fixed_t0_) {
     const std::deque<Point>& pts = buffers_.sourceFor(fixed_t0_);
     if (!pts.empty()) fill(pts, fixed_t0_, fixed_t1_, only);
@@ -280,17 +277,8 @@ void PlotPanel::refillZoomed(int c) {
     });
     placeCursor(c);  // across the user's Y range
   }
-  setZoomPeriod(c, period);
+  if (window_bar_) window_bar_->showZoomResolution(c, period);
   if (!charts_[c]->isZoomed()) refreshCharts(c);  // a reset: the view follows the data again
-}
-
-// Chart c's rows' period when coarser than its zoom (0: not); the bar names the coarsest.
-void PlotPanel::setZoomPeriod(int c, double period) {
-  zoom_period_.resize(size_t(charts_.size()), 0.0);
-  if (c < 0 || size_t(c) >= zoom_period_.size() || zoom_period_[size_t(c)] == period) return;
-  zoom_period_[size_t(c)] = period;
-  if (window_bar_)
-    window_bar_->showZoomResolution(*std::max_element(zoom_period_.begin(), zoom_period_.end()));
 }
 
 // The previous branch over [t0, t1], min/max per bucket like the live series.

@@ -133,7 +133,6 @@ class PlotPanel : public QWidget {
                        std::initializer_list<QLineSeries*> series);
   void refreshCharts(int only);  // −1: all
   void refillZoomed(int chart);  // after the user zoomed, panned or reset chart
-  void setZoomPeriod(int chart, double period);
   void fill(const std::deque<Point>& pts, double t0, double t1, int only);
   void fillPrevious(double t0, double t1, int only);
   void placeCursor(int chart);
@@ -157,7 +156,6 @@ class PlotPanel : public QWidget {
   void fillReference(double t0, double t1, int only);
 
   Options opts_;
-  std::vector<double> zoom_period_;  // per chart: its rows' period when coarser than its zoom
   Scenario sc_;
   PlotBuffers<Point> buffers_;
   std::optional<Snapshot> cursor_;

@@ -103,12 +103,20 @@ void TimeWindowBar::setNote(const QString& text) {
   showNote();
 }
 
-void TimeWindowBar::showZoomResolution(double period_s) {
-  const QString note = period_s > 0.0
+void TimeWindowBar::showZoomResolution(int chart, double period_s) {
+  if (chart < 0) {
+    zoom_periods_.clear();
+  } else {
+    if (size_t(chart) >= zoom_periods_.size()) zoom_periods_.resize(size_t(chart) + 1, 0.0);
+    zoom_periods_[size_t(chart)] = std::max(0.0, period_s);
+  }
+  const double coarsest =
+      zoom_periods_.empty() ? 0.0 : *std::max_element(zoom_periods_.begin(), zoom_periods_.end());
+  const QString note = coarsest > 0.0
                            ? tr("zoomed past the whole run's resolution: a point every %1 ms")
-                                 .arg(period_s * 1e3, 0, 'g', 3)
+                                 .arg(coarsest * 1e3, 0, 'g', 3)
                            : QString();
-  if (note == zoom_note_) return;  // every frame while running
+  if (note == zoom_note_) return;  // every frame
   zoom_note_ = note;
   showNote();
 }

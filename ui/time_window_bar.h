@@ -4,6 +4,7 @@
 #pragma once
 
 #include <QWidget>
+#include <vector>
 
 class QCheckBox;
 class QDoubleSpinBox;
@@ -25,9 +26,10 @@ class TimeWindowBar : public QWidget {
   // A legend note beside the controls, for what the charts' one-row legends have no room for
   // ("dashed: the previous branch"); empty: none.
   void setNote(const QString& text);
-  // A zoomed chart finer than the rows it draws from (a point every period_s seconds) says so,
-  // after the note; period_s <= 0 clears it.
-  void showZoomResolution(double period_s);
+  // Chart `chart` zoomed finer than the rows it draws from (a point every period_s seconds), or
+  // not (period_s <= 0); the note then names the coarsest of the bar's charts. chart < 0: none
+  // is zoomed any more (running).
+  void showZoomResolution(int chart, double period_s);
   QString note() const;  // the note and the zoom's resolution, as shown
 
  signals:
@@ -40,6 +42,7 @@ class TimeWindowBar : public QWidget {
   QLabel* info_;
   QLabel* note_;
   QString legend_note_, zoom_note_;
+  std::vector<double> zoom_periods_;  // per chart [s]
   void showNote();
   QLabel* cursor_label_;
 };

@@ -32,6 +32,18 @@ RunnerSample heldInside(double t) {  // Pd 1 cm inside the paper's wall (X = 0.2
   return r;
 }
 
+// n + 1 rows of heldInside every dt seconds from t = 0, each edited by `edit`.
+template <class Edit>
+std::vector<RunnerSample> rowsOf(int n, double dt, Edit edit) {
+  std::vector<RunnerSample> run;
+  for (int i = 0; i <= n; ++i) {
+    RunnerSample r = heldInside(i * dt);
+    edit(r);
+    run.push_back(r);
+  }
+  return run;
+}
+
 // The series of that name in any of the panel's charts; nullptr when none.
 QLineSeries* seriesNamed(const PlotPanel& plots, const QString& name) {
   for (QChartView* v : plots.views())
@@ -237,13 +249,8 @@ TEST(PlotPanel, AZoomDrawsTheZoomedTimeFromTheDataHeld) {
 TEST(PlotPanel, AFigureDrawsEveryChartFromTheDataAsItIsNow) {
   PlotPanel plots;
   plots.setScenario(builtinScenario("paper"));
-  std::vector<RunnerSample> run;
-  for (int i = 0; i <= 200; ++i) {
-    RunnerSample r = heldInside(i * 0.01);
-    r.main.f = Eigen::Vector2d(1.0 + r.main.t, 0.0);
-    run.push_back(r);
-  }
-  plots.append(run);
+  plots.append(
+      rowsOf(200, 0.01, [](RunnerSample& r) { r.main.f = Eigen::Vector2d(1.0 + r.main.t, 0.0); }));
   plots.resize(700, 800);
   plots.show();
   plots.refreshNext();  // one frame: the X chart only
