@@ -312,16 +312,12 @@ void EnergyPlot::refreshCharts(int only) {
 // as the plot panel does (PlotPanel::refillZoomed).
 void EnergyPlot::refillZoomed(int c) {
   if (c < 0 || c >= charts_.size()) return;
-  double period = 0.0;
-  if (charts_[c]->isZoomed()) {
-    QValueAxis* ax = axisOf(charts_[c], Qt::Horizontal);
-    const double t0 = ax->min(), t1 = ax->max();
-    const std::deque<Point>& pts = buffers_.sourceFor(t0);
-    if (!pts.empty()) fill(pts, t0, t1, c, /*keep_axes=*/true);
-    period = buffers_.coarseFor(t0, t1, kPlotBuckets);
-  }
-  window_bar_->showZoomResolution(c, period);
-  if (!charts_[c]->isZoomed()) refreshCharts(c);  // a reset: the view follows the data again
+  if (!charts_[c]->isZoomed()) return refreshCharts(c);  // a reset: the view follows the data
+  QValueAxis* ax = axisOf(charts_[c], Qt::Horizontal);
+  const double t0 = ax->min(), t1 = ax->max();
+  const std::deque<Point>& pts = buffers_.sourceFor(t0);
+  if (!pts.empty()) fill(pts, t0, t1, c, /*keep_axes=*/true);
+  window_bar_->showZoomResolution(c, buffers_.coarseFor(t0, t1, kPlotBuckets));
 }
 
 // From the first point at or after t0, min/max per bucket (plot_buffers.h), so peaks (impacts,

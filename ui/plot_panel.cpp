@@ -250,12 +250,17 @@ void PlotPanel::refreshCharts(int only) {
   if (pts.empty()) return;
   const auto [t0, t1] = shownSpan(pts, whole_run_, window_s_,
                                   cursor_ ? std::optional<double>(cursor_->t) : std::nullopt);
-  fill(pts, t0, t1, only);
-  fillPrevious(t0, t1, only);
-  fillKept(t0, t1, only);
-  fillReference(t0, t1, only);
-  for (int c = 0; c < charts_.size(); ++c)
-    if (only < 0 || only == c) placeCursor(c);
+  fillSpan(pts, t0, t1, only);
+  placeCursor(only);
+}
+
+// Chart c's curves over [t0, t1]: the live run from pts, the previous branch, the kept runs and
+// the reference.
+void PlotPanel::fillSpan(const std::deque<Point>& pts, double t0, double t1, int c) {
+  fill(pts, t0, t1, c);
+  fillPrevious(t0, t1, c);
+  fillKept(t0, t1, c);
+  fillReference(t0, t1, c);
 }
 
 // A zoom (or pan) while paused: the curves drawn again over the zoomed time from the data held
@@ -264,21 +269,16 @@ void PlotPanel::refreshCharts(int only) {
 // are coarser than the view, the window bar says so.
 void PlotPanel::refillZoomed(int c) {
   if (c < 0 || c >= charts_.size()) return;
+  if (!charts_[c]->isZoomed()) return refreshCharts(c);  // a reset: the view follows the data
   double period = 0.0;
-  if (charts_[c]->isZoomed()) {
-    redrawKeepingView(charts_[c], [&](double t0, double t1) {
-      const std::deque<Point>& pts = buffers_.sourceFor(t0);
-      if (pts.empty()) return;
-      fill(pts, t0, t1, c);
-      fillPrevious(t0, t1, c);
-      fillKept(t0, t1, c);
-      fillReference(t0, t1, c);
-      period = buffers_.coarseFor(t0, t1, kPlotBuckets);
-    });
-    placeCursor(c);  // across the user's Y range
-  }
+  redrawKeepingView(charts_[c], [&](double t0, double t1) {
+    const std::deque<Point>& pts = buffers_.sourceFor(t0);
+    if (pts.empty()) return;
+    fillSpan(pts, t0, t1, c);
+    period = buffers_.coarseFor(t0, t1, kPlotBuckets);
+  });
+  placeCursor(c);  // across the user's Y range
   if (window_bar_) window_bar_->showZoomResolution(c, period);
-  if (!charts_[c]->isZoomed()) refreshCharts(c);  // a reset: the view follows the data again
 }
 
 // The previous branch over [t0, t1], min/max per bucket like the live series.
@@ -487,13 +487,11 @@ double PlotPanel::chartsScale(const QRectF& target, int charts) const {
 // depend on the scale, and the scale s is the largest at which the strip (s·L) and the stacked
 // charts (s·n·view height) fit the target's height and the charts its width.
 PlotPanel::FigureParts PlotPanel::figureParts(const QRectF& target, int charts) const {
-  FigureParts parts{QRectF(target.topLeft(), QSizeF(target.width(), 0.0)), target,
+  FigureParts parts{sharedLegend(), QRectF(target.topLeft(), QSizeF(target.width(), 0.0)), target,
                     chartsScale(target, charts)};
-  const FigureLegend legend = sharedLegend();
-  if (legend.isEmpty() || views_.isEmpty()) return parts;
+  const double l = legendViewHeight(parts.names);
+  if (l <= 0.0) return parts;
   const QRect view = views_.front()->viewport()->rect();
-  if (view.width() <= 0 || view.height() <= 0) return parts;
-  const double l = legend.height(view.width());
   const double s = std::min(target.width() / view.width(),
                             target.height() / (std::max(1, charts) * view.height() + l));
   parts.scale = s;
@@ -503,11 +501,18 @@ PlotPanel::FigureParts PlotPanel::figureParts(const QRectF& target, int charts) 
   return parts;
 }
 
+// The legend's height laid out over a chart view's width, in view units; 0 without one.
+double PlotPanel::legendViewHeight(const FigureLegend& legend) const {
+  if (legend.isEmpty() || views_.isEmpty()) return 0.0;
+  const QRect view = views_.front()->viewport()->rect();
+  if (view.width() <= 0 || view.height() <= 0) return 0.0;
+  return legend.height(view.width());
+}
+
 QSize PlotPanel::chartFigureSize(QSize chart) const {
-  const FigureLegend legend = sharedLegend();
-  if (legend.isEmpty() || views_.isEmpty()) return chart;
+  const double l = legendViewHeight(sharedLegend());
+  if (l <= 0.0) return chart;
   const double scale = chartsScale(QRectF(QPointF(0, 0), QSizeF(chart)), 1);
-  const double l = legend.height(views_.front()->viewport()->width());
   return chart + QSize(0, int(std::ceil(scale * l)));
 }
 
@@ -517,8 +522,8 @@ void PlotPanel::paintSharedLegend(QPainter* painter, const FigureParts& parts) c
   painter->save();
   painter->translate(parts.legend.topLeft());
   painter->scale(parts.scale, parts.scale);
-  sharedLegend().paint(painter, QRectF(0.0, 0.0, parts.legend.width() / parts.scale,
-                                       parts.legend.height() / parts.scale));
+  parts.names.paint(painter, QRectF(0.0, 0.0, parts.legend.width() / parts.scale,
+                                    parts.legend.height() / parts.scale));
   painter->restore();
 }
 

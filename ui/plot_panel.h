@@ -134,6 +134,7 @@ class PlotPanel : public QWidget {
   void refreshCharts(int only);  // −1: all
   void refillZoomed(int chart);  // after the user zoomed, panned or reset chart
   void fill(const std::deque<Point>& pts, double t0, double t1, int only);
+  void fillSpan(const std::deque<Point>& pts, double t0, double t1, int chart);  // all four
   void fillPrevious(double t0, double t1, int only);
   void placeCursor(int chart);
   struct Kept {
@@ -147,10 +148,12 @@ class PlotPanel : public QWidget {
   // An export's drawing, from every chart refreshed now.
   void drawForExport(const std::function<void()>& draw);
   struct FigureParts {
+    FigureLegend names;     // sharedLegend(), built once for the drawing
     QRectF legend, charts;  // the shared legend's strip (height 0: none) and the charts below
     double scale;           // the charts' scale, the strip's too
   };
   FigureParts figureParts(const QRectF& target, int charts) const;
+  double legendViewHeight(const FigureLegend& legend) const;
   double chartsScale(const QRectF& target, int charts) const;  // the charts alone in target
   void paintSharedLegend(QPainter* painter, const FigureParts& parts) const;
   void fillReference(double t0, double t1, int only);

@@ -43,6 +43,14 @@ QPolygonF clipBehind(const QPolygonF& poly, QPointF p0, QPointF n) {
   }
   return out;
 }
+// Every other element, from the first: how a path past kMaxPoints is thinned.
+template <class C>
+C everyOther(const C& v) {
+  C thin;
+  thin.reserve(v.size() / 2 + 1);
+  for (decltype(v.size()) i = 0; i < v.size(); i += 2) thin.push_back(v[i]);
+  return thin;
+}
 }  // namespace
 
 XyPathPlot::XyPathPlot(QWidget* parent) : QWidget(parent) {
@@ -76,10 +84,9 @@ void XyPathPlot::setKeptRuns(const std::vector<OverlayTrace>& runs) {
       // At most kMaxPoints, as the live path: every other point (the last kept), so that a
       // frame's cost stays bounded however long the run.
       while (k.path.size() > qsizetype(kMaxPoints)) {
-        QList<QPointF> thin;
-        for (qsizetype i = 0; i < k.path.size(); i += 2) thin.append(k.path[i]);
-        if (thin.back() != k.path.back()) thin.append(k.path.back());
-        k.path.swap(thin);
+        const QPointF last = k.path.back();
+        k.path = everyOther(k.path);
+        if (k.path.back() != last) k.path.append(last);
       }
     }
     runs_.push_back(std::move(k));
@@ -122,10 +129,7 @@ void XyPathPlot::append(const std::vector<RunnerSample>& samples) {
     dirty_ = true;
   }
   if (kept_.size() > kMaxPoints) {  // every other sample, and twice the spacing from now on
-    std::vector<Sample> thin;
-    thin.reserve(kept_.size() / 2 + 1);
-    for (size_t i = 0; i < kept_.size(); i += 2) thin.push_back(kept_[i]);
-    kept_.swap(thin);
+    kept_ = everyOther(kept_);
     spacing_ *= 2;
     ++generation_;
   }
