@@ -42,6 +42,11 @@ void ZoomChartView::mousePressEvent(QMouseEvent* e) {
 void ZoomChartView::mouseMoveEvent(QMouseEvent* e) {
   if (!panning_) return QChartView::mouseMoveEvent(e);
   const QPointF d = e->position() - last_;
+  if (d.isNull()) return;
+  // Qt's scroll leaves a chart unzoomed, so the next frame's refresh put the data's range back and
+  // a reset had nothing to restore. A zoom into the whole plot area first marks the view as the
+  // user's, with the range it had, which the reset then restores.
+  if (!chart()->isZoomed()) chart()->zoomIn(chart()->plotArea());
   chart()->scroll(-d.x(), d.y());
   last_ = e->position();
   viewChanged();

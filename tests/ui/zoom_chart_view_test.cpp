@@ -67,5 +67,33 @@ TEST(ZoomChartView, ResettingAZoomRestoresTheRangeWithItsOwnTicks) {
   EXPECT_DOUBLE_EQ(p.t->tickInterval(), 50.0);
 }
 
+// A Shift+drag pan of a chart that was never zoomed: the view is the user's from then on (the
+// plots' refresh keeps a zoomed chart's axes and redraws its data under them), and a right-click
+// puts back the range from before the pan.
+TEST(ZoomChartView, APanMakesTheViewTheUsersAndAResetUndoesIt) {
+  Plot p;
+  ASSERT_FALSE(p.chart->isZoomed());
+  const QRectF area = p.chart->plotArea();
+  const double px_per_s = area.width() / 230.0;
+  const QPointF from = area.center(), to = from - QPointF(46.0 * px_per_s, 0.0);  // 46 s later
+  auto send = [&](QEvent::Type type, QPointF at, Qt::MouseButton button, Qt::MouseButtons held,
+                  Qt::KeyboardModifiers mods) {
+    QMouseEvent ev(type, at, p.view.viewport()->mapToGlobal(at), button, held, mods);
+    QCoreApplication::sendEvent(p.view.viewport(), &ev);
+  };
+  send(QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton, Qt::ShiftModifier);
+  send(QEvent::MouseMove, to, Qt::NoButton, Qt::LeftButton, Qt::ShiftModifier);
+  send(QEvent::MouseButtonRelease, to, Qt::LeftButton, Qt::NoButton, Qt::ShiftModifier);
+  EXPECT_TRUE(p.chart->isZoomed());
+  EXPECT_NEAR(p.t->min(), 46.0, 1e-6);
+  EXPECT_NEAR(p.t->max(), 276.0, 1e-6);
+  EXPECT_NEAR(p.y->min(), 0.1, 1e-12);  // a horizontal drag moves time only
+  send(QEvent::MouseButtonPress, from, Qt::RightButton, Qt::RightButton, Qt::NoModifier);
+  send(QEvent::MouseButtonRelease, from, Qt::RightButton, Qt::NoButton, Qt::NoModifier);
+  EXPECT_FALSE(p.chart->isZoomed());
+  EXPECT_DOUBLE_EQ(p.t->min(), 0.0);
+  EXPECT_DOUBLE_EQ(p.t->max(), 230.0);
+}
+
 }  // namespace
 }  // namespace implab::ui
