@@ -2,6 +2,7 @@
 
 #include <box2d/box2d.h>
 
+#include <Eigen/LU>
 #include <cmath>
 
 namespace implab {
@@ -18,6 +19,37 @@ b2Vec2 toB2(const Eigen::Vector2d& v) {
   return {static_cast<float>(v(0)), static_cast<float>(v(1))};
 }
 Eigen::Vector2d fromB2(const b2Vec2& v) { return {double(v.x), double(v.y)}; }
+
+// A rigid wall cannot have the end effector inside it. Built around an end effector that is (the
+// rigid wall switched on while the arm pressed into the compliant one, or moved into the arm),
+// Box2D pushed it out only to its 5 mm slop, and the contact's impulse then alternated between 0
+// and twice the force from one step to the next. The arm is put on the face instead: the nearest
+// point of the face, reached by Newton's method on the forward kinematics (a few iterations from
+// the millimetres of a penetration), and the velocity's part into the wall is dropped, as a
+// plastic impact would. Where Newton does not converge (an unreachable face point, a stretched
+// arm), the state is left to Box2D.
+JointState ontoRigidFace(const ArmParams& arm, const Environment& env, const JointState& s) {
+  const Eigen::Vector2d n = env.wall_normal, face(env.wall.x, env.wall.y);
+  const Eigen::Vector2d x = forwardKinematics(arm, ArmTrig::of(s.q));
+  const double depth = -n.dot(x - face);
+  if (!(depth > 0.0)) return s;
+  const Eigen::Vector2d target = x + depth * n;
+  JointState out = s;
+  for (int i = 0;; ++i) {
+    const ArmTrig t = ArmTrig::of(out.q);
+    const Eigen::Vector2d miss = target - forwardKinematics(arm, t);
+    if (miss.norm() < 1e-12) break;
+    const Eigen::Matrix2d j = jacobian(arm, t);
+    if (i == 20 || std::abs(j.determinant()) < 1e-6 * arm.l1 * arm.l2) return s;
+    out.q += j.inverse() * miss;
+  }
+  const Eigen::Matrix2d j = jacobian(arm, ArmTrig::of(out.q));
+  Eigen::Vector2d xd = j * s.qd;
+  const double into = n.dot(xd);  // < 0: towards the inside
+  if (into < 0.0) xd -= into * n;
+  out.qd = j.inverse() * xd;
+  return out;
+}
 }  // namespace
 
 struct Box2DPlant::World {
@@ -63,7 +95,8 @@ void Box2DPlant::reset(const JointState& s) { rebuild(s); }
 
 // A fresh world for every reset: Box2D keeps warm-starting impulses and contacts, and a rebuilt
 // world makes a reset run bit-identical to the first.
-void Box2DPlant::rebuild(const JointState& s) {
+void Box2DPlant::rebuild(const JointState& given) {
+  const JointState s = rigid_wall_ && env_.wall.enabled ? ontoRigidFace(arm_, env_, given) : given;
   world_ = std::make_unique<World>();
   b2World& w = world_->world;
   w.SetGravity(b2Vec2(0.0f, static_cast<float>(-arm_.g)));

@@ -61,10 +61,7 @@ void Simulator::setScenario(const Scenario& sc) {
   // Everything that can throw is built before anything is changed.
   auto trajectory = std::make_unique<Trajectory>(sc.trajectory);
   std::unique_ptr<Plant> plant;
-  if (sc.sim.plant != sc_.sim.plant || sc.wall.rigid != sc_.wall.rigid) {
-    plant = createPlant(sc);
-    plant->reset(plant_->state());
-  }
+  if (sc.sim.plant != sc_.sim.plant || sc.wall.rigid != sc_.wall.rigid) plant = createPlant(sc);
   if (sc.sim.step != sc_.sim.step) {  // keep t continuous across a change of h
     t_anchor_ = snap_.t;
     k_anchor_ = k_;
@@ -84,7 +81,11 @@ void Simulator::setScenario(const Scenario& sc) {
   shared_sc_.reset();
   env_.setWall(applied_.wall);
   trajectory_ = std::move(trajectory);
-  if (plant) setPlant(std::move(plant));
+  if (plant) {  // the environment first: a rigid wall puts an end effector inside it on its face
+    plant->setEnvironment(env_);
+    plant->reset(plant_->state());
+    setPlant(std::move(plant));
+  }
   plant_->setArm(sc_.arm);
   plant_->setEnvironment(env_);
   evaluate();
@@ -109,8 +110,8 @@ void Simulator::reset() {
   plant_->setArm(sc_.arm);
   JointState start;  // MODEL.md: θ = IK(Pd(0)), θ̇ = 0
   start.q = inverseKinematicsPosition(sc_.arm, trajectory_->sample(0.0).p);
-  plant_->reset(start);
   plant_->setEnvironment(env_);
+  plant_->reset(start);
   filter_ = ImpedanceState{};
   k_ = k_anchor_ = 0;
   t_anchor_ = 0.0;
@@ -173,8 +174,8 @@ void Simulator::restore(const SimState& st) {
   env_.perturbation = st.perturbation;
   trajectory_ = std::move(trajectory);
   plant_->setArm(sc_.arm);
-  plant_->reset(st.joints);
   plant_->setEnvironment(env_);
+  plant_->reset(st.joints);
   filter_ = st.filter;
   energy_ = st.energy;
   probe_ = st.probe;

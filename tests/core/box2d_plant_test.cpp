@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
 
 #include "implab/analytic_plant.h"
 #include "test_support.h"
@@ -201,6 +203,50 @@ TEST(Box2DPlant, RigidWallHoldsTheFaceAndTheTargetSpringSetsTheForce) {
   EXPECT_NEAR(r.metrics.first_contact_s.value_or(-1.0), 5.0, 0.01);
   EXPECT_GT(double(touching) / double(samples), 0.99) << touching << " of " << samples;
   EXPECT_LT(double(after_dropout), 0.05 * double(checked + after_dropout));
+}
+
+// Switched on while the end effector presses 8.5 mm into the compliant wall (the paper on Box2D at
+// t = 20 s), the rigid wall puts the end effector on its face, and the force settles to the same
+// Kt (Xd − Xe) as a rigid wall from the start. Left to Box2D, the overlap was pushed out only to
+// its 5 mm slop, and the contact impulse alternated between 0 and twice the force from one step to
+// the next: millisecond rows showed 0 N while the filter felt 17 N.
+TEST(Box2DPlant, ARigidWallSwitchedOnInsideTheArmPutsTheArmOnItsFace) {
+  Scenario sc = builtinScenario("paper");
+  sc.sim.plant = PlantKind::kBox2D;
+  Simulator sim(sc);
+  while (sim.snapshot().t < 20.0) ASSERT_TRUE(sim.step());
+  ASSERT_GT(sim.snapshot().penetration, 0.008);  // 17 N on Ke = 2000 N/m
+  sc.wall.rigid = true;
+  sim.setScenario(sc);
+  // On the face before the first step, to the float resolution of Box2D's angles (6e-8 rad).
+  EXPECT_NEAR(sim.snapshot().x(0), 0.2, 5e-8);
+  long checked = 0, after_dropout = 0, off_estimate = 0;
+  double last_dropout = -1.0, worst_depth = 0.0, worst_jump = 0.0, last_f = -1.0;
+  while (sim.snapshot().t < 30.0) {
+    ASSERT_TRUE(sim.step());
+    const Snapshot& s = sim.snapshot();
+    worst_depth = std::max(worst_depth, std::abs(s.x(0) - 0.2));
+    if (!s.contact) {
+      last_dropout = s.t;
+      last_f = -1.0;
+      continue;
+    }
+    if (s.t < 25.0) continue;  // the filter's ring from 17.1 N to 18 N (decay time 2Mt/Dt = 2 s)
+    if (last_f >= 0.0) worst_jump = std::max(worst_jump, std::abs(s.f(0) - last_f));
+    last_f = s.f(0);
+    if (last_dropout >= 0 && s.t - last_dropout < 0.1) {
+      ++after_dropout;
+      continue;
+    }
+    ++checked;
+    const double estimate = 90.0 * (s.pd(0) - 0.2);  // 18 N: Pd rests at X = 0.4 m
+    off_estimate += std::abs(s.f(0) - estimate) > 0.02 * estimate;
+  }
+  EXPECT_LT(worst_depth, 1e-4);
+  EXPECT_GT(checked, 40000);
+  EXPECT_EQ(off_estimate, 0) << "steps off Kt (Xd - Xe) by more than 2 %, of " << checked;
+  EXPECT_LT(double(after_dropout), 0.05 * double(checked + after_dropout));
+  EXPECT_LT(worst_jump, 0.1 * 18.0) << "the force alternates from step to step";
 }
 
 TEST(Box2DPlant, RunsAreBitIdenticalAfterReset) {

@@ -32,10 +32,13 @@ class Plant {
   virtual PlantKind kind() const = 0;
   // New arm parameters, taking effect from the next step; the joint state is kept.
   virtual void setArm(const ArmParams& arm) = 0;
+  // The arm at s, in the environment set last: set the environment first (a plant whose wall is a
+  // body of its own puts an end effector found inside it on its face).
   virtual void reset(const JointState& s) = 0;
   virtual JointState state() const = 0;
   // The surroundings changed (wall moved, toggled, perturbation); a plant that models them with
-  // bodies of its own rebuilds them here. advance() is always given the current environment too.
+  // bodies of its own rebuilds them here, and a rigid wall moved into the arm puts the end effector
+  // on its face. advance() is always given the current environment too.
   virtual void setEnvironment(const Environment& /*env*/) {}
   // Advances over [t, t + h] with u held constant.
   virtual void advance(const Eigen::Vector2d& u, const Environment& env, double h) = 0;
