@@ -217,6 +217,27 @@ TEST(Metrics, StatusAndRefusedRunsHaveNoValues) {
   EXPECT_STREQ(runStatusName(RunStatus::kRefused), "refused");
 }
 
+// A diverged run has no "rest of the run" for its force to stay in the band: its settling time is
+// empty, however its last finite samples lay. The real one (Dt h / Mt = 50 > 2: the filter's Euler
+// step is unstable) ended in band with 0 N on both sides, and reported that it had settled.
+TEST(Metrics, ADivergedRunHasNotSettled) {
+  MetricsAccumulator acc(handScenario(0.1));
+  for (int i = 0; i < 5; ++i) acc.add(sample(0.1 * i, 1.0, true));  // in band throughout
+  ASSERT_TRUE(acc.finish().settling_time_s.has_value());
+  EXPECT_FALSE(acc.finish(RunStatus::kDiverged, "diverged").settling_time_s.has_value());
+
+  Scenario sc = builtinScenario("paper");
+  setParameter(sc, "impedance.mt", 0.01);
+  setParameter(sc, "impedance.dt", 5000.0);
+  sc.sim.duration = 6.0;
+  Simulator sim(sc);
+  RunOptions opts;
+  const RunResult r = runToEnd(sim, opts);
+  ASSERT_TRUE(r.diverged);
+  EXPECT_EQ(r.metrics.status, RunStatus::kDiverged);
+  EXPECT_FALSE(r.metrics.settling_time_s.has_value()) << *r.metrics.settling_time_s;
+}
+
 TEST(Metrics, ColumnsAreTheIssuesList) {
   const char* expected[] = {"first_contact_s",   "peak_force_n",      "impact_peak_n",
                             "final_force_n",     "predicted_force_n", "final_error_n",

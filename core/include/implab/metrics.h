@@ -15,7 +15,7 @@
 //   overshoot_n         max over samples t ≥ first_contact_s of (|f(t)| − f_pred(t)), floored at 0
 //   settling_time_s     from first contact, the time after which ||f| − f_pred| stays within
 //                       max(0.02·f_pred, 0.05 N) for the rest of the run; empty when the last
-//                       sample is outside that band (or there was no contact)
+//                       sample is outside that band, there was no contact, or the run diverged
 //   contact_losses      contact-to-free transitions after first contact (bounces)
 //   max_penetration_m   max δ over the run, floored at 0
 //   out_of_reach_s      samples whose reference the reach clamp moved, times h

@@ -43,7 +43,8 @@ const std::vector<MetricColumn>& metricColumns() {
       {"final_error_n", "N", "final_force_n − predicted_force_n"},
       {"overshoot_n", "N", "max of |f| − f_pred after first contact, floored at 0"},
       {"settling_time_s", "s",
-       "from first contact until ||f| − f_pred| stays within max(2 %, 0.05 N) (empty: never)"},
+       "from first contact until ||f| − f_pred| stays within max(2 %, 0.05 N) (empty: never, or "
+       "diverged)"},
       {"contact_losses", "", "contact-to-free transitions after first contact"},
       {"max_penetration_m", "m", "max penetration δ, floored at 0"},
       {"out_of_reach_s", "s", "time the reach clamp moved the reference"},
@@ -132,7 +133,8 @@ RunMetrics MetricsAccumulator::finish(RunStatus status, std::string message) con
   r.settling_time_s.reset();
   r.max_tracking_error_m.reset();
   if (st_.max_tracking != MetricsState::kNoTracking) r.max_tracking_error_m = st_.max_tracking;
-  if (r.first_contact_s && st_.settle_started && !st_.last_outside)
+  // A diverged run has no rest of the run to stay in the band: it has not settled.
+  if (status == RunStatus::kOk && r.first_contact_s && st_.settle_started && !st_.last_outside)
     r.settling_time_s = onDecimalGrid(st_.settle_start_t - *r.first_contact_s, decimals);
   return r;
 }
