@@ -296,8 +296,7 @@ void EnergyPlot::refreshCharts(int only) {
   // While paused the user may have zoomed a chart: it is drawn over the user's axes.
   if (paused_ && charts_[only]->isZoomed()) return refillZoomed(only);
   window_bar_->showZoomResolution(only, 0.0);  // not zoomed
-  const std::deque<Point>& pts =
-      (whole_run_ && !buffers_.whole.empty()) ? buffers_.whole : buffers_.recent;
+  const std::deque<Point>& pts = whole_run_ ? buffers_.wholeRun() : buffers_.recent;
   if (pts.empty()) {
     for (QLineSeries* s : series_) s->clear();
     for (QLineSeries* s : previous_series_) s->clear();

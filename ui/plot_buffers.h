@@ -2,7 +2,8 @@
 // one mechanism for the plot panel's and the energy plot's live curves, their previous branch, the
 // kept runs and the reference curve.
 //   PlotBuffers   the last N seconds at full rate, the whole run at a coarser rate (halved again
-//                 whenever full), and the previous branch of the timeline.
+//                 whenever full; with a Peak, each period's extremes of it), and the previous
+//                 branch of the timeline.
 //   shownSpan     the span a chart shows: the whole run, or a window that follows the data or the
 //                 cursor.
 //   forEachBucket buckets of equal time counted from t0, so that a chart shows about two points per
@@ -16,8 +17,10 @@
 #include <cmath>
 #include <cstddef>
 #include <deque>
+#include <initializer_list>
 #include <iterator>
 #include <optional>
+#include <type_traits>
 #include <utility>
 
 namespace implab::ui {
@@ -26,26 +29,55 @@ namespace implab::ui {
 // chart, which is all a screen can show; Qt Charts' cost grows with the points it strokes.
 constexpr int kPlotBuckets = 300;
 
-template <class Point>
+// Peak: a functor giving the value whose extremes the whole run keeps (the plot panel's |f|), or
+// void to keep one point per period. With a Peak, each period of the whole run keeps two exact
+// samples in time order, its lowest and its highest Peak (the one sample twice while the period has
+// one), and a thinning merges two periods into the lowest and highest of their four: an impact
+// between two periods' first samples still shows in the whole run.
+template <class Point, class Peak = void>
 struct PlotBuffers {
   std::deque<Point> recent, whole, previous;
-  double whole_period = 0.01;  // [s] between whole-run points
+  double whole_period = 0.01;  // [s] between whole-run periods
 
-  // One sample, in time order: always into the recent buffer, into the whole run's when a period
-  // has passed since its last point.
+  // One sample, in time order: always into the recent buffer; into the whole run's when a period
+  // has passed since its last period began (with a Peak: else as the period's new extreme).
   void push(const Point& p) {
     recent.push_back(p);
-    if (whole.empty() || p.t >= whole.back().t + whole_period - 1e-9) whole.push_back(p);
+    const bool new_period = whole.empty() || p.t >= period_start_ + whole_period - 1e-9;
+    if (new_period) period_start_ = p.t;
+    if constexpr (std::is_void_v<Peak>) {
+      if (new_period) whole.push_back(p);
+    } else if (new_period) {
+      whole.push_back(p);
+      whole.push_back(p);
+    } else {
+      const Point a = whole[whole.size() - 2], b = whole.back();
+      whole.pop_back();
+      whole.pop_back();
+      appendExtremes({a, b, p});
+    }
   }
   // After a batch: the recent buffer keeps its last `recent_seconds`; a full whole-run buffer keeps
-  // every other point and samples half as often from then on.
+  // every other period and samples half as often from then on.
   void bound(double recent_seconds, size_t max_whole) {
     while (!recent.empty() && recent.back().t - recent.front().t > recent_seconds)
       recent.pop_front();
     if (whole.size() > max_whole) {
-      std::deque<Point> thin;
-      for (size_t i = 0; i < whole.size(); i += 2) thin.push_back(whole[i]);
-      whole.swap(thin);
+      std::deque<Point> all;
+      all.swap(whole);
+      if constexpr (std::is_void_v<Peak>) {
+        for (size_t i = 0; i < all.size(); i += 2) whole.push_back(all[i]);
+        period_start_ = whole.back().t;
+      } else {
+        for (size_t i = 0; i < all.size(); i += 4) {
+          const size_t n = std::min<size_t>(4, all.size() - i);
+          if (n < 4) {  // the last period alone
+            for (size_t j = 0; j < n; ++j) whole.push_back(all[i + j]);
+            continue;
+          }
+          appendExtremes({all[i], all[i + 1], all[i + 2], all[i + 3]});
+        }
+      }
       whole_period *= 2;
     }
   }
@@ -69,6 +101,11 @@ struct PlotBuffers {
     whole.clear();
     whole_period = 0.01;
   }
+  // The finest buffer that holds the whole run: the full-rate one while it reaches back to the
+  // run's first row (the first 120 s), else the whole run's.
+  const std::deque<Point>& wholeRun() const {
+    return whole.empty() ? recent : sourceFor(whole.front().t);
+  }
   // A branch of the timeline at t: the recent points after t become the previous branch (replacing
   // the one before) and the whole run's after t are dropped. Returns false, and keeps the previous
   // branch as it was, when nothing came after t.
@@ -79,10 +116,29 @@ struct PlotBuffers {
       recent.pop_back();
     }
     while (!whole.empty() && whole.back().t > t) whole.pop_back();
+    if constexpr (!std::is_void_v<Peak>) {
+      if (whole.size() % 2 == 1) whole.push_back(whole.back());  // a period is two samples
+    }
+    if (!whole.empty()) period_start_ = whole.back().t;
     if (abandoned.empty()) return false;
     previous.swap(abandoned);
     return true;
   }
+
+ private:
+  // The lowest and the highest Peak of pts (the first of equals), appended in time order.
+  void appendExtremes(std::initializer_list<Point> pts) {
+    const Point* lo = pts.begin();
+    const Point* hi = pts.begin();
+    for (const Point& q : pts) {
+      if (Peak{}(q) < Peak{}(*lo)) lo = &q;
+      if (Peak{}(q) > Peak{}(*hi)) hi = &q;
+    }
+    if (hi->t < lo->t) std::swap(lo, hi);
+    whole.push_back(*lo);
+    whole.push_back(*hi);
+  }
+  double period_start_ = 0.0;  // [s] when the whole run's last period began
 };
 
 // The time span a chart shows of pts (not empty): the whole of it, or the last window_s seconds;

@@ -245,8 +245,7 @@ void PlotPanel::refreshCharts(int only) {
     if (!pts.empty()) fill(pts, fixed_t0_, fixed_t1_, only);
     return;
   }
-  const std::deque<Point>& pts =
-      (whole_run_ && !buffers_.whole.empty()) ? buffers_.whole : buffers_.recent;
+  const std::deque<Point>& pts = whole_run_ ? buffers_.wholeRun() : buffers_.recent;
   if (pts.empty()) return;
   const auto [t0, t1] = shownSpan(pts, whole_run_, window_s_,
                                   cursor_ ? std::optional<double>(cursor_->t) : std::nullopt);

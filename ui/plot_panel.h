@@ -6,7 +6,8 @@
 // Points arrive in batches (append) and the charts are redrawn once per frame (refresh) with one
 // replace() per series over a min/max-decimated window, so peaks survive and no signal is sent
 // per physics step. Buffers are bounded: the last kRecentSeconds at full rate, the whole run at a
-// coarser rate (halved again whenever full).
+// coarser rate (halved again whenever full) that keeps each period's lowest and highest |f|. The
+// whole-run view draws from the full-rate buffer while it holds the whole run.
 //
 // The timeline: a cursor (a vertical line in every chart, the values at it above them) shows the
 // scrubbed position; after a branch the abandoned future is kept as the previous branch (X, Y,
@@ -160,7 +161,10 @@ class PlotPanel : public QWidget {
 
   Options opts_;
   Scenario sc_;
-  PlotBuffers<Point> buffers_;
+  struct ForcePeak {  // the whole run keeps each period's lowest and highest |f|
+    float operator()(const Point& p) const { return p.fmag; }
+  };
+  PlotBuffers<Point, ForcePeak> buffers_;
   std::optional<Snapshot> cursor_;
   QList<QLineSeries*> cursor_lines_;                                             // one per chart
   QLineSeries *px_ = nullptr, *py_ = nullptr, *pfx_ = nullptr, *pfy_ = nullptr;  // previous

@@ -112,6 +112,42 @@ TEST(PlotBuffers, RecentKeepsItsSecondsAndTheWholeRunThinsByHalves) {
   EXPECT_EQ(b.whole_period, 0.01);
 }
 
+// With a Peak, the whole run keeps each period's lowest and highest value, through thinnings too:
+// one-sample spikes up and down between periods' first samples are still in it, and a value that
+// rises at every sample does not stretch a period (each keeps two samples, 10 ms apart).
+struct PtPeak {
+  float operator()(const Pt& p) const { return p.v; }
+};
+
+TEST(PlotBuffers, AWholeRunWithAPeakKeepsEachPeriodsExtremes) {
+  PlotBuffers<Pt, PtPeak> b;
+  // 4 s at 1 kHz of v = 1, a spike to 50 at 1.2345 s and one down to −7 at 2.5675 s.
+  auto value = [](int i) { return i == 1234 ? 50.0f : i == 2567 ? -7.0f : 1.0f; };
+  for (int i = 0; i <= 4000; ++i) b.push({i / 1000.0, value(i)});
+  ASSERT_EQ(b.whole.size(), 2u * 401u);  // 401 periods of 10 ms, two samples each
+  auto has = [&](double t, float v) {
+    for (const Pt& p : b.whole)
+      if (std::abs(p.t - t) < 1e-12 && p.v == v) return true;
+    return false;
+  };
+  EXPECT_TRUE(has(1.234, 50.0f));
+  EXPECT_TRUE(has(2.567, -7.0f));
+  for (size_t i = 1; i < b.whole.size(); ++i) EXPECT_LE(b.whole[i - 1].t, b.whole[i].t) << i;
+  b.bound(1.0, 500);  // thinned once: periods of 20 ms, two samples each
+  EXPECT_DOUBLE_EQ(b.whole_period, 0.02);
+  EXPECT_EQ(b.whole.size(), 2u * 201u);
+  EXPECT_TRUE(has(1.234, 50.0f));
+  EXPECT_TRUE(has(2.567, -7.0f));
+
+  PlotBuffers<Pt, PtPeak> rising;
+  for (int i = 0; i <= 1000; ++i) rising.push({i / 1000.0, float(i)});
+  ASSERT_EQ(rising.whole.size(), 2u * 101u);
+  for (size_t i = 0; i + 1 < rising.whole.size(); i += 2) {
+    EXPECT_NEAR(rising.whole[i].t, 0.005 * double(i), 1e-12);  // the period's first sample
+    EXPECT_EQ(rising.whole[i].v, float(5 * i));                // its lowest
+  }
+}
+
 TEST(PlotBuffers, ABranchMovesTheFutureToThePreviousBranchAndKeepsItWhenNothingFollows) {
   PlotBuffers<Pt> b;
   for (int i = 0; i <= 100; ++i) b.push({i / 100.0, float(i)});

@@ -78,6 +78,42 @@ TEST(PlotPanel, ThePredictedForceKeepsThePastsGains) {
   EXPECT_GT(new_points, 10);
 }
 
+// "Whole run" draws every force peak: a 0.1 ms impact of 413 N between two rows of the 10 ms
+// whole-run buffer, in a 30 s run (the full-rate buffer holds it all) and in a 200 s one (past the
+// full-rate buffer's 120 s: the whole run's periods keep their highest |f|). The whole-run view
+// drew one row every 10 ms and showed 310 N for a run that reached 413 N.
+TEST(PlotPanel, TheWholeRunShowsEveryForcePeak) {
+  for (const double length : {30.0, 200.0}) {
+    PlotPanel plots;
+    plots.setScenario(builtinScenario("paper"));
+    const double spike_t = 14.8534;
+    std::vector<RunnerSample> rows;
+    const int n = int(std::lround(length * 1e4));
+    for (int k = 0; k <= n; k += 10) {  // 1 kHz rows, and the impact's own step
+      for (const int kk : {k, int(std::lround(spike_t * 1e4))}) {
+        if (kk != k && !(kk > k && kk < k + 10)) continue;
+        RunnerSample r = heldInside(kk * 1e-4);
+        r.main.f = Eigen::Vector2d(kk == int(std::lround(spike_t * 1e4)) ? 413.0 : 17.0, 0.0);
+        rows.push_back(r);
+      }
+      if (rows.size() >= 5000) {
+        plots.append(rows);
+        rows.clear();
+      }
+    }
+    plots.append(rows);
+    plots.setWholeRun(true);
+    plots.refresh();
+    QLineSeries* fx = seriesNamed(plots, "fx");
+    ASSERT_NE(fx, nullptr);
+    double peak = 0.0, peak_t = -1.0;
+    for (const QPointF& p : fx->points())
+      if (p.y() > peak) peak = p.y(), peak_t = p.x();
+    EXPECT_DOUBLE_EQ(peak, 413.0) << length << " s run";
+    EXPECT_NEAR(peak_t, spike_t, 1e-9) << length << " s run";
+  }
+}
+
 // The ghost's curve follows its check box: turned off while paused, what the ghost drew before
 // leaves the force chart (and so the exports, which draw these charts); turned on, it is back.
 TEST(PlotPanel, TheGhostsCurveGoesWithTheGhost) {
