@@ -468,7 +468,7 @@ void MainWindow::tick() {
   const RunnerFrame f = runner_->pull();  // samples, latest and status of one instant
   if (f.branch_k >= 0) {                  // the future after branch_k is now the previous branch
     record_.truncateAfter(f.branch_k);
-    history_->dropAfter(f.branch_k);
+    history_->dropAfter(f.branch_k, runner_->scenario());
     plots_->branchAt(record_.empty() ? 0.0 : record_.rows().back().t);
     xy_->truncateAfter(record_.empty() ? 0.0 : record_.rows().back().t);
     energy_->branchAt(record_.empty() ? 0.0 : record_.rows().back().t);

@@ -117,7 +117,8 @@ ScenarioCommand::ScenarioCommand(Scenario before, Scenario after, QString label,
       label_(std::move(label)),
       gesture_(gesture),
       apply_(std::move(apply)),
-      k_(k) {
+      k_(k),
+      last_k_(k) {
   setText(describeChange(before_, after_, label_));
 }
 
@@ -135,6 +136,7 @@ bool ScenarioCommand::mergeWith(const QUndoCommand* other) {
   const auto* o = dynamic_cast<const ScenarioCommand*>(other);
   if (!o || o->gesture_ != gesture_ || gesture_ < 0 || o->label_ != label_) return false;
   after_ = o->after_;
+  last_k_ = o->k_;
   const QString text = describeChange(before_, after_, label_);
   setText(text);
   setObsolete(text.isEmpty());  // the drag ended where it began

@@ -48,6 +48,7 @@ class ScenarioCommand : public QUndoCommand {
   long gesture() const { return gesture_; }
   const QString& label() const { return label_; }
   long k() const { return k_; }
+  long lastK() const { return last_k_; }  // a merged gesture's last change's step
 
  private:
   Scenario before_, after_;
@@ -55,6 +56,7 @@ class ScenarioCommand : public QUndoCommand {
   long gesture_;
   Apply apply_;
   long k_;            // a merged gesture keeps its first change's
+  long last_k_;       // and its last change's
   bool live_ = true;  // after_ is what runs (pushed, or redone)
 };
 

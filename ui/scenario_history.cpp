@@ -33,21 +33,32 @@ void ScenarioHistory::record(const Scenario& before, const Scenario& after, cons
 
 void ScenarioHistory::clear() { stack_->clear(); }
 
-void ScenarioHistory::dropAfter(long k) {
+void ScenarioHistory::dropAfter(long k, const Scenario& at_k) {
   std::vector<const ScenarioCommand*> kept;
-  bool dropped = stack_->index() < stack_->count();  // a redo history goes too
+  bool changed = stack_->index() < stack_->count();  // a redo history goes too
   for (int i = 0; i < stack_->index(); ++i) {
     const auto* c = static_cast<const ScenarioCommand*>(stack_->command(i));
-    if (c->k() <= k)
+    if (c->k() <= k) {
       kept.push_back(c);
-    else
-      dropped = true;
+      changed = changed || c->lastK() > k;
+    } else {
+      changed = true;
+    }
   }
-  if (!dropped) return;
+  if (!changed) return;
   std::vector<ScenarioCommand*> rebuilt;
-  for (const ScenarioCommand* c : kept)
-    rebuilt.push_back(
-        new ScenarioCommand(c->before(), c->after(), c->label(), c->gesture(), apply_, c->k()));
+  for (size_t i = 0; i < kept.size(); ++i) {
+    const ScenarioCommand* c = kept[i];
+    // A gesture cut at k ends where the branch began.
+    const Scenario& after =
+        c->lastK() <= k ? c->after() : (i + 1 < kept.size() ? kept[i + 1]->before() : at_k);
+    auto* cmd = new ScenarioCommand(c->before(), after, c->label(), c->gesture(), apply_, c->k());
+    if (cmd->text().isEmpty()) {  // cut at its first change: nothing of it is left
+      delete cmd;
+      continue;
+    }
+    rebuilt.push_back(cmd);
+  }
   stack_->clear();
   for (ScenarioCommand* c : rebuilt) stack_->push(c);  // already live: the push applies nothing
 }

@@ -34,8 +34,10 @@ class ScenarioHistory : public QObject {
   void record(const Scenario& before, const Scenario& after, const QString& label = {}, long k = 0);
   void clear();
   // A branch at step k: the changes made after k belong to the discarded future, so undo and
-  // redo no longer reach them (nor the redo history, as after any new change).
-  void dropAfter(long k);
+  // redo no longer reach them (nor the redo history, as after any new change). A gesture that
+  // went on past k (a wall drag scrubbed into) keeps its part up to k: its end becomes the
+  // scenario at k, the next kept change's starting point, or `at_k` when none follows.
+  void dropAfter(long k, const Scenario& at_k);
 
   // Sliders and spin boxes inside `panel` open gestures (their fields leave Ctrl+Z to the window:
   // FieldShortcuts).

@@ -10,6 +10,7 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QMenuBar>
+#include <QMouseEvent>
 #include <QSlider>
 #include <QTest>
 #include <QTimer>
@@ -198,6 +199,53 @@ TEST(Undo, AfterABranchUndoAndRedoStayInTheBranch) {
   settle(*w);
   EXPECT_EQ(w->runner().appliedScenario().impedance.kt(0), 200.0);  // never 45
   EXPECT_FALSE(stack.canRedo());
+}
+
+// A branch in the middle of a wall drag keeps the drag up to the branch point: its command then
+// ends at the wall the branch began from, and undo and redo never reach the abandoned future's
+// end. Before, the history listed "Move wall to x = 0.1476 m" (the drag's end, after the branch
+// point), and its redo moved the wall there: a value this branch never had.
+TEST(Undo, ABranchInsideADragKeepsTheDragUpToTheBranch) {
+  std::vector<Scenario> applied;
+  ScenarioHistory history([&](const Scenario& sc) { return applied.push_back(sc), true; }, nullptr);
+  QWidget view;
+  history.watchDrags(&view);
+  auto mouse = [&](QEvent::Type type) {
+    QMouseEvent e(type, QPointF(5, 5), QPointF(5, 5), Qt::LeftButton,
+                  type == QEvent::MouseButtonPress ? Qt::LeftButton : Qt::NoButton, Qt::NoModifier);
+    QCoreApplication::sendEvent(&view, &e);
+  };
+  auto withWall = [](double x) {
+    Scenario sc = builtinScenario("paper");
+    sc.wall.x = x;
+    return sc;
+  };
+  // The drag: the wall 0.2 → 0.19 → 0.18 → 0.17 m at steps 1000, 2000 and 3000, one command.
+  mouse(QEvent::MouseButtonPress);
+  history.record(withWall(0.2), withWall(0.19), "Move wall", 1000);
+  history.record(withWall(0.19), withWall(0.18), "Move wall", 2000);
+  history.record(withWall(0.18), withWall(0.17), "Move wall", 3000);
+  mouse(QEvent::MouseButtonRelease);
+  ASSERT_EQ(history.stack()->count(), 1);
+  // Scrubbed back to step 2500 (the wall at 0.18 m), Kt 90 → 30: a branch at 2500.
+  Scenario kt30 = withWall(0.18);
+  kt30.impedance.kt.setConstant(30.0);
+  history.record(withWall(0.18), kt30, {}, 2500);
+  history.dropAfter(2500, kt30);
+  QUndoStack& stack = *history.stack();
+  ASSERT_EQ(stack.count(), 2);
+  EXPECT_EQ(stack.text(0).toStdString(),
+            describeChange(withWall(0.2), withWall(0.18), "Move wall").toStdString());
+  stack.undo();
+  stack.undo();
+  ASSERT_EQ(applied.size(), 2u);
+  expectSameScenario(applied[1], withWall(0.2));
+  stack.redo();
+  ASSERT_EQ(applied.size(), 3u);
+  expectSameScenario(applied[2], withWall(0.18));  // never 0.17
+  // A branch at the drag's first step leaves nothing of it.
+  history.dropAfter(999, withWall(0.2));
+  EXPECT_EQ(stack.count(), 0);
 }
 
 // A refusal's message shows under the parameters, then goes by itself after kErrorSeconds (it
