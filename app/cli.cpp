@@ -543,6 +543,14 @@ CLI::Validator wholeNumberIn(long lo, long hi, const std::string& range_text) {
       "");
 }
 
+CLI::Validator pathGiven(const std::string& expected) {
+  return CLI::Validator(
+      [expected](std::string& text) -> std::string {
+        return text.empty() ? "the path is empty (" + expected + ")" : std::string();
+      },
+      "");
+}
+
 bool outputPlacesWritable(std::initializer_list<std::string> paths) {
   try {
     for (const std::string& p : paths)
@@ -593,13 +601,17 @@ int main(int argc, char** argv) {
                   "first multiple of --step above it; a replayed record's own interval)");
   run->add_option("--csv", ra.csv,
                   "Write rows to FILE (its JSON record to FILE.json beside it when FILE is a "
-                  "regular file), or - for stdout");
+                  "regular file), or - for stdout")
+      ->check(pathGiven("a file, or - for stdout"));
   run->add_option("--json", ra.json,
                   "Write the run's JSON record (scenario and summary) to FILE instead, or - for "
-                  "stdout");
-  run->add_option("--plot", ra.plot, "Draw X, Y and force of the run to FILE.png or FILE.svg");
+                  "stdout")
+      ->check(pathGiven("a file, or - for stdout"));
+  run->add_option("--plot", ra.plot, "Draw X, Y and force of the run to FILE.png or FILE.svg")
+      ->check(pathGiven("FILE.png or FILE.svg"));
   run->add_option("--compare", ra.compare,
-                  "Compare the run with a reference CSV (columns t or time, and x, y, fx, fy)");
+                  "Compare the run with a reference CSV (columns t or time, and x, y, fx, fy)")
+      ->check(pathGiven("a reference CSV file"));
   run->add_option("--tolerance-m", ra.tol_m,
                   "With --compare: exit 5 when a position's max error exceeds this [m]");
   run->add_option("--tolerance-n", ra.tol_n,
@@ -607,6 +619,7 @@ int main(int argc, char** argv) {
   CLI::Option* video = run->add_option(
       "--video", ra.video,
       "Render the run to FILE.mp4 (H.264), FILE.webm (VP9) or FILE.gif, with ffmpeg");
+  video->check(pathGiven("FILE.mp4, FILE.webm or FILE.gif"));
   run->add_option("--fps", ra.fps, "Video frame rate [frames/s]; must divide the step rate")
       ->check(wholeNumberIn(
           kMinVideoFps, kMaxVideoFps,
@@ -666,15 +679,19 @@ int main(int argc, char** argv) {
           std::to_string(kMinMeasurePoints) + " to " + std::to_string(kMaxMeasurePoints)))
       ->capture_default_str();
   measure->add_option("--out", ma.out, "Bode data FILE.csv (the fit and probe to FILE.json)")
+      ->check(pathGiven("FILE.csv"))
       ->required();
-  measure->add_option("--plot", ma.plot, "Draw the Bode plot to FILE.png or FILE.svg");
+  measure->add_option("--plot", ma.plot, "Draw the Bode plot to FILE.png or FILE.svg")
+      ->check(pathGiven("FILE.png or FILE.svg"));
   measure->add_flag("--quiet,-q", ma.quiet, "Do not print the fit");
 
   std::string figure_name, figure_out;
   CLI::App* figure = app.add_subcommand("figure", "Draw a figure of the paper (PNG or SVG)");
   figure->add_option("name", figure_name, "Which figure: paper (with and without the filter)")
       ->required();
-  figure->add_option("--out", figure_out, "Output FILE.png or FILE.svg")->required();
+  figure->add_option("--out", figure_out, "Output FILE.png or FILE.svg")
+      ->check(pathGiven("FILE.png or FILE.svg"))
+      ->required();
 
   SweepArgs sa;
   CLI::App* sweep = addSweepCommand(app, &sa);

@@ -43,6 +43,11 @@ bool outputsApart(const std::vector<NamedFile>& inputs, const std::vector<NamedF
 // "--random: 1.5 is not a whole number: allowed 1 to 2^40" (range_text), where CLI11 alone said
 // only "Could not convert". A number in range passes on to the option's own conversion.
 CLI::Validator wholeNumberIn(long lo, long hi, const std::string& range_text);
+// The check of an option that takes a path (--csv, --json, --plot, --compare, --video, --out): an
+// empty one ("--csv ''", as an unset shell variable gives) is refused with exit 2 as
+// "--csv: the path is empty (a file, or - for stdout)", `expected` in the brackets, where it was
+// taken for the option left out (nothing written) or, by measure, for a file to write (exit 4).
+CLI::Validator pathGiven(const std::string& expected);
 // The file a --scenario argument names, or "" for a built-in name.
 std::string scenarioFileOf(const std::string& name_or_path);
 

@@ -146,8 +146,10 @@ CLI::App* addSweepCommand(CLI::App& app, SweepArgs* a) {
                             "1 to " + std::to_string(std::numeric_limits<int>::max())));
   c->add_option("--shard", a->shard, "K/N: run only the rows with run % N == K - 1");
   c->add_flag("--quiet,-q", a->quiet, "No progress and no summary (errors are still printed)");
-  c->add_option("--out", a->out, "Output FILE.csv (its record beside it as FILE.json) or -");
-  c->add_option("--plot", a->plot, "Draw the map to FILE.png or FILE.svg (needs --map)");
+  c->add_option("--out", a->out, "Output FILE.csv (its record beside it as FILE.json) or -")
+      ->check(pathGiven("FILE.csv, or - for stdout"));
+  c->add_option("--plot", a->plot, "Draw the map to FILE.png or FILE.svg (needs --map)")
+      ->check(pathGiven("FILE.png or FILE.svg"));
   c->add_option("--map", a->map, "The metric --plot draws, e.g. impact_peak_n");
   return c;
 }
@@ -157,7 +159,9 @@ CLI::App* addMergeCommand(CLI::App& app, MergeArgs* a) {
       app.add_subcommand("merge", "Put the CSVs of a sharded sweep back together, in run order");
   c->add_option("shards", a->shards, "The shards' CSV files (each with its .json beside it)")
       ->required();
-  c->add_option("--out", a->out, "Output FILE.csv or -")->required();
+  c->add_option("--out", a->out, "Output FILE.csv or -")
+      ->check(pathGiven("FILE.csv, or - for stdout"))
+      ->required();
   return c;
 }
 

@@ -31,9 +31,11 @@ struct Result {
 
 class Cli : public implab::test::TempDirTest {
  protected:
-  Result run(const std::string& args) {
+  // In the test's working folder, or in `cwd` when given (where a relative path would go).
+  Result run(const std::string& args, const fs::path& cwd = {}) {
     const std::string out = (dir_ / "stdout").string(), err = (dir_ / "stderr").string();
-    const std::string cmd = std::string(IMPLAB_CLI) + " " + args + " > " + out + " 2> " + err;
+    const std::string cd = cwd.empty() ? "" : "cd '" + cwd.string() + "' && ";
+    const std::string cmd = cd + std::string(IMPLAB_CLI) + " " + args + " > " + out + " 2> " + err;
     const int status = std::system(cmd.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read(out), read(err)};
   }
@@ -574,6 +576,49 @@ TEST_F(Cli, AnOutputThatIsAnInputIsRefusedAndTheInputIsKept) {
   EXPECT_EQ(run("run -q --duration 0.1 --csv /dev/null --json /dev/null").code, 0);
   EXPECT_EQ(run(shards + "/dev/null").code, 0);
   EXPECT_FALSE(fs::exists("/dev/null.json"));
+}
+
+// An empty path (an unset shell variable: --csv "$OUT") is no path: refused with exit 2 before
+// anything runs, naming the option, where it was taken for the option left out (exit 0 and no
+// file, or the other outputs alone) or by measure for a file to write (exit 4). Run in the test's
+// folder, so that a file made from the empty name would show there too.
+TEST_F(Cli, AnEmptyPathIsRefusedNamingItsOption) {
+  // merge's shards are real, in a folder of their own, so that only --out can be the refusal.
+  fs::create_directory(dir_ / "shards");
+  const std::string grid = "sweep -q --duration 0.01 --grid impedance.kt=[10,20] --shard ";
+  ASSERT_EQ(run(grid + "1/2 --out " + path("shards/s1.csv")).code, 0);
+  ASSERT_EQ(run(grid + "2/2 --out " + path("shards/s2.csv")).code, 0);
+  const std::string shards = path("shards/s1.csv") + " " + path("shards/s2.csv");
+  const std::string a = " --csv " + path("a.csv");
+  const std::pair<std::string, std::string> cases[] = {
+      {"run --duration 0.01 -q --csv ''", "--csv: the path is empty (a file, or - for stdout)"},
+      {"run --duration 0.01 -q --csv '' --json '' --plot ''", "--csv: the path is empty"},
+      {"run --duration 0.01 -q --json ''" + a, "--json: the path is empty"},
+      {"run --duration 0.01 -q --csv '' --json " + path("r.json"), "--csv: the path is empty"},
+      {"run --duration 0.01 -q --plot ''" + a, "--plot: the path is empty (FILE.png or FILE.svg)"},
+      {"run --duration 0.01 -q --compare ''" + a, "--compare: the path is empty"},
+      {"run --duration 0.01 -q --video ''" + a, "--video: the path is empty"},
+      {"figure paper --out ''", "--out: the path is empty (FILE.png or FILE.svg)"},
+      {"sweep -q --duration 0.01 --grid wall.ke=1:2:2 --out ''", "--out: the path is empty"},
+      {"sweep -q --duration 0.01 --grid wall.ke=1:2:2 --out " + path("a.csv") +
+           " --plot '' --map peak_force_n",
+       "--plot: the path is empty"},
+      {"merge " + shards + " --out ''", "--out: the path is empty (FILE.csv, or - for stdout)"},
+      {"measure -q --sweep 1 --tail 0.1 --out ''", "--out: the path is empty (FILE.csv)"},
+      {"measure -q --sweep 1 --tail 0.1 --out " + path("a.csv") + " --plot ''",
+       "--plot: the path is empty"},
+  };
+  for (const auto& [args, why] : cases) {
+    const Result r = run(args, dir_);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(why), std::string::npos) << args << "\n" << r.err;
+    EXPECT_EQ(names(dir_), (std::vector<std::string>{"shards", "stderr", "stdout"})) << args;
+    for (const auto& e : fs::directory_iterator(dir_)) {
+      if (e.path().filename() != "shards") fs::remove(e.path());  // a case's file, if any
+    }
+  }
+  EXPECT_EQ(names(dir_ / "shards"),
+            (std::vector<std::string>{"s1.csv", "s1.json", "s2.csv", "s2.json"}));
 }
 
 TEST_F(Cli, SweepAndMeasureRefuseAnUnwritablePlotBeforeWritingAnything) {
