@@ -505,6 +505,26 @@ void removeTemporariesOnSignals() {
   }
 }
 
+// An empty value of a numeric option ("--duration ''") is refused as "abc" is: CLI11 converts ""
+// to a default value, so that an empty --duration or --tolerance-m was no option and an empty
+// --sample was 0. Every option whose type is a number, of every subcommand, once the app is
+// built; as a transform, so that it runs before the option's own checks (--fps, --tail).
+void refuseEmptyNumbers(CLI::App& app) {
+  for (CLI::Option* opt : app.get_options()) {
+    const std::string type = opt->get_type_name();
+    const std::string base = type.substr(0, type.find(':'));  // "INT:..." with a validator's text
+    if (base != "FLOAT" && base != "INT" && base != "UINT") continue;
+    CLI::Validator empty(
+        [](std::string& text) -> std::string {
+          return text.empty() ? "an empty value is not a number" : std::string();
+        },
+        "");
+    opt->transform(empty.non_modifying());
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    refuseEmptyNumbers(*sub);
+}
+
 }  // namespace
 
 std::string scenarioFileOf(const std::string& name_or_path) {
@@ -700,6 +720,7 @@ int main(int argc, char** argv) {
 
   CLI::App* list = app.add_subcommand(
       "list", "List the built-in scenarios and every key with its default, unit and range");
+  refuseEmptyNumbers(app);
 
   // CLI11 takes an unknown word in the subcommand's place for a missing subcommand; name it.
   if (argc > 1 && argv[1][0] != '-') {

@@ -909,6 +909,50 @@ TEST_F(Cli, WholeNumberOptionsNameTheirRange) {
   }
 }
 
+// An empty number is refused as a non-number is, naming the option, where CLI11 took it for the
+// option left out (--duration '' ran the default 15 s) or for 0 (--sample '' = 0 s). Every
+// option the commands' help shows as a number, and at least the ones named here.
+TEST_F(Cli, AnEmptyNumberIsRefusedNamingItsOption) {
+  const std::pair<std::string, std::string> commands[] = {
+      {"run",
+       "run -q --set sim.duration=0.01 --video " + path("v.mp4") + " --csv " + path("a.csv")},
+      {"sweep", "sweep -q --set sim.duration=0.01 --grid wall.ke=1:2:2 --out " + path("a.csv")},
+      {"measure", "measure -q --out " + path("a.csv")},
+  };
+  std::vector<std::string> tried;
+  for (const auto& [command, base] : commands) {
+    std::istringstream help(run(command + " --help").out);
+    for (std::string line; std::getline(help, line);) {
+      std::istringstream words(line);
+      std::string option, type;
+      words >> option >> type;
+      if (option.rfind("--", 0) != 0) continue;
+      if (type.rfind("FLOAT", 0) != 0 && type.rfind("INT", 0) != 0 && type.rfind("UINT", 0) != 0)
+        continue;
+      tried.push_back(command + " " + option);
+      const Result r = run(base + " " + option + " ''");
+      EXPECT_EQ(r.code, 2) << command << " " << option << "\n" << r.err;
+      EXPECT_NE(r.err.find(option + ": an empty value is not a number"), std::string::npos)
+          << command << " " << option << "\n"
+          << r.err;
+      EXPECT_TRUE(nothingWritten()) << command << " " << option;
+      fs::remove(path("a.csv"));
+      fs::remove(path("a.json"));
+    }
+  }
+  for (const char* named :
+       {"run --duration", "run --step", "run --sample", "run --tolerance-m", "run --tolerance-n",
+        "run --fps", "sweep --duration", "sweep --step", "sweep --random", "sweep --jobs",
+        "measure --amplitude", "measure --sweep", "measure --f0", "measure --f1", "measure --tail",
+        "measure --points"})
+    EXPECT_NE(std::find(tried.begin(), tried.end(), named), tried.end()) << named;
+  // --seed is a whole number read as text (up to 2^64 - 1): empty, it says so itself.
+  const Result seed = run(commands[1].second + " --random 2 --seed ''");
+  EXPECT_EQ(seed.code, 2);
+  EXPECT_NE(seed.err.find("--seed = '' must be a whole number"), std::string::npos) << seed.err;
+  EXPECT_TRUE(nothingWritten());
+}
+
 TEST_F(Cli, MeasureBadOptionIsBadInputAndWritesNothing) {
   const Result r = run("measure --amplitude -2 --out " + path("bode.csv"));
   EXPECT_EQ(r.code, 2);
