@@ -1,6 +1,8 @@
 #include "app_settings.h"
 
 #include <QDir>
+#include <QFileDialog>
+#include <QFileInfo>
 #include <QSettings>
 
 #include "implab/scenario_io.h"
@@ -55,6 +57,16 @@ void AppSettings::setHiddenRunColumns(const QStringList& keys) {
     store().remove("runs/hidden_columns");
   else
     store().setValue("runs/hidden_columns", keys);
+}
+
+QString chooseSavePath(QWidget* parent, const QString& title, const QString& file_name,
+                       const QString& filter, bool confirm_overwrite) {
+  AppSettings settings;
+  const QString path = QFileDialog::getSaveFileName(
+      parent, title, settings.lastFolder() + "/" + file_name, filter, nullptr,
+      confirm_overwrite ? QFileDialog::Options() : QFileDialog::DontConfirmOverwrite);
+  if (!path.isEmpty()) settings.setLastFolder(QFileInfo(path).path());
+  return path;
 }
 
 }  // namespace implab::ui

@@ -9,6 +9,8 @@
 
 #include "implab/scenario.h"
 
+class QWidget;
+
 namespace implab::ui {
 
 class AppSettings {
@@ -29,5 +31,11 @@ class AppSettings {
   void setLastFolder(const QString& folder);
   void setHiddenRunColumns(const QStringList& keys);
 };
+
+// A Save dialog for `file_name` that opens in the folder last used for files and remembers the
+// folder chosen: every save of the program goes through it. Empty when cancelled.
+// confirm_overwrite = false: the caller asks itself (once, about every file it writes).
+QString chooseSavePath(QWidget* parent, const QString& title, const QString& file_name,
+                       const QString& filter, bool confirm_overwrite = true);
 
 }  // namespace implab::ui

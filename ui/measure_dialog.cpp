@@ -345,13 +345,10 @@ bool MeasureDialog::exportInteractive(const QString& csv_path) {
 }
 
 void MeasureDialog::exportDialog() {
-  AppSettings settings;
   // The dialog would ask about the CSV alone; exportInteractive asks once about every file.
-  const QString path = QFileDialog::getSaveFileName(
-      this, tr("Export the measurement"), settings.lastFolder() + "/bode.csv",
-      tr("Bode data (*.csv)"), nullptr, QFileDialog::DontConfirmOverwrite);
+  const QString path = chooseSavePath(this, tr("Export the measurement"), "bode.csv",
+                                      tr("Bode data (*.csv)"), /*confirm_overwrite=*/false);
   if (path.isEmpty()) return;
-  settings.setLastFolder(QFileInfo(path).path());
   exportInteractive(path);
 }
 

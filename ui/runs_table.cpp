@@ -5,6 +5,7 @@
 #include <QCheckBox>
 #include <QEvent>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
@@ -428,9 +429,8 @@ void RunsTable::removeSelected() {
 }
 
 void RunsTable::exportCsv() {
-  AppSettings settings;
-  const QString path = QFileDialog::getSaveFileName(
-      this, tr("Export kept runs"), settings.lastFolder() + "/runs.csv", tr("CSV files (*.csv)"));
+  const QString path =
+      chooseSavePath(this, tr("Export kept runs"), "runs.csv", tr("CSV files (*.csv)"));
   if (path.isEmpty()) return;
   try {
     runs_->writeCsv(QFile::encodeName(path).toStdString());

@@ -389,40 +389,62 @@ long SweepPanel::exportCsv(const QString& path) {
   return rows;
 }
 
+// Before an export of a sweep that is not complete: the question with its numbers (what: "the
+// %1 finished rows", "the map of the %1 finished runs"). False, said in the status line, when none
+// finished or the user declines.
+bool SweepPanel::confirmIncomplete(const QString& path, long done, const QString& what) {
+  const long total = runsTotal();
+  if (done >= total) return true;
+  const QString name = QFileInfo(path).fileName();
+  const QString how = running()    ? tr("The sweep is still running: %1 of %2 runs are done.")
+                      : cancelled_ ? tr("The sweep was cancelled after %1 of %2 runs.")
+                      : failed_    ? tr("The sweep stopped on an error after %1 of %2 runs.")
+                                   : tr("The sweep has %1 of %2 runs.");
+  if (done == 0) {
+    QMessageBox::warning(this, tr("Nothing to export"),
+                         how.arg(done).arg(total) + tr(" Nothing was written to '%1'.").arg(name));
+    status_->setText(tr("nothing exported: none of the %1 runs had finished").arg(total));
+    return false;
+  }
+  const auto answer = QMessageBox::question(
+      this, tr("Export an incomplete sweep?"),
+      how.arg(done).arg(total) + tr(" Export %1 to '%2'?").arg(what.arg(done), name),
+      QMessageBox::Yes | QMessageBox::No, QMessageBox::Yes);
+  if (answer == QMessageBox::Yes) return true;
+  status_->setText(tr("not exported to %1: %2 of %3 runs finished").arg(path).arg(done).arg(total));
+  return false;
+}
+
+// The status line after an export of `done` of the sweep's runs.
+void SweepPanel::sayExported(const QString& path, long done) {
+  const long total = runsTotal();
+  status_->setText(done < total ? tr("exported %1 of %2 runs to %3").arg(done).arg(total).arg(path)
+                                : tr("saved %1").arg(path));
+}
+
 bool SweepPanel::exportCsvInteractive(const QString& path) {
   try {
     if (job_) poll();  // the rows finished by now
     long rows = 0;
     const std::string csv = csvText(&rows);  // these bytes, whatever arrives while asking
-    const long total = runsTotal();
-    const QString name = QFileInfo(path).fileName();
-    if (rows < total) {
-      const QString how = running()    ? tr("The sweep is still running: %1 of %2 runs are done.")
-                          : cancelled_ ? tr("The sweep was cancelled after %1 of %2 runs.")
-                          : failed_    ? tr("The sweep stopped on an error after %1 of %2 runs.")
-                                       : tr("The sweep has %1 of %2 runs.");
-      if (rows == 0) {
-        QMessageBox::warning(
-            this, tr("Nothing to export"),
-            how.arg(rows).arg(total) + tr(" Nothing was written to '%1'.").arg(name));
-        status_->setText(tr("nothing exported: none of the %1 runs had finished").arg(total));
-        return false;
-      }
-      const auto answer =
-          QMessageBox::question(this, tr("Export an incomplete sweep?"),
-                                how.arg(rows).arg(total) +
-                                    tr(" Export the %1 finished rows to '%2'?").arg(rows).arg(name),
-                                QMessageBox::Yes | QMessageBox::No, QMessageBox::Yes);
-      if (answer != QMessageBox::Yes) {
-        status_->setText(
-            tr("not exported to %1: %2 of %3 runs finished").arg(path).arg(rows).arg(total));
-        return false;
-      }
-    }
+    if (!confirmIncomplete(path, rows, tr("the %1 finished rows"))) return false;
     writeFileAtomically(path.toStdString(), csv);
-    status_->setText(rows < total
-                         ? tr("exported %1 of %2 runs to %3").arg(rows).arg(total).arg(path)
-                         : tr("saved %1").arg(path));
+    sayExported(path, rows);
+    return true;
+  } catch (const std::exception& e) {
+    QMessageBox::warning(this, tr("Export failed"), QString::fromStdString(e.what()));
+    return false;
+  }
+}
+
+bool SweepPanel::exportFigureInteractive(const QString& path) {
+  try {
+    if (!spec_) throw std::runtime_error("no sweep to export yet: run one first");
+    if (job_) poll();
+    if (!confirmIncomplete(path, runsDone(), tr("the map of the %1 finished runs"))) return false;
+    if (job_) poll();  // what arrived while asking is drawn too
+    exportFigure(path);
+    sayExported(path, runsDone());
     return true;
   } catch (const std::exception& e) {
     QMessageBox::warning(this, tr("Export failed"), QString::fromStdString(e.what()));
@@ -431,20 +453,12 @@ bool SweepPanel::exportCsvInteractive(const QString& path) {
 }
 
 void SweepPanel::exportDialog(const QString& filter, const QString& suffix) {
-  AppSettings settings;
-  const QString path = QFileDialog::getSaveFileName(
-      this, tr("Export sweep"), settings.lastFolder() + "/sweep." + suffix, filter);
+  const QString path = chooseSavePath(this, tr("Export sweep"), "sweep." + suffix, filter);
   if (path.isEmpty()) return;
-  if (suffix == "csv") {
+  if (suffix == "csv")
     exportCsvInteractive(path);
-    return;
-  }
-  try {
-    exportFigure(path);
-    status_->setText(tr("saved %1").arg(path));
-  } catch (const std::exception& e) {
-    QMessageBox::warning(this, tr("Export failed"), QString::fromStdString(e.what()));
-  }
+  else
+    exportFigureInteractive(path);
 }
 
 }  // namespace implab::ui

@@ -82,6 +82,9 @@ class SweepPanel : public QWidget {
   // complete one is written as exportCsv writes it. Returns whether the file was written (a
   // failure shows in a message box).
   bool exportCsvInteractive(const QString& path);
+  // Export PNG… or SVG… once the file is chosen: the same question first, for the map of the
+  // finished runs.
+  bool exportFigureInteractive(const QString& path);
 
  signals:
   void pointChosen(const implab::Scenario& sc);
@@ -95,6 +98,8 @@ class SweepPanel : public QWidget {
   void showCell(int ix, int iy);
   void hover(int ix, int iy);
   void exportDialog(const QString& filter, const QString& suffix);
+  bool confirmIncomplete(const QString& path, long done, const QString& what);
+  void sayExported(const QString& path, long done);
   std::string csvText(long* rows) const;  // exportCsv's bytes and their row count
   void updateLive();
 

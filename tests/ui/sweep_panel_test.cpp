@@ -12,6 +12,7 @@
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QFile>
+#include <QFileInfo>
 #include <QImage>
 #include <QLabel>
 #include <QLineEdit>
@@ -208,6 +209,46 @@ TEST(SweepPanel, ACancelledSweepsCsvSaysHowManyRunsItHolds) {
   // The rows are the ones exportCsv writes.
   EXPECT_EQ(p.exportCsv(dir.filePath("plain.csv")), done);
   EXPECT_EQ(readAll(dir.filePath("plain.csv")), csv);
+}
+
+// A cancelled sweep's map asks first too (PNG and SVG), with its numbers, and the status line says
+// how many runs the figure holds; declined, nothing is written. Before, the figure was saved
+// without a question and "saved FILE" replaced the status line's "cancelled after N of M runs".
+TEST(SweepPanel, ACancelledSweepsMapAsksBeforeItIsExported) {
+  SweepPanel p;
+  startKtKeSweep(p, 15.0);
+  if (HasFatalFailure()) return;
+  p.cancelSweep();
+  ASSERT_TRUE(waitUntil([&] { return !p.running(); }, kSweepWaitMs));
+  p.poll();
+  const long done = p.runsDone();
+  ASSERT_GT(done, 0);
+  ASSERT_LT(done, 1600) << "the sweep ended before it was cancelled";
+  QTemporaryDir dir;
+  for (const char* name : {"part.png", "part.svg"}) {
+    const QString path = dir.filePath(name);
+    const QString question = QString(
+                                 "The sweep was cancelled after %1 of 1600 runs. Export the map "
+                                 "of the %1 finished runs to '%2'?")
+                                 .arg(done)
+                                 .arg(name);
+    {
+      test::AnswerMessageBoxes no(&p, QMessageBox::No);
+      EXPECT_FALSE(p.exportFigureInteractive(path));
+      EXPECT_EQ(no.texts, QStringList{question});
+    }
+    EXPECT_FALSE(QFile::exists(path));
+    {
+      test::AnswerMessageBoxes yes(&p, QMessageBox::Yes);
+      EXPECT_TRUE(p.exportFigureInteractive(path));
+      EXPECT_EQ(yes.texts, QStringList{question});
+    }
+    EXPECT_GT(QFileInfo(path).size(), 1000) << name;
+    bool said = false;
+    for (QLabel* l : p.findChildren<QLabel*>())
+      said = said || l->text() == QString("exported %1 of 1600 runs to %2").arg(done).arg(path);
+    EXPECT_TRUE(said) << "no status line names the numbers";
+  }
 }
 
 TEST(SweepPanel, ARunningSweepsCsvHoldsTheRowsTheQuestionCounts) {
