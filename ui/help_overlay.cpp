@@ -1,6 +1,7 @@
 #include "help_overlay.h"
 
 #include <QPainter>
+#include <algorithm>
 
 namespace implab::ui {
 
@@ -14,9 +15,12 @@ const char* const kLines[][2] = {
     {"-  /  =", "slower / faster (0.1x to 10x real time)"},
     {"Ctrl+O / Ctrl+S", "open / save a scenario (JSON)"},
     {"Ctrl+E", "export plots (PNG, SVG) and data (CSV + JSON)"},
+    {"Ctrl+Shift+E", "export a video of the run (MP4, WebM, GIF)"},
     {"Ctrl+P", "screenshot of the window (PNG)"},
+    {"K", "keep this run, to compare with (the Runs table)"},
     {"Ctrl+Z / Ctrl+Shift+Z", "undo / redo a change (Ctrl+Y redoes too; Ctrl+H: history)"},
     {"Ctrl+J", "the XY path / the plots"},
+    {"Ctrl+M", "the sweep map / the plots"},
     {"Ctrl+G", "the energy plot (balance, stored, dissipated; passivity flag)"},
     {"Ctrl+I", "measure the achieved impedance (Bode plot and fit)"},
     {"F1", "this help"},
@@ -25,7 +29,7 @@ const char* const kLines[][2] = {
     {"drag the round handle", "turn the wall"},
     {"double-click the wall", "remove / restore it"},
     {"Ctrl+drag", "pull the end effector with a spring (the filter feels it)"},
-    {"wheel / drag background", "zoom / pan the scene"},
+    {"wheel / drag background", "zoom / pan the scene (Ctrl+0 fits it again)"},
     {"plots, while paused", "drag a box to zoom, Shift+drag to pan, wheel, right-click resets"},
     {"drag the timeline bar", "scrub (pauses); resume or change anything: a new branch"},
 };
@@ -52,7 +56,9 @@ void HelpOverlay::paintEvent(QPaintEvent*) {
   p.setRenderHint(QPainter::Antialiasing);
   p.fillRect(rect(), QColor(20, 24, 28, 200));
   const int n = int(std::size(kLines));
-  const QRectF card(width() / 2.0 - 330, height() / 2.0 - 30 - n * 13, 660, n * 26 + 70);
+  // 26 px a line, closer in a window too short for that.
+  const double line = std::clamp((height() - 90.0) / n, 18.0, 26.0);
+  const QRectF card(width() / 2.0 - 330, height() / 2.0 - 35 - n * line / 2, 660, n * line + 70);
   p.setPen(Qt::NoPen);
   p.setBrush(QColor("#fbfbf8"));
   p.drawRoundedRect(card, 10, 10);
@@ -64,7 +70,7 @@ void HelpOverlay::paintEvent(QPaintEvent*) {
   p.drawText(card.adjusted(24, 14, 0, 0), Qt::AlignLeft | Qt::AlignTop, tr("Keys and mouse"));
   f.setPointSizeF(f.pointSizeF() / 1.25);
   for (int i = 0; i < n; ++i) {
-    const double y = card.top() + 56 + i * 26;
+    const double y = card.top() + 56 + i * line;
     f.setBold(true);
     p.setFont(f);
     p.drawText(QPointF(card.left() + 24, y), QString::fromUtf8(kLines[i][0]));

@@ -216,6 +216,7 @@ void MainWindow::buildLayout() {
   st_force_ = new QLabel(this);
   for (QLabel* l : {st_time_, st_rtf_, st_fps_, st_plant_, st_contact_, st_force_}) {
     l->setMinimumWidth(110);
+    l->setContentsMargins(6, 0, 6, 0);  // a long text ("plant: box2d (rigid wall)") met the next
     statusBar()->addPermanentWidget(l);
   }
   connect(statusBar(), &QStatusBar::messageChanged, this, [this](const QString& m) {
@@ -472,7 +473,6 @@ void MainWindow::tick() {
     plots_->branchAt(record_.empty() ? 0.0 : record_.rows().back().t);
     xy_->truncateAfter(record_.empty() ? 0.0 : record_.rows().back().t);
     energy_->branchAt(record_.empty() ? 0.0 : record_.rows().back().t);
-    timeline_->setPreviousBranch(plots_->hasPreviousBranch());
   }
   const std::vector<RunnerSample>& samples = f.samples;
   for (const RunnerSample& r : samples) {
@@ -490,6 +490,9 @@ void MainWindow::tick() {
   xy_->append(samples);
   reference_->compareWith(record_.rows());  // at most every ReferencePanel::kMinUpdateMs
   energy_->append(samples);
+  // "Clear previous branch" while there is one: a branch makes one, and a reset (which the plots
+  // notice in append) clears it.
+  timeline_->setPreviousBranch(plots_->hasPreviousBranch());
 
   const Snapshot& s = f.latest;
   const RunnerStatus& st = f.status;
@@ -665,10 +668,8 @@ std::string MainWindow::scenarioFileText() const {
 }
 
 void MainWindow::saveScenario() {
-  AppSettings settings;
-  const QString path = QFileDialog::getSaveFileName(this, tr("Save scenario"),
-                                                    settings.lastFolder() + "/scenario.json",
-                                                    tr("Scenarios (*.json)"));
+  const QString path =
+      chooseSavePath(this, tr("Save scenario"), "scenario.json", tr("Scenarios (*.json)"));
   if (path.isEmpty()) return;
   try {
     writeFileAtomically(QFile::encodeName(path).toStdString(), scenarioFileText());
@@ -829,12 +830,11 @@ void MainWindow::saveScreenshot(const QString& path) {
 }
 
 void MainWindow::screenshotDialog() {
-  AppSettings settings;
-  const QString path = QFileDialog::getSaveFileName(
-      this, tr("Screenshot"),
-      settings.lastFolder() + QStringLiteral("/impedance-lab-%1.png")
-                                  .arg(QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss")),
-      tr("PNG images (*.png)"));
+  const QString path =
+      chooseSavePath(this, tr("Screenshot"),
+                     QStringLiteral("impedance-lab-%1.png")
+                         .arg(QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss")),
+                     tr("PNG images (*.png)"));
   if (path.isEmpty()) return;
   try {
     saveScreenshot(path);

@@ -12,6 +12,7 @@
 #include <QSlider>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QToolButton>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -164,6 +165,28 @@ TEST(Timeline, BranchAtSixSecondsWithKt45EqualsTheHeadlessRunWithThatEvent) {
   EXPECT_TRUE(gui == headless);
   emit w->timelineBar()->clearBranchRequested();
   EXPECT_FALSE(w->plots()->hasPreviousBranch());
+}
+
+// "Clear previous branch" shows while there is a previous branch: after a branch, and no longer
+// after a reset, which clears the dashed branch (the button used to stay, with nothing to clear).
+TEST(Timeline, TheClearBranchButtonGoesWithTheBranch) {
+  auto w = makePausedWindow();
+  steps(*w, 20000);
+  emit w->timelineBar()->scrubbed(10000);
+  settle(*w);
+  w->parameters()->kt()->field()->setValue(45.0);  // a branch at 1 s
+  settle(*w);
+  QToolButton* clear = nullptr;
+  for (QToolButton* b : w->timelineBar()->findChildren<QToolButton*>())
+    if (b->text() == "Clear previous branch") clear = b;
+  ASSERT_NE(clear, nullptr);
+  ASSERT_TRUE(w->plots()->hasPreviousBranch());
+  EXPECT_FALSE(clear->isHidden());
+  QTest::keyClick(w.get(), Qt::Key_Backspace);  // reset to t = 0
+  settle(*w);
+  steps(*w, 100);
+  EXPECT_FALSE(w->plots()->hasPreviousBranch());
+  EXPECT_TRUE(clear->isHidden());
 }
 
 // A scenario file's events, opened in the desktop program, run when the run reaches them and are
