@@ -621,6 +621,24 @@ TEST_F(Cli, AnEmptyPathIsRefusedNamingItsOption) {
             (std::vector<std::string>{"s1.csv", "s1.json", "s2.csv", "s2.json"}));
 }
 
+// The README's example of that refusal is what the program prints, word for word: run as the
+// README has it, in a folder holding tune.json, the line is in the README's text.
+TEST_F(Cli, TheReadmesRecordBesideTheCsvMessageIsTheProgramsOwn) {
+  std::ofstream(path("tune.json")) << R"({"sim": {"duration": 0.1}})";
+  const Result r = run("run --scenario tune.json --csv tune.csv", dir_);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--csv 'tune.json' is the file of --scenario 'tune.json'"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(names(dir_), (std::vector<std::string>{"stderr", "stdout", "tune.json"}));
+  const fs::path readme =
+      fs::path(__FILE__).parent_path().parent_path().parent_path() / "README.md";
+  const std::string text = read(readme);
+  ASSERT_FALSE(text.empty()) << readme;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_NE(text.find("\n" + r.err), std::string::npos) << "README.md lacks the line\n" << r.err;
+}
+
 TEST_F(Cli, SweepAndMeasureRefuseAnUnwritablePlotBeforeWritingAnything) {
   std::ofstream(path("keep.csv")) << "mine\n";
   std::ofstream(path("keep.json")) << "{}\n";
