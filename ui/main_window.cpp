@@ -556,12 +556,15 @@ Experiment MainWindow::recordedExperiment() const {
   return runner_->timeline().experiment(record_.lastStep());
 }
 
+// The run up to its latest step, as the clock shows it: the rows are 1 ms apart, and a run paused
+// at 18.3699 s was kept only to its last row, 18.369 s.
 void MainWindow::keepRun() {
-  if (record_.lastStep() <= 0) {  // a run of no steps has nothing to compare
+  const RunnerStatus st = runner_->status();
+  if (st.latest_k <= st.start_k) {  // a run of no steps has nothing to compare
     showStatus(tr("Nothing to keep yet: run the simulation first"), 5000);
     return;
   }
-  kept_->keep(recordedExperiment());
+  kept_->keep(runner_->timeline().experiment(st.latest_k));
 }
 
 void MainWindow::updateStatus(const RunnerStatus& st, const Snapshot& s) {

@@ -265,6 +265,28 @@ TEST(KeptRunsWindow, MetricsAreCoresRunMetricsAndTheTraceIsWhatTheWindowRecorded
   }
 }
 
+// A run paused between two rows (1 ms apart) is kept to the step the clock shows: 1.2345 s, not
+// the last row's 1.234 s; its metrics are those of the headless run of that length.
+TEST(KeptRunsWindow, ARunIsKeptToItsLatestStepNotItsLastRow) {
+  auto w = test::makeWindow(/*paused=*/true);
+  const Scenario sc = contactScenario(45);
+  ASSERT_TRUE(w->loadScenario(sc));
+  w->runner().stepBy(12345);
+  ASSERT_TRUE(waitUntil([&] {
+    settle(*w);
+    return w->runner().status().latest_k == 12345;
+  }));
+  w->keepRun();
+  ASSERT_TRUE(waitUntil([&] { return w->keptRuns()->runs().size() == 1; }));
+  const KeptRun& kept = w->keptRuns()->runs()[0];
+  EXPECT_DOUBLE_EQ(kept.length_s, 1.2345);
+  Scenario headless = sc;
+  headless.sim.duration = 1.2345;
+  Simulator sim(headless);
+  RunOptions opts;
+  expectSameMetrics(kept.metrics, runToEnd(sim, opts).metrics);
+}
+
 // The live run goes on past sim.duration, so two kept runs may cover different times: the table
 // shows each run's length, the window's clock when it was kept (its last recorded row).
 TEST(KeptRunsWindow, TheTableShowsEachRunsLength) {
