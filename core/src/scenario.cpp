@@ -313,7 +313,8 @@ void setParameter(Scenario& sc, std::string_view key, const nlohmann::json& v) {
                           } else if (v.is_string() && (v == "on" || v == "off")) {
                             *b = v == "on";
                           } else {
-                            badValue(k, v, "is not a boolean: use true or false");
+                            badValue(k, v,
+                                     "is not a boolean: use true or false (or \"on\", \"off\")");
                           }
                         },
                         [&](auto* choice) {

@@ -93,6 +93,13 @@ TEST(Scenario, WrongTypesAreRefused) {
   Scenario sc;
   EXPECT_TRUE(contains(errorOf([&] { setParameter(sc, "wall.ke", "stiff"); }), "not a number"));
   EXPECT_TRUE(contains(errorOf([&] { setParameter(sc, "wall.enabled", 3); }), "not a boolean"));
+  // A word that is not one of the two accepted (on, off) names both ways to say it.
+  EXPECT_TRUE(contains(errorOf([&] { setParameter(sc, "wall.enabled", "yes"); }),
+                       "use true or false (or \"on\", \"off\")"));
+  setParameter(sc, "wall.enabled", "off");
+  EXPECT_FALSE(sc.wall.enabled);
+  setParameter(sc, "wall.enabled", "on");
+  EXPECT_TRUE(sc.wall.enabled);
   EXPECT_TRUE(
       contains(errorOf([&] { setParameter(sc, "sim.plant", "mujoco"); }), "one of analytic,box2d"));
   EXPECT_TRUE(contains(errorOf([&] {
