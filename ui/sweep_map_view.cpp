@@ -536,9 +536,14 @@ void SweepMapView::paintLegend(QPainter& p, const QRectF& box) const {
     p.setBrush(QColor(120, 120, 120));
     p.drawEllipse(r.center(), 1.8, 1.8);
   });
-  if (base_)
+  if (base_)  // as the plot marks it: a ring on a map, a dashed vertical line on a line plot
     item(tr("base scenario"), [&](const QRectF& r) {
       p.setBrush(Qt::NoBrush);
+      if (oneKey()) {
+        p.setPen(QPen(kText, 1.2, Qt::DashLine));
+        p.drawLine(QPointF(r.center().x(), r.top() - 1), QPointF(r.center().x(), r.bottom() + 1));
+        return;
+      }
       p.setPen(QPen(Qt::black, 1.6));
       p.drawEllipse(r.center(), 5, 5);
     });

@@ -341,6 +341,21 @@ TEST(SweepPlot, HeatmapAndLineAreDrawnAtTheirSize) {
   EXPECT_TRUE(QSvgRenderer(dir.filePath("one.svg")).isValid());
 }
 
+// The title names the base as it was run: "paper" alone said nothing of a --set that changed it.
+// The swept key is the map's axis, not the base's.
+TEST(SweepPlot, TheTitleNamesWhatTheBaseChanged) {
+  QTemporaryDir dir;
+  const std::string d = dir.path().toStdString();
+  ASSERT_EQ(runCli("sweep -q --duration 0.2 --set impedance.dt=30 --set impedance.kt=50"
+                   " --grid impedance.kt=30:300:2 --out " +
+                   d + "/t.csv --plot " + d + "/t.svg --map peak_force_n"),
+            0);
+  const QByteArray svg = readAll(dir.filePath("t.svg"));
+  EXPECT_TRUE(svg.contains("paper, impedance.dt = 30")) << svg.left(400).toStdString();
+  EXPECT_TRUE(svg.contains("sim.duration = 0.2"));
+  EXPECT_FALSE(svg.contains("impedance.kt ="));  // swept
+}
+
 TEST(SweepPlot, MapsItCannotDrawAreRefusedBeforeAnythingRuns) {
   QTemporaryDir dir;
   const std::string d = dir.path().toStdString();
