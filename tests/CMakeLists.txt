@@ -71,7 +71,7 @@ target_link_libraries(cli_test PRIVATE GTest::gtest GTest::gtest_main nlohmann_j
 target_include_directories(cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_features(cli_test PRIVATE cxx_std_20)
 target_compile_definitions(cli_test PRIVATE IMPLAB_CLI="$<TARGET_FILE:impedance-lab-cli>"
-  IMPLAB_PROJECT_VERSION="${PROJECT_VERSION}")
+  IMPLAB_PROJECT_VERSION="${PROJECT_VERSION}" IMPLAB_README="${PROJECT_SOURCE_DIR}/README.md")
 add_dependencies(cli_test impedance-lab-cli)
 if(IMPLAB_BUILD_UI)
   target_compile_definitions(cli_test PRIVATE IMPLAB_CLI_DRAWS=1)  # --plot and `figure` exist

@@ -631,8 +631,9 @@ TEST_F(Cli, TheReadmesRecordBesideTheCsvMessageIsTheProgramsOwn) {
             std::string::npos)
       << r.err;
   EXPECT_EQ(names(dir_), (std::vector<std::string>{"stderr", "stdout", "tune.json"}));
-  const fs::path readme =
-      fs::path(__FILE__).parent_path().parent_path().parent_path() / "README.md";
+  // From the build's own setting: __FILE__ is relative where the build was configured with a
+  // relative source path (CI's clean clone), and the tests do not run from the source folder.
+  const fs::path readme = IMPLAB_README;
   const std::string text = read(readme);
   ASSERT_FALSE(text.empty()) << readme;
   ASSERT_FALSE(r.err.empty());
