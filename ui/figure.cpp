@@ -5,10 +5,8 @@
 #include <QLabel>
 #include <QPainter>
 #include <QVBoxLayout>
-#include <algorithm>
 
 #include "export.h"
-#include "implab/event.h"
 #include "implab/run.h"
 #include "implab/scenario_io.h"
 #include "plot_panel.h"
@@ -100,35 +98,17 @@ void writePaperFigure(const QString& path, QSize size) {
   write(&page, path, size, "paper figure");
 }
 
-namespace {
-// The base scenario as a title names it: "paper", or "paper, impedance.dt = 30" when --set (or a
-// file of that name) changed what the map does not sweep; the JSON record beside has it all.
-QString baseTitle(const SweepSpec& spec) {
-  std::string title = spec.base.name;
-  if (!isBuiltinScenario(spec.base.name)) return QString::fromStdString(title);
-  int shown = 0, more = 0;
-  for (const auto& [key, value] : diffEvent(builtinScenario(spec.base.name), spec.base).set) {
-    const bool swept = std::any_of(spec.axes.begin(), spec.axes.end(),
-                                   [&](const SweepAxis& a) { return a.key == key; });
-    if (swept) continue;
-    if (shown == 3) {
-      ++more;
-      continue;
-    }
-    title += ", " + key + " = " + (value.is_string() ? value.get<std::string>() : value.dump());
-    ++shown;
-  }
-  if (more > 0) title += " and " + std::to_string(more) + " more";
-  return QString::fromStdString(title);
-}
-}  // namespace
-
 void writeSweepMap(const QString& path, const SweepSpec& spec, const std::vector<SweepRow>& rows,
                    const std::string& metric, QSize size) {
   SweepMapView view;
   showSweep(view, spec, metric);
   for (const SweepRow& r : rows) setSweepRow(view, spec, r, metric);
-  view.setTitle(QString("%1 — %2").arg(QString::fromStdString(metric), baseTitle(spec)));
+  // The base as it ran: "paper, impedance.dt = 30" (the swept keys are the map's axes).
+  std::vector<std::string> swept;
+  for (const SweepAxis& a : spec.axes) swept.push_back(a.key);
+  view.setTitle(
+      QString("%1 — %2").arg(QString::fromStdString(metric),
+                             QString::fromStdString(describeAgainstBuiltin(spec.base, swept))));
   saveFigure(path, size, QString::fromStdString(metric),
              [&](QPainter* p, const QRectF& r) { view.paintMap(*p, r); });
 }

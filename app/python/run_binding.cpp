@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "bindings.h"
@@ -116,8 +117,12 @@ py::dict runScenario(py::handle source, std::optional<double> sample_arg) {
   out["status"] = result.diverged ? "diverged" : "ok";
   out["message"] = result.message;
   py::dict metrics;
-  for (const MetricColumn& c : metricColumns())
-    metrics[c.name] = *metricValue(result.metrics, c.name);
+  for (const MetricColumn& c : metricColumns()) {
+    if (std::string_view(c.name) == "contact_losses")  // a count, an int as in the JSON record
+      metrics[c.name] = result.metrics.contact_losses;
+    else
+      metrics[c.name] = *metricValue(result.metrics, c.name);
+  }
   out["metrics"] = metrics;
   return out;
 }

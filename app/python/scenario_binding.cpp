@@ -170,9 +170,15 @@ sampled inner loop's stability, ...) is checked by validate(), and by run() and 
   cls.def(
       "__repr__",
       [](const Scenario& sc) {
-        return "Scenario(" + py::cast<std::string>(py::repr(py::str(sc.name))) + ")";
+        const std::string described = describeAgainstBuiltin(sc);
+        const auto quoted = [](const std::string& t) {
+          return py::cast<std::string>(py::repr(py::str(t)));
+        };
+        if (described == sc.name) return "Scenario(" + quoted(sc.name) + ")";
+        return "<Scenario " + quoted(described) + ">";  // changed: not the built-in any more
       },
-      "Scenario('name'); sc.to_json() shows every value.");
+      "Scenario('paper'), or <Scenario 'paper, impedance.kt = 33'> with up to three values that "
+      "differ from the built-in scenario of that name; sc.to_json() shows every value.");
   cls.def_property(
       "name", [](const Scenario& sc) { return sc.name; },
       [](Scenario& sc, const std::string& v) { sc.name = v; }, "The scenario's name.");

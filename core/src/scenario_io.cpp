@@ -1,5 +1,6 @@
 #include "implab/scenario_io.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "implab/event.h"
 #include "implab/kept_runs.h"
 
 namespace implab {
@@ -200,6 +202,24 @@ Scenario builtinScenario(const std::string& name) {
   for (const auto& b : builtinScenarios()) names += std::string(names.empty() ? "" : ", ") + b.name;
   throw ScenarioError("scenario", "unknown scenario '" + name + "': built-in ones are " + names +
                                       ", or give a .json file");
+}
+
+std::string describeAgainstBuiltin(const Scenario& sc, const std::vector<std::string>& skip,
+                                   int most) {
+  std::string text = sc.name;
+  if (!isBuiltinScenario(sc.name)) return text;
+  int shown = 0, more = 0;
+  for (const auto& [key, value] : diffEvent(builtinScenario(sc.name), sc).set) {
+    if (std::find(skip.begin(), skip.end(), key) != skip.end()) continue;
+    if (shown == most) {
+      ++more;
+      continue;
+    }
+    text += ", " + key + " = " + (value.is_string() ? value.get<std::string>() : value.dump());
+    ++shown;
+  }
+  if (more > 0) text += " and " + std::to_string(more) + " more";
+  return text;
 }
 
 bool isScenarioName(const std::string& name_or_path) {

@@ -38,6 +38,8 @@ def assert_metrics_equal_cli_record(result, path):
         if value is None:
             assert math.isnan(got), name
         else:
+            # The same type too: a count (contact_losses) is an int, as in the record.
+            assert type(got) is type(value), (name, type(got), type(value))
             assert bits(got) == bits(float(value)), (name, got, value)
 
 

@@ -47,6 +47,14 @@ def test_paper_values_are_the_files(tmp_path):
     assert sc["impedance.enabled"] is True
 
 
+def test_repr_says_what_differs_from_the_builtin():
+    sc = il.Scenario("paper")
+    assert repr(sc) == "Scenario('paper')"
+    sc.set("impedance.kt", 33)
+    # It used to stay Scenario('paper'), as if nothing had changed.
+    assert repr(sc) == "<Scenario 'paper, impedance.kt = 33.0'>"
+
+
 def test_set_changes_one_key_and_reads_back():
     sc = il.Scenario("paper")
     sc.set("impedance.kt", 45)

@@ -43,6 +43,11 @@ struct BuiltinScenario {
 const std::vector<BuiltinScenario>& builtinScenarios();
 bool isBuiltinScenario(const std::string& name);
 Scenario builtinScenario(const std::string& name);  // throws ScenarioError for unknown names
+// "paper" or "paper, impedance.dt = 30, wall.ke = 5000": sc's name and, when it is a built-in's,
+// the keys whose values differ from it (at most `most`, then "and N more"), leaving out `skip`'s.
+// What a figure's title or a Python repr says of a scenario.
+std::string describeAgainstBuiltin(const Scenario& sc, const std::vector<std::string>& skip = {},
+                                   int most = 3);
 // Whether a --scenario argument is a name (a built-in one, or one to report as unknown) rather
 // than a file path: a built-in name, or neither a '/' nor ".json" in it.
 bool isScenarioName(const std::string& name_or_path);
