@@ -172,16 +172,40 @@ void startKtKeSweep(SweepPanel& p, double duration) {
       kSweepWaitMs));
 }
 
-TEST(SweepPanel, ACancelledSweepsCsvSaysHowManyRunsItHolds) {
-  SweepPanel p;
+// The 40 × 40 Kt × Ke sweep, cancelled soon after its first run: *done of its 1600 runs finished.
+void cancelledKtKeSweep(SweepPanel& p, long* done) {
   startKtKeSweep(p, 15.0);  // past the paper's contact at 5 s, so the runs differ and take time
-  if (HasFatalFailure()) return;
+  if (::testing::Test::HasFatalFailure()) return;
   p.cancelSweep();
   ASSERT_TRUE(waitUntil([&] { return !p.running(); }, kSweepWaitMs));
   p.poll();
-  const long done = p.runsDone();
-  ASSERT_GT(done, 0);
-  ASSERT_LT(done, 1600) << "the sweep ended before it was cancelled";
+  *done = p.runsDone();
+  ASSERT_GT(*done, 0);
+  ASSERT_LT(*done, 1600) << "the sweep ended before it was cancelled";
+}
+
+// An export of an incomplete sweep asks `question` first: declined, it writes nothing; accepted,
+// it writes the file.
+void expectAskedFirst(SweepPanel& p, const QString& path, const QString& question,
+                      bool (SweepPanel::*exportTo)(const QString&)) {
+  {
+    test::AnswerMessageBoxes no(&p, QMessageBox::No);
+    EXPECT_FALSE((p.*exportTo)(path));
+    EXPECT_EQ(no.texts, QStringList{question});
+  }
+  EXPECT_FALSE(QFile::exists(path));
+  {
+    test::AnswerMessageBoxes yes(&p, QMessageBox::Yes);
+    EXPECT_TRUE((p.*exportTo)(path));
+    EXPECT_EQ(yes.texts, QStringList{question});
+  }
+}
+
+TEST(SweepPanel, ACancelledSweepsCsvSaysHowManyRunsItHolds) {
+  SweepPanel p;
+  long done = 0;
+  cancelledKtKeSweep(p, &done);
+  if (HasFatalFailure()) return;
   EXPECT_EQ(p.runsTotal(), 1600);
   QTemporaryDir dir;
   const QString path = dir.filePath("part.csv");
@@ -189,17 +213,7 @@ TEST(SweepPanel, ACancelledSweepsCsvSaysHowManyRunsItHolds) {
                                "The sweep was cancelled after %1 of 1600 runs. Export the %1 "
                                "finished rows to 'part.csv'?")
                                .arg(done);
-  {
-    test::AnswerMessageBoxes no(&p, QMessageBox::No);
-    EXPECT_FALSE(p.exportCsvInteractive(path));
-    EXPECT_EQ(no.texts, QStringList{question});
-  }
-  EXPECT_FALSE(QFile::exists(path));
-  {
-    test::AnswerMessageBoxes yes(&p, QMessageBox::Yes);
-    EXPECT_TRUE(p.exportCsvInteractive(path));
-    EXPECT_EQ(yes.texts, QStringList{question});
-  }
+  expectAskedFirst(p, path, question, &SweepPanel::exportCsvInteractive);
   const QByteArray csv = readAll(path);
   EXPECT_EQ(csv.count('\n'), 1 + done);  // the header and the finished rows
   bool said = false;
@@ -216,14 +230,9 @@ TEST(SweepPanel, ACancelledSweepsCsvSaysHowManyRunsItHolds) {
 // without a question and "saved FILE" replaced the status line's "cancelled after N of M runs".
 TEST(SweepPanel, ACancelledSweepsMapAsksBeforeItIsExported) {
   SweepPanel p;
-  startKtKeSweep(p, 15.0);
+  long done = 0;
+  cancelledKtKeSweep(p, &done);
   if (HasFatalFailure()) return;
-  p.cancelSweep();
-  ASSERT_TRUE(waitUntil([&] { return !p.running(); }, kSweepWaitMs));
-  p.poll();
-  const long done = p.runsDone();
-  ASSERT_GT(done, 0);
-  ASSERT_LT(done, 1600) << "the sweep ended before it was cancelled";
   QTemporaryDir dir;
   for (const char* name : {"part.png", "part.svg"}) {
     const QString path = dir.filePath(name);
@@ -232,17 +241,7 @@ TEST(SweepPanel, ACancelledSweepsMapAsksBeforeItIsExported) {
                                  "of the %1 finished runs to '%2'?")
                                  .arg(done)
                                  .arg(name);
-    {
-      test::AnswerMessageBoxes no(&p, QMessageBox::No);
-      EXPECT_FALSE(p.exportFigureInteractive(path));
-      EXPECT_EQ(no.texts, QStringList{question});
-    }
-    EXPECT_FALSE(QFile::exists(path));
-    {
-      test::AnswerMessageBoxes yes(&p, QMessageBox::Yes);
-      EXPECT_TRUE(p.exportFigureInteractive(path));
-      EXPECT_EQ(yes.texts, QStringList{question});
-    }
+    expectAskedFirst(p, path, question, &SweepPanel::exportFigureInteractive);
     EXPECT_GT(QFileInfo(path).size(), 1000) << name;
     bool said = false;
     for (QLabel* l : p.findChildren<QLabel*>())
