@@ -3,14 +3,15 @@
 #include <pybind11/stl.h>
 
 #include <atomic>
+#include <cmath>
 #include <optional>
-#include <string_view>
 #include <vector>
 
 #include "bindings.h"
 #include "implab/run.h"
 #include "implab/run_log.h"
 #include "interrupt.h"
+#include "py_json.h"
 
 namespace py = pybind11;
 
@@ -117,12 +118,10 @@ py::dict runScenario(py::handle source, std::optional<double> sample_arg) {
   out["status"] = result.diverged ? "diverged" : "ok";
   out["message"] = result.message;
   py::dict metrics;
-  for (const MetricColumn& c : metricColumns()) {
-    if (std::string_view(c.name) == "contact_losses")  // a count, an int as in the JSON record
-      metrics[c.name] = result.metrics.contact_losses;
-    else
-      metrics[c.name] = *metricValue(result.metrics, c.name);
-  }
+  // The JSON record's values (a count is an int there), an empty one NaN, as NumPy reads it.
+  const nlohmann::ordered_json record = metricsJson(result.metrics);
+  for (const auto& [name, value] : record.items())
+    metrics[py::str(name)] = value.is_null() ? py::float_(std::nan("")) : fromJson(value);
   out["metrics"] = metrics;
   return out;
 }
