@@ -35,15 +35,15 @@ JointState ontoRigidFace(const ArmParams& arm, const Environment& env, const Joi
   if (!(depth > 0.0)) return s;
   const Eigen::Vector2d target = x + depth * n;
   JointState out = s;
+  Eigen::Matrix2d j;  // at out.q
   for (int i = 0;; ++i) {
     const ArmTrig t = ArmTrig::of(out.q);
     const Eigen::Vector2d miss = target - forwardKinematics(arm, t);
+    j = jacobian(arm, t);
     if (miss.norm() < 1e-12) break;
-    const Eigen::Matrix2d j = jacobian(arm, t);
     if (i == 20 || std::abs(j.determinant()) < 1e-6 * arm.l1 * arm.l2) return s;
     out.q += j.inverse() * miss;
   }
-  const Eigen::Matrix2d j = jacobian(arm, ArmTrig::of(out.q));
   Eigen::Vector2d xd = j * s.qd;
   const double into = n.dot(xd);  // < 0: towards the inside
   if (into < 0.0) xd -= into * n;

@@ -81,13 +81,15 @@ void Simulator::setScenario(const Scenario& sc) {
   shared_sc_.reset();
   env_.setWall(applied_.wall);
   trajectory_ = std::move(trajectory);
-  if (plant) {  // the environment first: a rigid wall puts an end effector inside it on its face
+  if (plant) {  // made from sc: its arm, then the environment before the state (a rigid wall puts
+                // an end effector inside it on its face)
     plant->setEnvironment(env_);
     plant->reset(plant_->state());
     setPlant(std::move(plant));
+  } else {
+    plant_->setArm(sc_.arm);
+    plant_->setEnvironment(env_);
   }
-  plant_->setArm(sc_.arm);
-  plant_->setEnvironment(env_);
   evaluate();
 }
 
