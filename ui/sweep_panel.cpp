@@ -370,8 +370,12 @@ long SweepPanel::runsDone() const {
       std::count_if(rows_.begin(), rows_.end(), [](const auto& r) { return r.has_value(); }));
 }
 
-std::string SweepPanel::csvText(long* rows) const {
+void SweepPanel::requireSweep() const {
   if (!spec_) throw std::runtime_error("no sweep to export yet: run one first");
+}
+
+std::string SweepPanel::csvText(long* rows) const {
+  requireSweep();
   std::string csv = sweepCsvHeader(*spec_);
   *rows = 0;
   for (const auto& r : rows_) {
@@ -439,10 +443,10 @@ bool SweepPanel::exportCsvInteractive(const QString& path) {
 
 bool SweepPanel::exportFigureInteractive(const QString& path) {
   try {
-    if (!spec_) throw std::runtime_error("no sweep to export yet: run one first");
+    requireSweep();
     if (job_) poll();
     if (!confirmIncomplete(path, runsDone(), tr("the map of the %1 finished runs"))) return false;
-    if (job_) poll();  // what arrived while asking is drawn too
+    if (job_) poll();  // what arrived while asking (the question's event loop polls too) is drawn
     exportFigure(path);
     sayExported(path, runsDone());
     return true;

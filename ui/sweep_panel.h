@@ -100,6 +100,7 @@ class SweepPanel : public QWidget {
   void exportDialog(const QString& filter, const QString& suffix);
   bool confirmIncomplete(const QString& path, long done, const QString& what);
   void sayExported(const QString& path, long done);
+  void requireSweep() const;              // throws std::runtime_error before the first sweep
   std::string csvText(long* rows) const;  // exportCsv's bytes and their row count
   void updateLive();
 
